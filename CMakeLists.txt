@@ -1,0 +1,74 @@
+cmake_minimum_required(VERSION 3.16)
+project(energy_dwa_local_planner LANGUAGES C CXX)
+
+# ROS 1's Python tools (catkin, genmsg, dynamic_reconfigure) must run on Debian's interpreter.
+if(NOT PYTHON_EXECUTABLE)
+  set(PYTHON_EXECUTABLE /usr/bin/python3 CACHE FILEPATH "Python for catkin's tools")
+endif()
+
+set(CMAKE_CXX_STANDARD 17)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+if(NOT CMAKE_BUILD_TYPE)
+  set(CMAKE_BUILD_TYPE Release)
+endif()
+add_compile_options(-Wall -Wextra)
+
+find_package(catkin REQUIRED COMPONENTS roscpp)
+find_package(Eigen3 3.3 REQUIRED NO_MODULE)
+find_package(yaml-cpp REQUIRED)
+
+catkin_package(
+  INCLUDE_DIRS include
+  LIBRARIES edwa_core
+  CATKIN_DEPENDS roscpp
+)
+
+# -----------------------------------------------------------------------------------------------
+# Core: plain C++17 + Eigen, no ROS headers (DESIGN.md §2). Everything numerical lives here.
+# -----------------------------------------------------------------------------------------------
+add_library(edwa_core
+  src/common/invalid_input.cpp
+  src/common/yaml_reader.cpp
+  src/dynamics/box_load.cpp
+  src/dynamics/drive_geometry.cpp
+  src/dynamics/inertial_params.cpp
+  src/dynamics/kinetic_model.cpp
+  src/dynamics/load_composition.cpp
+  src/dynamics/regressor.cpp
+  src/dynamics/resistance.cpp
+  src/dynamics/rk4_integrator.cpp
+  src/dynamics/support_loads.cpp
+  src/dynamics/vehicle_spec.cpp
+  src/energy/battery.cpp
+  src/energy/power_model.cpp
+  src/sgv_config.cpp
+)
+target_include_directories(edwa_core PUBLIC
+  $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}/include>)
+target_link_libraries(edwa_core PUBLIC Eigen3::Eigen yaml-cpp)
+target_compile_definitions(edwa_core PRIVATE EDWA_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+set_target_properties(edwa_core PROPERTIES POSITION_INDEPENDENT_CODE ON)
+
+# -----------------------------------------------------------------------------------------------
+# Tools
+# -----------------------------------------------------------------------------------------------
+add_executable(fig4_demo src/tools/fig4_demo.cpp)
+target_link_libraries(fig4_demo edwa_core)
+
+# -----------------------------------------------------------------------------------------------
+# Tests: gtest for the core (no ROS master), rostest for the nodes.
+# -----------------------------------------------------------------------------------------------
+if(CATKIN_ENABLE_TESTING)
+  function(edwa_core_gtest name)
+    catkin_add_gtest(${name} ${ARGN})
+    target_link_libraries(${name} edwa_core GTest::gtest_main)
+    target_compile_definitions(${name} PRIVATE EDWA_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+  endfunction()
+
+  edwa_core_gtest(test_load_composition test/dynamics/test_load_composition.cpp)
+  edwa_core_gtest(test_kinetic_model test/dynamics/test_kinetic_model.cpp)
+  edwa_core_gtest(test_regressor test/dynamics/test_regressor.cpp)
+  edwa_core_gtest(test_energy test/energy/test_energy.cpp)
+  edwa_core_gtest(test_sgv_config test/common/test_sgv_config.cpp)
+endif()

@@ -1,0 +1,37 @@
+# energy_dwa_local_planner — the two commands of the README (make demo, make test) and helpers.
+# Every target installs what is missing first (deps/debian-packages.txt), so a fresh Debian 12
+# machine needs nothing else. The catkin workspace lives in .build/ (ignored by git).
+SHELL := /bin/bash
+# ROS 1's Python tools (catkin, rostest, dynamic_reconfigure's generator) need Debian's
+# /usr/bin/python3 with its modules, whatever python3 comes first on the caller's PATH.
+export PATH := /usr/bin:/bin:/usr/sbin:/sbin:$(PATH)
+export PYTHON := /usr/bin/python3
+export ROS_HOSTNAME := localhost
+export EDWA_ROOT := $(CURDIR)
+JOBS ?= $(shell nproc)
+export JOBS
+
+.PHONY: all deps build test demo clean help
+
+all: build
+
+help:
+	@echo "make demo   install what is missing, build, run the main demonstration"
+	@echo "make test   install what is missing, build, run every test (gtest and rostest)"
+	@echo "make build  install what is missing and build the catkin workspace in .build/"
+	@echo "make clean  remove .build/"
+
+deps:
+	@scripts/install_deps.sh
+
+build: deps
+	@scripts/build.sh
+
+test: build
+	@scripts/run_tests.sh
+
+demo: build
+	@scripts/run_demo.sh
+
+clean:
+	rm -rf .build

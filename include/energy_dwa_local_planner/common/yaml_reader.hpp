@@ -1,0 +1,43 @@
+// YamlReader: reads a YAML file with errors that name the file, the field path and the value.
+// A thin layer over yaml-cpp so every config loader reports problems the same way.
+#pragma once
+
+#include <initializer_list>
+#include <string>
+#include <vector>
+
+#include <yaml-cpp/yaml.h>
+
+namespace edwa {
+
+class YamlReader {
+ public:
+  // Throws InvalidInput when the file cannot be read or is not valid YAML.
+  static YamlReader fromFile(const std::string& path);
+  static YamlReader fromString(const std::string& text, const std::string& origin);
+
+  // Field path of this node, e.g. "config/sgv.yaml: motor.idle_power_w".
+  std::string where(const std::string& key = "") const;
+
+  bool has(const std::string& key) const;
+  YamlReader child(const std::string& key) const;  // required mapping
+  std::vector<YamlReader> sequence(const std::string& key) const;  // required sequence
+  std::vector<std::string> keys() const;            // keys of this mapping
+
+  double number(const std::string& key) const;                  // required, finite
+  double number(const std::string& key, double fallback) const;  // optional, finite if present
+  std::string text(const std::string& key) const;               // required scalar
+  std::string text(const std::string& key, const std::string& fallback) const;
+  bool flag(const std::string& key, bool fallback) const;
+
+  // Rejects keys not in `allowed`, so a misspelt parameter is an error rather than ignored.
+  void allowOnly(std::initializer_list<const char*> allowed) const;
+
+ private:
+  YamlReader(YAML::Node node, std::string origin, std::string path);
+  YAML::Node node_;
+  std::string origin_;  // file name or other source
+  std::string path_;    // dotted path inside the document
+};
+
+}  // namespace edwa

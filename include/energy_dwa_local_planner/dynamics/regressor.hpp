@@ -1,0 +1,32 @@
+// The linear-in-parameters form of eq. 6 (DESIGN.md §4.2), for identification.
+//
+//   [ v̇,  −ω²,  −ω̇,   0 ] θ = (τ_r + τ_l)/r
+//   [ 0,   ω v, −v̇,   ω̇ ] θ = b(τ_r − τ_l)/r       θ = [m, m r_x, m r_y, I_P]
+//
+// Drivetrain friction adds per-wheel viscous and Coulomb columns with
+// θ_f = [c_v,r, c_c,r, c_v,l, c_c,l], entering like the motor torques they oppose.
+#pragma once
+
+#include <Eigen/Core>
+
+#include "energy_dwa_local_planner/dynamics/body_motion.hpp"
+#include "energy_dwa_local_planner/dynamics/drive_geometry.hpp"
+#include "energy_dwa_local_planner/dynamics/inertial_params.hpp"
+
+namespace edwa {
+
+using InertialRegressor = Eigen::Matrix<double, 2, 4>;
+using FrictionRegressor = Eigen::Matrix<double, 2, 4>;
+
+InertialRegressor inertialRegressor(const BodyVelocity& u, const BodyAcceleration& a);
+
+// Columns so that Y_f θ_f is the generalised force the friction torques absorb; identification
+// solves  Y θ + Y_f θ_f = (1/r)[1 1; b −b] τ_motor.
+FrictionRegressor frictionRegressor(const BodyVelocity& u, const DriveGeometry& drive,
+                                    double wheel_speed_smoothing_rps);
+
+// θ from physical parameters and back (m = θ1, r_x = θ2/θ1, r_y = θ3/θ1, I_G = θ4 − m|r|²).
+Eigen::Vector4d parameterVector(const InertialParams& p);
+InertialParams inertialParams(const Eigen::Vector4d& theta);
+
+}  // namespace edwa

@@ -1,0 +1,119 @@
+#include "energy_dwa_local_planner/common/yaml_reader.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <fstream>
+#include <sstream>
+
+#include "energy_dwa_local_planner/common/invalid_input.hpp"
+
+namespace edwa {
+
+YamlReader::YamlReader(YAML::Node node, std::string origin, std::string path)
+    : node_(std::move(node)), origin_(std::move(origin)), path_(std::move(path)) {}
+
+YamlReader YamlReader::fromFile(const std::string& path) {
+  std::ifstream in(path);
+  if (!in) throw InvalidInput("file", "'" + path + "'", "a readable YAML file");
+  std::stringstream buffer;
+  buffer << in.rdbuf();
+  return fromString(buffer.str(), path);
+}
+
+YamlReader YamlReader::fromString(const std::string& text, const std::string& origin) {
+  try {
+    YAML::Node root = YAML::Load(text);
+    if (!root.IsMap())
+      throw InvalidInput(origin + ": document", root.IsNull() ? "empty" : "not a mapping",
+                         "a YAML mapping at the top level");
+    return YamlReader(root, origin, "");
+  } catch (const YAML::Exception& err) {
+    throw InvalidInput(origin + ": YAML syntax", "line " + std::to_string(err.mark.line + 1),
+                       "valid YAML (" + err.msg + ")");
+  }
+}
+
+std::string YamlReader::where(const std::string& key) const {
+  std::string full = path_;
+  if (!key.empty()) full += (full.empty() || key[0] == '[' ? "" : ".") + key;
+  return origin_ + ": " + (full.empty() ? "<top>" : full);
+}
+
+bool YamlReader::has(const std::string& key) const { return node_.IsMap() && node_[key]; }
+
+YamlReader YamlReader::child(const std::string& key) const {
+  if (!has(key)) throw InvalidInput(where(key), "missing", "a mapping");
+  YAML::Node sub = node_[key];
+  if (!sub.IsMap()) throw InvalidInput(where(key), "not a mapping", "a mapping of fields");
+  return YamlReader(sub, origin_, path_.empty() ? key : path_ + "." + key);
+}
+
+std::vector<YamlReader> YamlReader::sequence(const std::string& key) const {
+  if (!has(key)) throw InvalidInput(where(key), "missing", "a list");
+  YAML::Node sub = node_[key];
+  if (!sub.IsSequence()) throw InvalidInput(where(key), "not a list", "a list");
+  std::vector<YamlReader> out;
+  const std::string base = path_.empty() ? key : path_ + "." + key;
+  for (std::size_t i = 0; i < sub.size(); ++i)
+    out.push_back(YamlReader(sub[i], origin_, base + "[" + std::to_string(i) + "]"));
+  return out;
+}
+
+std::vector<std::string> YamlReader::keys() const {
+  std::vector<std::string> out;
+  if (!node_.IsMap()) return out;
+  for (const auto& kv : node_) out.push_back(kv.first.as<std::string>());
+  return out;
+}
+
+double YamlReader::number(const std::string& key) const {
+  if (!has(key)) throw InvalidInput(where(key), "missing", "a number");
+  const YAML::Node value = node_[key];
+  if (!value.IsScalar()) throw InvalidInput(where(key), "not a scalar", "a number");
+  double out = 0.0;
+  try {
+    out = value.as<double>();
+  } catch (const YAML::Exception&) {
+    throw InvalidInput(where(key), "'" + value.Scalar() + "'", "a number");
+  }
+  if (!std::isfinite(out)) throw InvalidInput(where(key), value.Scalar(), "a finite number");
+  return out;
+}
+
+double YamlReader::number(const std::string& key, double fallback) const {
+  return has(key) ? number(key) : fallback;
+}
+
+std::string YamlReader::text(const std::string& key) const {
+  if (!has(key)) throw InvalidInput(where(key), "missing", "a text value");
+  const YAML::Node value = node_[key];
+  if (!value.IsScalar()) throw InvalidInput(where(key), "not a scalar", "a text value");
+  return value.Scalar();
+}
+
+std::string YamlReader::text(const std::string& key, const std::string& fallback) const {
+  return has(key) ? text(key) : fallback;
+}
+
+bool YamlReader::flag(const std::string& key, bool fallback) const {
+  if (!has(key)) return fallback;
+  try {
+    return node_[key].as<bool>();
+  } catch (const YAML::Exception&) {
+    throw InvalidInput(where(key), "'" + text(key) + "'", "true or false");
+  }
+}
+
+void YamlReader::allowOnly(std::initializer_list<const char*> allowed) const {
+  for (const std::string& key : keys()) {
+    const bool known = std::any_of(allowed.begin(), allowed.end(),
+                                   [&](const char* a) { return key == a; });
+    if (!known) {
+      std::string list;
+      for (const char* a : allowed) list += (list.empty() ? "" : ", ") + std::string(a);
+      throw InvalidInput(where(key), "unknown field", "one of: " + list);
+    }
+  }
+}
+
+}  // namespace edwa

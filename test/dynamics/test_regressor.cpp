@@ -1,0 +1,71 @@
+#include <random>
+
+#include <gtest/gtest.h>
+
+#include "energy_dwa_local_planner/dynamics/kinematics.hpp"
+#include "energy_dwa_local_planner/dynamics/kinetic_model.hpp"
+#include "energy_dwa_local_planner/dynamics/regressor.hpp"
+
+namespace edwa {
+namespace {
+
+TEST(Regressor, TimesTrueParametersReproducesModelTorques) {
+  std::mt19937 rng(3);
+  std::uniform_real_distribution<double> unit(-1.0, 1.0);
+  const DriveGeometry drive{0.1, 0.38};
+  for (int trial = 0; trial < 200; ++trial) {
+    const InertialParams p{120.0 + 50.0 * unit(rng), 0.25 * unit(rng), 0.25 * unit(rng), 5.0 + 3.0 * unit(rng)};
+    const KineticModel model(p, drive);
+    const BodyVelocity u{1.5 * unit(rng), 1.0 * unit(rng)};
+    const BodyAcceleration a{1.0 * unit(rng), 2.0 * unit(rng)};
+    const WheelPair tau = model.inverse(u, a);
+    const Eigen::Vector2d lhs = inertialRegressor(u, a) * parameterVector(p);
+    const Eigen::Vector2d rhs = model.generalizedForce(tau);
+    EXPECT_NEAR(lhs.x(), rhs.x(), 1e-9);
+    EXPECT_NEAR(lhs.y(), rhs.y(), 1e-9);
+  }
+}
+
+TEST(Regressor, FrictionColumnsAbsorbDrivetrainFriction) {
+  // Drivetrain friction only (no rolling loads): Y θ + Y_f θ_f = (1/r)[1 1; b −b] τ_motor.
+  const DriveGeometry drive{0.1, 0.38};
+  const InertialParams p{140.0, 0.12, -0.07, 6.5};
+  Resistance res;
+  res.viscous_nm_s_per_rad = 0.05;
+  res.coulomb_nm = 0.2;
+  const KineticModel model(p, drive, res);
+  const Eigen::Vector4d theta_f(0.05, 0.2, 0.05, 0.2);  // [c_v,r, c_c,r, c_v,l, c_c,l]
+  for (const BodyVelocity u : {BodyVelocity{0.6, 0.0}, BodyVelocity{0.3, 0.8}, BodyVelocity{-0.4, -0.5},
+                               BodyVelocity{0.0, 0.6}}) {
+    const BodyAcceleration a{0.3, -0.4};
+    const WheelPair tau = model.inverse(u, a);
+    const Eigen::Vector2d lhs = inertialRegressor(u, a) * parameterVector(p) +
+                                frictionRegressor(u, drive, res.wheel_eps_rps) * theta_f;
+    const Eigen::Vector2d rhs = model.generalizedForce(tau);
+    EXPECT_NEAR(lhs.x(), rhs.x(), 1e-9);
+    EXPECT_NEAR(lhs.y(), rhs.y(), 1e-9);
+  }
+}
+
+TEST(Regressor, ParameterVectorRoundTrips) {
+  const InertialParams p{133.0, -0.06, 0.08, 7.25};
+  const Eigen::Vector4d theta = parameterVector(p);
+  EXPECT_DOUBLE_EQ(theta[0], 133.0);
+  EXPECT_DOUBLE_EQ(theta[3], p.inertiaAboutP());
+  const InertialParams back = inertialParams(theta);
+  EXPECT_NEAR(back.mass_kg, p.mass_kg, 1e-12);
+  EXPECT_NEAR(back.com_x_m, p.com_x_m, 1e-15);
+  EXPECT_NEAR(back.com_y_m, p.com_y_m, 1e-15);
+  EXPECT_NEAR(back.inertia_com_kgm2, p.inertia_com_kgm2, 1e-12);
+}
+
+// Straight motion cannot excite r_x: its column (−ω², ω v) is zero when ω = 0 (DESIGN.md §4.2).
+TEST(Regressor, StraightMotionLeavesComXUnexcited) {
+  const InertialRegressor y = inertialRegressor({0.8, 0.0}, {0.4, 0.0});
+  EXPECT_EQ(y.col(1).norm(), 0.0);
+  EXPECT_GT(y.col(0).norm(), 0.0);
+  EXPECT_GT(y.col(2).norm(), 0.0);
+}
+
+}  // namespace
+}  // namespace edwa
