@@ -17,10 +17,14 @@ add_compile_options(-Wall -Wextra)
 find_package(catkin REQUIRED COMPONENTS roscpp)
 find_package(Eigen3 3.3 REQUIRED NO_MODULE)
 find_package(yaml-cpp REQUIRED)
+find_package(OpenCV REQUIRED COMPONENTS core imgproc imgcodecs)
+find_package(octomap REQUIRED)
+find_package(PkgConfig REQUIRED)
+pkg_check_modules(ODE REQUIRED IMPORTED_TARGET ode)
 
 catkin_package(
   INCLUDE_DIRS include
-  LIBRARIES edwa_core
+  LIBRARIES edwa_core edwa_sim
   CATKIN_DEPENDS roscpp
 )
 
@@ -29,6 +33,7 @@ catkin_package(
 # -----------------------------------------------------------------------------------------------
 add_library(edwa_core
   src/common/invalid_input.cpp
+  src/common/noise_type.cpp
   src/common/yaml_reader.cpp
   src/dynamics/box_load.cpp
   src/dynamics/drive_geometry.cpp
@@ -49,6 +54,24 @@ target_include_directories(edwa_core PUBLIC
 target_link_libraries(edwa_core PUBLIC Eigen3::Eigen yaml-cpp)
 target_compile_definitions(edwa_core PRIVATE EDWA_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 set_target_properties(edwa_core PROPERTIES POSITION_INDEPENDENT_CODE ON)
+
+# Simulator: ODE rigid bodies, OpenCV map loading, OctoMap lidar (still no ROS).
+add_library(edwa_sim
+  src/sim/lidar.cpp
+  src/sim/occupancy_map.cpp
+  src/sim/pure_pursuit.cpp
+  src/sim/scenario.cpp
+  src/sim/sgv_simulator.cpp
+  src/sim/sim_params.cpp
+  src/sim/velocity_controller.cpp
+)
+target_include_directories(edwa_sim PUBLIC
+  $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}/include>)
+target_include_directories(edwa_sim SYSTEM PRIVATE ${OCTOMAP_INCLUDE_DIRS})
+target_link_libraries(edwa_sim PUBLIC edwa_core PRIVATE PkgConfig::ODE ${OCTOMAP_LIBRARIES}
+  opencv_core opencv_imgcodecs)
+target_compile_definitions(edwa_sim PRIVATE EDWA_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+set_target_properties(edwa_sim PROPERTIES POSITION_INDEPENDENT_CODE ON)
 
 # -----------------------------------------------------------------------------------------------
 # Tools
@@ -71,4 +94,9 @@ if(CATKIN_ENABLE_TESTING)
   edwa_core_gtest(test_regressor test/dynamics/test_regressor.cpp)
   edwa_core_gtest(test_energy test/energy/test_energy.cpp)
   edwa_core_gtest(test_sgv_config test/common/test_sgv_config.cpp)
+  edwa_core_gtest(test_occupancy_map test/sim/test_occupancy_map.cpp)
+  target_link_libraries(test_occupancy_map edwa_sim opencv_imgcodecs)
+  target_include_directories(test_occupancy_map SYSTEM PRIVATE ${OpenCV_INCLUDE_DIRS})
+  edwa_core_gtest(test_simulator test/sim/test_simulator.cpp)
+  target_link_libraries(test_simulator edwa_sim)
 endif()

@@ -84,6 +84,30 @@ double YamlReader::number(const std::string& key, double fallback) const {
   return has(key) ? number(key) : fallback;
 }
 
+std::vector<double> YamlReader::numbers(const std::string& key, std::size_t count) const {
+  if (!has(key)) throw InvalidInput(where(key), "missing", "a list of numbers");
+  return YamlReader(node_[key], origin_, path_.empty() ? key : path_ + "." + key).asNumbers(count);
+}
+
+std::vector<double> YamlReader::asNumbers(std::size_t count) const {
+  const std::string expected = count ? "a list of " + std::to_string(count) + " numbers" : "a list of numbers";
+  if (!node_.IsSequence()) throw InvalidInput(where(), "not a list", expected);
+  if (count && node_.size() != count) throw InvalidInput(where(), std::to_string(node_.size()) + " items", expected);
+  std::vector<double> out;
+  for (std::size_t i = 0; i < node_.size(); ++i) {
+    const std::string item = where() + "[" + std::to_string(i) + "]";
+    double value = 0.0;
+    try {
+      value = node_[i].as<double>();
+    } catch (const YAML::Exception&) {
+      throw InvalidInput(item, "'" + (node_[i].IsScalar() ? node_[i].Scalar() : std::string("?")) + "'", "a number");
+    }
+    if (!std::isfinite(value)) throw InvalidInput(item, formatNumber(value), "a finite number");
+    out.push_back(value);
+  }
+  return out;
+}
+
 std::string YamlReader::text(const std::string& key) const {
   if (!has(key)) throw InvalidInput(where(key), "missing", "a text value");
   const YAML::Node value = node_[key];
@@ -93,6 +117,11 @@ std::string YamlReader::text(const std::string& key) const {
 
 std::string YamlReader::text(const std::string& key, const std::string& fallback) const {
   return has(key) ? text(key) : fallback;
+}
+
+std::string YamlReader::scalarText() const {
+  if (!node_.IsScalar()) throw InvalidInput(where(), "not a scalar", "a text value");
+  return node_.Scalar();
 }
 
 bool YamlReader::flag(const std::string& key, bool fallback) const {

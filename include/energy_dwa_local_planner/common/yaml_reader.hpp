@@ -26,8 +26,13 @@ class YamlReader {
 
   double number(const std::string& key) const;                  // required, finite
   double number(const std::string& key, double fallback) const;  // optional, finite if present
+  // Required list of finite numbers; `count` > 0 also requires exactly that many.
+  std::vector<double> numbers(const std::string& key, std::size_t count = 0) const;
+  // This node itself as a list of numbers (for lists of lists, e.g. waypoints).
+  std::vector<double> asNumbers(std::size_t count = 0) const;
   std::string text(const std::string& key) const;               // required scalar
   std::string text(const std::string& key, const std::string& fallback) const;
+  std::string scalarText() const;  // this node itself as text (items of a list of names)
   bool flag(const std::string& key, bool fallback) const;
 
   // Rejects keys not in `allowed`, so a misspelt parameter is an error rather than ignored.

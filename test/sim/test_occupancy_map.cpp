@@ -1,0 +1,156 @@
+#include <cstdio>
+#include <cstdlib>
+#include <functional>
+#include <fstream>
+#include <string>
+
+#include <gtest/gtest.h>
+#include <opencv2/imgcodecs.hpp>
+
+#include "../support/test_config.hpp"
+#include "energy_dwa_local_planner/common/invalid_input.hpp"
+#include "energy_dwa_local_planner/dynamics/load_composition.hpp"
+#include "energy_dwa_local_planner/sim/occupancy_map.hpp"
+#include "energy_dwa_local_planner/sim/scenario.hpp"
+
+namespace edwa {
+namespace {
+
+std::string errorOf(const std::function<void()>& f) {
+  try {
+    f();
+  } catch (const InvalidInput& err) {
+    return err.what();
+  }
+  return "<no error>";
+}
+
+// A 4 × 3 map in a temp folder: row 0 of the image is the top (highest y).
+struct TempMap {
+  std::string dir = "/tmp/edwa_map_test";
+  std::string yaml;
+  TempMap(const std::string& yaml_text, bool write_image = true) {
+    std::system(("mkdir -p " + dir).c_str());
+    if (write_image) {
+      cv::Mat img(3, 4, CV_8UC1, cv::Scalar(254));
+      img.at<uchar>(0, 0) = 0;    // top-left: occupied
+      img.at<uchar>(2, 3) = 0;    // bottom-right: occupied
+      img.at<uchar>(1, 1) = 205;  // unknown (p = 0.196..0.65)
+      cv::imwrite(dir + "/m.png", img);
+    }
+    yaml = dir + "/m.yaml";
+    std::ofstream(yaml) << yaml_text;
+  }
+};
+
+TEST(OccupancyMap, LoadsMapServerYamlWithImageRowsFlipped) {
+  TempMap t("image: m.png\nresolution: 0.5\norigin: [-1.0, 2.0, 0.0]\nnegate: 0\noccupied_thresh: 0.65\nfree_thresh: 0.196\n");
+  const OccupancyMap map = OccupancyMap::load(t.yaml);
+  EXPECT_EQ(map.width(), 4);
+  EXPECT_EQ(map.height(), 3);
+  EXPECT_DOUBLE_EQ(map.resolution(), 0.5);
+  EXPECT_TRUE(map.occupied(0, 2));   // image top-left is the map's top row
+  EXPECT_TRUE(map.occupied(3, 0));   // image bottom-right is row 0
+  EXPECT_EQ(map.at(1, 1), OccupancyMap::Cell::kUnknown);
+  EXPECT_EQ(map.at(2, 1), OccupancyMap::Cell::kFree);
+  EXPECT_TRUE(map.occupiedAt(-0.9, 3.4));  // cell (0, 2) spans x −1..−0.5, y 3..3.5
+  EXPECT_FALSE(map.occupiedAt(0.2, 2.2));
+  EXPECT_TRUE(map.occupiedAt(100.0, 0.0));  // outside counts as occupied
+}
+
+TEST(OccupancyMap, NegateSwapsFreeAndOccupied) {
+  TempMap t("image: m.png\nresolution: 0.5\norigin: [0, 0, 0]\nnegate: 1\noccupied_thresh: 0.65\nfree_thresh: 0.196\n");
+  const OccupancyMap map = OccupancyMap::load(t.yaml);
+  EXPECT_FALSE(map.occupied(0, 2));
+  EXPECT_TRUE(map.occupied(2, 1));
+}
+
+TEST(OccupancyMap, BadFilesNameTheFieldAndValue) {
+  EXPECT_NE(errorOf([] { OccupancyMap::load("/nonexistent/map.yaml"); }).find("/nonexistent/map.yaml"), std::string::npos);
+  TempMap no_image("image: missing.png\nresolution: 0.05\norigin: [0, 0, 0]\n", false);
+  std::string msg = errorOf([&] { OccupancyMap::load(no_image.yaml); });
+  EXPECT_NE(msg.find("image = '/tmp/edwa_map_test/missing.png'"), std::string::npos) << msg;
+  TempMap bad_res("image: m.png\nresolution: -0.05\norigin: [0, 0, 0]\n");
+  msg = errorOf([&] { OccupancyMap::load(bad_res.yaml); });
+  EXPECT_NE(msg.find("resolution = -0.05"), std::string::npos) << msg;
+  TempMap bad_origin("image: m.png\nresolution: 0.05\norigin: [0, zero, 0]\n");
+  msg = errorOf([&] { OccupancyMap::load(bad_origin.yaml); });
+  EXPECT_NE(msg.find("origin[1] = 'zero'"), std::string::npos) << msg;
+  TempMap rotated("image: m.png\nresolution: 0.05\norigin: [0, 0, 0.3]\n");
+  EXPECT_NE(errorOf([&] { OccupancyMap::load(rotated.yaml); }).find("origin[2] = 0.3"), std::string::npos);
+  TempMap typo("image: m.png\nresolution: 0.05\norigin: [0, 0, 0]\nnegat: 1\n");
+  EXPECT_NE(errorOf([&] { OccupancyMap::load(typo.yaml); }).find("negat = unknown field"), std::string::npos);
+}
+
+TEST(OccupancyMap, RectanglesCoverExactlyTheOccupiedCells) {
+  const OccupancyMap map = OccupancyMap::load(test::sourcePath("worlds/warehouse/map.yaml"));
+  std::vector<int> cover(map.cells().size(), 0);
+  const auto rects = map.occupiedRectangles();
+  for (const auto& r : rects)
+    for (int j = r.j0; j <= r.j1; ++j)
+      for (int i = r.i0; i <= r.i1; ++i) ++cover[static_cast<std::size_t>(j) * map.width() + i];
+  std::size_t occupied = 0;
+  for (int j = 0; j < map.height(); ++j)
+    for (int i = 0; i < map.width(); ++i) {
+      const int c = cover[static_cast<std::size_t>(j) * map.width() + i];
+      ASSERT_EQ(c, map.occupied(i, j) ? 1 : 0) << "cell " << i << ", " << j;
+      occupied += map.occupied(i, j);
+    }
+  EXPECT_GT(occupied, 1000u);
+  EXPECT_LT(rects.size(), occupied / 50);  // merged, not one box per cell
+}
+
+TEST(Scenario, ShippedWorldsLoadWithValidLoadSets) {
+  const SgvConfig& cfg = test::shippedConfig();
+  for (const char* world : {"obstacle", "corridor", "warehouse"}) {
+    const Scenario sc = loadScenario(scenarioPath(world), cfg);
+    EXPECT_EQ(sc.name, world);
+    const OccupancyMap map = OccupancyMap::load(sc.map_path);
+    EXPECT_FALSE(map.occupiedAt(sc.start.x_m, sc.start.y_m)) << world;
+    for (const Section& s : sc.sections) {
+      EXPECT_FALSE(map.occupiedAt(s.goal.x_m, s.goal.y_m)) << world << " " << s.name;
+      EXPECT_NO_THROW(composeLoads(cfg.vehicle(sc.vehicle), s.loads));
+    }
+  }
+  const Scenario wh = loadScenario(scenarioPath("warehouse"), cfg);
+  ASSERT_EQ(wh.sections.size(), 6u);
+  double total = 0.0;
+  for (std::size_t k = 0; k < wh.sections.size(); ++k) total += wh.sections[k].routeLengthM(wh.sectionStart(k));
+  EXPECT_NEAR(total, 110.0, 5.0);  // "about 110 m of route"
+  // Table 2's masses per section.
+  const double masses[] = {150, 125, 165, 133, 145, 115};
+  for (std::size_t k = 0; k < 6; ++k)
+    EXPECT_NEAR(composeLoads(cfg.vehicle(wh.vehicle), wh.sections[k].loads).inertial.mass_kg, masses[k], 1e-9);
+  EXPECT_GE(wh.obstacles.size(), 5u);
+}
+
+TEST(Scenario, BadScenariosNameTheProblem) {
+  const SgvConfig& cfg = test::shippedConfig();
+  std::ifstream in(scenarioPath("obstacle"));
+  const std::string text((std::istreambuf_iterator<char>(in)), {});
+  const auto load = [&](const std::string& body) {
+    const std::string path = "/tmp/edwa_scenario_test.yaml";
+    std::ofstream(path) << body;
+    const std::string msg = errorOf([&] { loadScenario(path, cfg); });
+    std::remove(path.c_str());
+    return msg;
+  };
+  const auto replaced = [&](const std::string& from, const std::string& to) {
+    std::string t = text;
+    const auto at = t.find(from);
+    EXPECT_NE(at, std::string::npos) << from;
+    return t.replace(at, from.size(), to);
+  };
+  std::string msg = load(replaced("x_m: 0.3,", "x_m: 0.8,"));
+  EXPECT_NE(msg.find("sections[0].loads"), std::string::npos) << msg;
+  EXPECT_NE(msg.find("x_m = 0.8"), std::string::npos) << msg;
+  msg = load(replaced("vehicle: table4_sgv", "vehicle: forklift"));
+  EXPECT_NE(msg.find("vehicle = 'forklift'"), std::string::npos) << msg;
+  msg = load(replaced("shape: box", "shape: cone"));
+  EXPECT_NE(msg.find("shape = 'cone'"), std::string::npos) << msg;
+  msg = load(replaced("name: obstacle", "name: obstacle\nspeed: 3"));
+  EXPECT_NE(msg.find("speed = unknown field"), std::string::npos) << msg;
+}
+
+}  // namespace
+}  // namespace edwa
