@@ -28,6 +28,15 @@ catkin_package(
   CATKIN_DEPENDS roscpp
 )
 
+# edwa_core_gtest(name sources...): a gtest of the core, run without a ROS master.
+function(edwa_core_gtest name)
+  if(CATKIN_ENABLE_TESTING)
+    catkin_add_gtest(${name} ${ARGN})
+    target_link_libraries(${name} edwa_core GTest::gtest_main)
+    target_compile_definitions(${name} PRIVATE EDWA_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+  endif()
+endfunction()
+
 # -----------------------------------------------------------------------------------------------
 # Core: plain C++17 + Eigen, no ROS headers (DESIGN.md §2). Everything numerical lives here.
 # -----------------------------------------------------------------------------------------------
@@ -80,23 +89,21 @@ add_executable(fig4_demo src/tools/fig4_demo.cpp)
 target_link_libraries(fig4_demo edwa_core)
 
 # -----------------------------------------------------------------------------------------------
-# Tests: gtest for the core (no ROS master), rostest for the nodes.
+# Tests of the core and simulator: gtest, no ROS master.
 # -----------------------------------------------------------------------------------------------
+edwa_core_gtest(test_load_composition test/dynamics/test_load_composition.cpp)
+edwa_core_gtest(test_kinetic_model test/dynamics/test_kinetic_model.cpp)
+edwa_core_gtest(test_regressor test/dynamics/test_regressor.cpp)
+edwa_core_gtest(test_energy test/energy/test_energy.cpp)
+edwa_core_gtest(test_sgv_config test/common/test_sgv_config.cpp)
+edwa_core_gtest(test_occupancy_map test/sim/test_occupancy_map.cpp)
+edwa_core_gtest(test_simulator test/sim/test_simulator.cpp)
 if(CATKIN_ENABLE_TESTING)
-  function(edwa_core_gtest name)
-    catkin_add_gtest(${name} ${ARGN})
-    target_link_libraries(${name} edwa_core GTest::gtest_main)
-    target_compile_definitions(${name} PRIVATE EDWA_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
-  endfunction()
-
-  edwa_core_gtest(test_load_composition test/dynamics/test_load_composition.cpp)
-  edwa_core_gtest(test_kinetic_model test/dynamics/test_kinetic_model.cpp)
-  edwa_core_gtest(test_regressor test/dynamics/test_regressor.cpp)
-  edwa_core_gtest(test_energy test/energy/test_energy.cpp)
-  edwa_core_gtest(test_sgv_config test/common/test_sgv_config.cpp)
-  edwa_core_gtest(test_occupancy_map test/sim/test_occupancy_map.cpp)
   target_link_libraries(test_occupancy_map edwa_sim opencv_imgcodecs)
   target_include_directories(test_occupancy_map SYSTEM PRIVATE ${OpenCV_INCLUDE_DIRS})
-  edwa_core_gtest(test_simulator test/sim/test_simulator.cpp)
   target_link_libraries(test_simulator edwa_sim)
 endif()
+
+# -----------------------------------------------------------------------------------------------
+# Further parts, one file each under cmake/ (keep one include line per part here).
+# -----------------------------------------------------------------------------------------------
