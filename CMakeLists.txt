@@ -13,6 +13,12 @@ if(NOT CMAKE_BUILD_TYPE)
   set(CMAKE_BUILD_TYPE Release)
 endif()
 add_compile_options(-Wall -Wextra)
+# The planner's batched critics and MLP are vectorised by Eigen; let it use this CPU's AVX/FMA.
+# Turn off when building binaries for other machines.
+option(EDWA_NATIVE_ARCH "Optimise for the build machine's CPU (-march=native)" ON)
+if(EDWA_NATIVE_ARCH)
+  add_compile_options(-march=native)
+endif()
 
 find_package(catkin REQUIRED COMPONENTS roscpp)
 find_package(Eigen3 3.3 REQUIRED NO_MODULE)
