@@ -20,7 +20,10 @@ if(EDWA_NATIVE_ARCH)
   add_compile_options(-march=native)
 endif()
 
-find_package(catkin REQUIRED COMPONENTS roscpp)
+set(EDWA_ROS_COMPONENTS
+  roscpp std_msgs std_srvs geometry_msgs nav_msgs sensor_msgs rosgraph_msgs
+  tf2 tf2_ros tf2_geometry_msgs)
+find_package(catkin REQUIRED COMPONENTS ${EDWA_ROS_COMPONENTS} message_generation)
 find_package(Eigen3 3.3 REQUIRED NO_MODULE)
 find_package(yaml-cpp REQUIRED)
 find_package(OpenCV REQUIRED COMPONENTS core imgproc imgcodecs)
@@ -28,10 +31,14 @@ find_package(octomap REQUIRED)
 find_package(PkgConfig REQUIRED)
 pkg_check_modules(ODE REQUIRED IMPORTED_TARGET ode)
 
+add_message_files(DIRECTORY msg FILES BoxLoad.msg LoadChanged.msg LoadEstimate.msg SgvPower.msg)
+add_service_files(DIRECTORY srv FILES GetGroundTruth.srv SetLoads.srv)
+generate_messages(DEPENDENCIES std_msgs geometry_msgs)
+
 catkin_package(
   INCLUDE_DIRS include
   LIBRARIES edwa_core edwa_sim
-  CATKIN_DEPENDS roscpp
+  CATKIN_DEPENDS ${EDWA_ROS_COMPONENTS} message_runtime
 )
 
 # edwa_core_gtest(name sources...): a gtest of the core, run without a ROS master.
@@ -113,3 +120,4 @@ endif()
 # -----------------------------------------------------------------------------------------------
 # Further parts, one file each under cmake/ (keep one include line per part here).
 # -----------------------------------------------------------------------------------------------
+include(cmake/ros_nodes.cmake)

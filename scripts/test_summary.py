@@ -42,6 +42,13 @@ def main() -> int:
     failures = []
     for path in files:
         cases = cases_of(path)
+        if path.name.startswith("rostest-"):
+            # rostest's launch-level file repeats its test nodes (counted from their own files);
+            # keep only its failures (the launch or a node failed to come up).
+            cases = [c for c in cases if c[2].startswith("fail")]
+            if not cases:
+                print(f"{path.relative_to(args.results)}: launch ok")
+                continue
         p = sum(1 for c in cases if c[2] == "pass")
         f = sum(1 for c in cases if c[2].startswith("fail"))
         s = sum(1 for c in cases if c[2] == "skip")

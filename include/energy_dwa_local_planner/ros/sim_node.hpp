@@ -1,0 +1,75 @@
+// SimNode: the ODE simulator as a ROS node on simulated time (/clock). A thin layer: it turns
+// SgvSimulator's inputs and outputs into topics, transforms and services, and runs the stations
+// of the scenario (a new load set when the vehicle stands at a section's goal).
+//
+// Subscribes  cmd_vel (geometry_msgs/Twist)
+// Publishes   /clock, odom (nav_msgs/Odometry, odom → base_link), /tf (odom → base_link from the
+//             encoders, map → odom from ground truth), /tf_static (base_link → laser), scan,
+//             joint_states (wheel_right_joint, wheel_left_joint: rad, rad/s, N·m), map (latched),
+//             sgv/power (SgvPower), sgv/load_changed (LoadChanged, latched), sgv/ground_truth
+// Services    sgv/set_loads (SetLoads), sgv/reset (std_srvs/Trigger), sgv/get_ground_truth
+#pragma once
+
+#include <memory>
+#include <string>
+
+#include <geometry_msgs/Twist.h>
+#include <ros/ros.h>
+#include <std_srvs/Trigger.h>
+#include <tf2_ros/static_transform_broadcaster.h>
+#include <tf2_ros/transform_broadcaster.h>
+
+#include "energy_dwa_local_planner/GetGroundTruth.h"
+#include "energy_dwa_local_planner/SetLoads.h"
+#include "energy_dwa_local_planner/sim/sgv_simulator.hpp"
+
+namespace edwa {
+
+class SimNode {
+ public:
+  // Reads ~world, ~config_dir, ~realtime_factor, ... (see launch/sim.launch); throws InvalidInput.
+  SimNode(ros::NodeHandle& nh, ros::NodeHandle& pnh);
+  ~SimNode();
+  // Steps until shutdown; returns the process exit code (3 when the simulation diverged).
+  int spin();
+
+ private:
+  void restart();
+  void enterSection(std::size_t k);
+  void advanceStations();
+  void onCommand(const geometry_msgs::Twist::ConstPtr& msg);
+  bool onSetLoads(energy_dwa_local_planner::SetLoads::Request& req, energy_dwa_local_planner::SetLoads::Response& res);
+  bool onReset(std_srvs::Trigger::Request& req, std_srvs::Trigger::Response& res);
+  bool onGroundTruth(energy_dwa_local_planner::GetGroundTruth::Request& req,
+                     energy_dwa_local_planner::GetGroundTruth::Response& res);
+  ros::Time now() const;
+  void publishClock();
+  void publishMap();
+  void publishStaticTransforms();
+  void publishLoadChanged(const std::string& section);
+  void publishState();
+  void publishPower();
+  void publishScan();
+
+  ros::NodeHandle nh_, pnh_;
+  SgvConfig sgv_;
+  Scenario scenario_;
+  std::shared_ptr<const OccupancyMap> map_;
+  std::unique_ptr<SgvSimulator> sim_;
+  double realtime_factor_ = 1.0;
+  bool auto_stations_ = true;
+  double station_tolerance_m_ = 0.35;
+  std::string map_frame_, odom_frame_, base_frame_, laser_frame_;
+  int clock_steps_ = 5, odom_steps_ = 20, power_steps_ = 100;
+  std::size_t section_index_ = 0;
+  double stopped_since_s_ = -1.0;
+  double time_offset_s_ = 0.0;
+
+  ros::Publisher clock_pub_, odom_pub_, joints_pub_, scan_pub_, power_pub_, truth_pub_, loads_pub_, map_pub_;
+  ros::Subscriber cmd_sub_;
+  ros::ServiceServer set_loads_srv_, reset_srv_, truth_srv_;
+  tf2_ros::TransformBroadcaster tf_;
+  tf2_ros::StaticTransformBroadcaster static_tf_;
+};
+
+}  // namespace edwa

@@ -1,0 +1,81 @@
+#include "energy_dwa_local_planner/ros/conversions.hpp"
+
+#include <cmath>
+
+#include "energy_dwa_local_planner/common/invalid_input.hpp"
+
+namespace edwa::ros_conv {
+
+BoxLoad fromMsg(const energy_dwa_local_planner::BoxLoad& msg, const SgvConfig& sgv, std::size_t index) {
+  BoxLoad box;
+  if (!msg.preset.empty()) {
+    try {
+      box = sgv.load(msg.preset, 0.0, 0.0, 0.0);
+    } catch (const InvalidInput& err) {
+      throw InvalidInput("loads[" + std::to_string(index) + "].preset", "'" + msg.preset + "'", err.what());
+    }
+  }
+  const auto pick = [](double given, double preset) { return given != 0.0 ? given : preset; };
+  box.mass_kg = pick(msg.mass_kg, box.mass_kg);
+  box.length_m = pick(msg.length_m, box.length_m);
+  box.width_m = pick(msg.width_m, box.width_m);
+  box.height_m = pick(msg.height_m, box.height_m);
+  box.x_m = msg.x_m;
+  box.y_m = msg.y_m;
+  box.z_m = msg.z_m;
+  box.validate("loads[" + std::to_string(index) + "]");
+  return box;
+}
+
+std::vector<BoxLoad> fromMsg(const std::vector<energy_dwa_local_planner::BoxLoad>& msgs, const SgvConfig& sgv) {
+  std::vector<BoxLoad> out;
+  for (std::size_t i = 0; i < msgs.size(); ++i) out.push_back(fromMsg(msgs[i], sgv, i));
+  return out;
+}
+
+energy_dwa_local_planner::BoxLoad toMsg(const BoxLoad& load) {
+  energy_dwa_local_planner::BoxLoad m;
+  m.mass_kg = load.mass_kg;
+  m.length_m = load.length_m;
+  m.width_m = load.width_m;
+  m.height_m = load.height_m;
+  m.x_m = load.x_m;
+  m.y_m = load.y_m;
+  m.z_m = load.z_m;
+  return m;
+}
+
+geometry_msgs::Pose toPose(const Pose2D& p) {
+  geometry_msgs::Pose out;
+  out.position.x = p.x_m;
+  out.position.y = p.y_m;
+  out.orientation.z = std::sin(0.5 * p.yaw_rad);
+  out.orientation.w = std::cos(0.5 * p.yaw_rad);
+  return out;
+}
+
+geometry_msgs::Transform toTransform(const Pose2D& p) {
+  geometry_msgs::Transform t;
+  t.translation.x = p.x_m;
+  t.translation.y = p.y_m;
+  t.rotation.z = std::sin(0.5 * p.yaw_rad);
+  t.rotation.w = std::cos(0.5 * p.yaw_rad);
+  return t;
+}
+
+Pose2D fromPose(const geometry_msgs::Pose& p) {
+  const auto& q = p.orientation;
+  return {p.position.x, p.position.y, std::atan2(2.0 * (q.w * q.z + q.x * q.y), 1.0 - 2.0 * (q.y * q.y + q.z * q.z))};
+}
+
+Pose2D compose(const Pose2D& a, const Pose2D& b) {
+  const double c = std::cos(a.yaw_rad), s = std::sin(a.yaw_rad);
+  return {a.x_m + c * b.x_m - s * b.y_m, a.y_m + s * b.x_m + c * b.y_m, wrapAngle(a.yaw_rad + b.yaw_rad)};
+}
+
+Pose2D inverse(const Pose2D& a) {
+  const double c = std::cos(a.yaw_rad), s = std::sin(a.yaw_rad);
+  return {-c * a.x_m - s * a.y_m, s * a.x_m - c * a.y_m, wrapAngle(-a.yaw_rad)};
+}
+
+}  // namespace edwa::ros_conv
