@@ -100,6 +100,9 @@ set_target_properties(edwa_sim PROPERTIES POSITION_INDEPENDENT_CODE ON)
 # -----------------------------------------------------------------------------------------------
 add_executable(fig4_demo src/tools/fig4_demo.cpp)
 target_link_libraries(fig4_demo edwa_core)
+add_executable(sim_bench src/tools/sim_bench.cpp)
+target_link_libraries(sim_bench edwa_sim)
+target_compile_definitions(sim_bench PRIVATE EDWA_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 
 # -----------------------------------------------------------------------------------------------
 # Tests of the core and simulator: gtest, no ROS master.
