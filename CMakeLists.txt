@@ -37,7 +37,7 @@ generate_messages(DEPENDENCIES std_msgs geometry_msgs)
 
 catkin_package(
   INCLUDE_DIRS include
-  LIBRARIES edwa_core edwa_sim
+  LIBRARIES edwa_core edwa_sim edwa_estimation
   CATKIN_DEPENDS ${EDWA_ROS_COMPONENTS} message_runtime
 )
 
@@ -95,6 +95,16 @@ target_link_libraries(edwa_sim PUBLIC edwa_core PRIVATE PkgConfig::ODE ${OCTOMAP
 target_compile_definitions(edwa_sim PRIVATE EDWA_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 set_target_properties(edwa_sim PROPERTIES POSITION_INDEPENDENT_CODE ON)
 
+# Estimation: the load identifier (least squares) and the paper's MLP estimator.
+add_library(edwa_estimation
+  src/estimation/least_squares_estimator.cpp
+  src/estimation/savitzky_golay.cpp
+)
+target_include_directories(edwa_estimation PUBLIC
+  $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}/include>)
+target_link_libraries(edwa_estimation PUBLIC edwa_core)
+set_target_properties(edwa_estimation PROPERTIES POSITION_INDEPENDENT_CODE ON)
+
 # -----------------------------------------------------------------------------------------------
 # Tools
 # -----------------------------------------------------------------------------------------------
@@ -114,10 +124,12 @@ edwa_core_gtest(test_energy test/energy/test_energy.cpp)
 edwa_core_gtest(test_sgv_config test/common/test_sgv_config.cpp)
 edwa_core_gtest(test_occupancy_map test/sim/test_occupancy_map.cpp)
 edwa_core_gtest(test_simulator test/sim/test_simulator.cpp)
+edwa_core_gtest(test_least_squares_estimator test/estimation/test_least_squares_estimator.cpp)
 if(CATKIN_ENABLE_TESTING)
   target_link_libraries(test_occupancy_map edwa_sim opencv_imgcodecs)
   target_include_directories(test_occupancy_map SYSTEM PRIVATE ${OpenCV_INCLUDE_DIRS})
   target_link_libraries(test_simulator edwa_sim)
+  target_link_libraries(test_least_squares_estimator edwa_estimation)
 endif()
 
 # -----------------------------------------------------------------------------------------------

@@ -1,5 +1,7 @@
 #include "energy_dwa_local_planner/dynamics/regressor.hpp"
 
+#include <cmath>
+
 #include "energy_dwa_local_planner/dynamics/kinematics.hpp"
 #include "energy_dwa_local_planner/dynamics/resistance.hpp"
 
@@ -25,6 +27,31 @@ FrictionRegressor frictionRegressor(const BodyVelocity& u, const DriveGeometry& 
   FrictionRegressor y;
   y << inv_r * phi.right, inv_r * sr, inv_r * phi.left, inv_r * sl,  //
       b * inv_r * phi.right, b * inv_r * sr, -b * inv_r * phi.left, -b * inv_r * sl;
+  return y;
+}
+
+RollingRegressor rollingRegressor(const BodyVelocity& u, const VehicleSpec& vehicle, const Eigen::MatrixXd& map,
+                                  const ResistanceParams& params) {
+  const WheelPair phi = wheelSpeeds(u, vehicle.drive);
+  const double b = vehicle.drive.half_track_m, g = params.gravity_mps2;
+  RollingRegressor y = RollingRegressor::Zero();
+  // Wheels: the loss torque C_rr,w N_k r sgn(φ̇_k), seen through (1/r)[1 1; b −b].
+  const double cr = params.wheel_rolling_coeff * g;
+  const double sr = smoothSign(phi.right, params.wheel_speed_smoothing_rps);
+  const double sl = smoothSign(phi.left, params.wheel_speed_smoothing_rps);
+  y.row(0) += cr * (sr * map.row(0) + sl * map.row(1));
+  y.row(1) += cr * b * (sr * map.row(0) - sl * map.row(1));
+  // Casters: drag C_rr,c N_i against the contact-point velocity (v − ω y_i, ω x_i).
+  const double cc = params.caster_rolling_coeff * g;
+  const double eps2 = params.caster_speed_smoothing_mps * params.caster_speed_smoothing_mps;
+  for (std::size_t i = 0; i < vehicle.casters.size(); ++i) {
+    const double x = vehicle.casters[i].x_m, yy = vehicle.casters[i].y_m;
+    const double vx = u.v_mps - u.omega_rps * yy, vy = u.omega_rps * x;
+    const double inv = 1.0 / std::sqrt(vx * vx + vy * vy + eps2);
+    const auto row = map.row(static_cast<Eigen::Index>(2 + i));
+    y.row(0) += cc * vx * inv * row;
+    y.row(1) += cc * (x * vy - yy * vx) * inv * row;
+  }
   return y;
 }
 

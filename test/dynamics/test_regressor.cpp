@@ -2,7 +2,10 @@
 
 #include <gtest/gtest.h>
 
+#include "../support/test_config.hpp"
 #include "energy_dwa_local_planner/dynamics/kinematics.hpp"
+#include "energy_dwa_local_planner/dynamics/load_composition.hpp"
+#include "energy_dwa_local_planner/dynamics/support_loads.hpp"
 #include "energy_dwa_local_planner/dynamics/kinetic_model.hpp"
 #include "energy_dwa_local_planner/dynamics/regressor.hpp"
 
@@ -42,6 +45,32 @@ TEST(Regressor, FrictionColumnsAbsorbDrivetrainFriction) {
     const Eigen::Vector2d lhs = inertialRegressor(u, a) * parameterVector(p) +
                                 frictionRegressor(u, drive, res.wheel_eps_rps) * theta_f;
     const Eigen::Vector2d rhs = model.generalizedForce(tau);
+    EXPECT_NEAR(lhs.x(), rhs.x(), 1e-9);
+    EXPECT_NEAR(lhs.y(), rhs.y(), 1e-9);
+  }
+}
+
+// The rolling columns plus the friction columns reproduce the full lossy inverse dynamics.
+TEST(Regressor, WithRollingColumnsReproducesTheLossyModelExactly) {
+  const SgvConfig& cfg = test::shippedConfig();
+  const VehicleSpec& sgv = cfg.vehicle();
+  const Eigen::MatrixXd map = supportLoadMap(sgv);
+  std::mt19937 rng(11);
+  std::uniform_real_distribution<double> unit(-1.0, 1.0);
+  for (int trial = 0; trial < 300; ++trial) {
+    BoxLoad load = cfg.load("table5_container", 0.4 * unit(rng), 0.2 * unit(rng), 0.09);
+    load.mass_kg = 40.0 + 30.0 * unit(rng);
+    const LoadedVehicle lv = composeLoads(sgv, {load});
+    const KineticModel model(lv.inertial, sgv.drive, Resistance::fromStaticLoads(cfg.resistance, sgv, lv.inertial));
+    const BodyVelocity u{1.2 * unit(rng), 1.0 * unit(rng)};
+    const BodyAcceleration a{unit(rng), 2.0 * unit(rng)};
+    const Eigen::Vector4d theta = parameterVector(lv.inertial);
+    const Eigen::Vector4d theta_f(cfg.resistance.viscous_nm_s_per_rad, cfg.resistance.coulomb_nm,
+                                  cfg.resistance.viscous_nm_s_per_rad, cfg.resistance.coulomb_nm);
+    const Eigen::Vector2d lhs = inertialRegressor(u, a) * theta +
+                                rollingRegressor(u, sgv, map, cfg.resistance) * theta.head<3>() +
+                                frictionRegressor(u, sgv.drive, cfg.resistance.wheel_speed_smoothing_rps) * theta_f;
+    const Eigen::Vector2d rhs = model.generalizedForce(model.inverse(u, a));
     EXPECT_NEAR(lhs.x(), rhs.x(), 1e-9);
     EXPECT_NEAR(lhs.y(), rhs.y(), 1e-9);
   }

@@ -12,6 +12,8 @@
 #include "energy_dwa_local_planner/dynamics/body_motion.hpp"
 #include "energy_dwa_local_planner/dynamics/drive_geometry.hpp"
 #include "energy_dwa_local_planner/dynamics/inertial_params.hpp"
+#include "energy_dwa_local_planner/dynamics/resistance.hpp"
+#include "energy_dwa_local_planner/dynamics/vehicle_spec.hpp"
 
 namespace edwa {
 
@@ -24,6 +26,16 @@ InertialRegressor inertialRegressor(const BodyVelocity& u, const BodyAcceleratio
 // solves  Y θ + Y_f θ_f = (1/r)[1 1; b −b] τ_motor.
 FrictionRegressor frictionRegressor(const BodyVelocity& u, const DriveGeometry& drive,
                                     double wheel_speed_smoothing_rps);
+
+// Rolling resistance in the same form. Each support's normal load is linear in the first
+// moments [m, m r_x, m r_y] while all supports touch (support_loads.hpp: N = g S [m, m r_x, m r_y]),
+// so with known rolling coefficients the wheels' rolling torques and the casters' drags are
+// columns for θ1..θ3:
+//   (1/r)[1 1; b −b] τ_motor = (Y + [Y_rr, 0]) θ + Y_f θ_f
+// reproduces KineticModel::inverse with Resistance::fromStaticLoads exactly.
+using RollingRegressor = Eigen::Matrix<double, 2, 3>;
+RollingRegressor rollingRegressor(const BodyVelocity& u, const VehicleSpec& vehicle, const Eigen::MatrixXd& support_map,
+                                  const ResistanceParams& params);
 
 // θ from physical parameters and back (m = θ1, r_x = θ2/θ1, r_y = θ3/θ1, I_G = θ4 − m|r|²).
 Eigen::Vector4d parameterVector(const InertialParams& p);

@@ -9,6 +9,8 @@
 
 #include <vector>
 
+#include <Eigen/Core>
+
 #include "energy_dwa_local_planner/dynamics/vehicle_spec.hpp"
 
 namespace edwa {
@@ -18,6 +20,11 @@ struct SupportLoads {
   double left_wheel_n = 0.0;
   std::vector<double> caster_n;  // same order as VehicleSpec::casters
 };
+
+// While every support touches the ground the loads are linear in the first moments of the mass:
+// N = g · S · [m, m r_x, m r_y]ᵀ, S = Aᵀ(AAᵀ)⁻¹ with A's columns [1, x_i, y_i]. Rows: right wheel,
+// left wheel, then the casters. The identifier uses S to keep the regressor linear in θ.
+Eigen::MatrixXd supportLoadMap(const VehicleSpec& vehicle);
 
 // Throws InvalidInput when the CoM lies outside the support polygon (the vehicle would tip).
 SupportLoads staticSupportLoads(const VehicleSpec& vehicle, double mass_kg, double com_x_m,

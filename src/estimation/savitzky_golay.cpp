@@ -1,0 +1,32 @@
+#include "energy_dwa_local_planner/estimation/savitzky_golay.hpp"
+
+#include <Eigen/Dense>
+
+#include "energy_dwa_local_planner/common/invalid_input.hpp"
+
+namespace edwa {
+
+SavitzkyGolay::SavitzkyGolay(int half_window, int order, double dt_s) : k_(half_window) {
+  if (half_window < 1) throw InvalidInput("savitzky_golay.half_window", std::to_string(half_window), ">= 1");
+  if (order < 1 || order > 2 * half_window)
+    throw InvalidInput("savitzky_golay.order", std::to_string(order), "1.." + std::to_string(2 * half_window));
+  requirePositive(dt_s, "savitzky_golay.dt_s");
+  // Fit p(t) = Σ c_j t^j to 2k+1 samples (t in samples, 0 at the centre): c = (VᵀV)⁻¹Vᵀ y; the
+  // value at the centre, c_0, gives the smoothing kernel s. Padded by one zero at each end; the
+  // derivative kernel is s applied to central differences: d_j = (s_{j−1} − s_{j+1}) / (2 dt).
+  const int n = 2 * k_ + 1;
+  Eigen::MatrixXd v(n, order + 1);
+  for (int i = 0; i < n; ++i) {
+    const double t = i - k_;
+    double p = 1.0;
+    for (int j = 0; j <= order; ++j, p *= t) v(i, j) = p;
+  }
+  const Eigen::MatrixXd pinv = (v.transpose() * v).ldlt().solve(v.transpose());
+  smooth_ = Eigen::VectorXd::Zero(n + 2);
+  smooth_.segment(1, n) = pinv.row(0).transpose();
+  derivative_ = Eigen::VectorXd::Zero(n + 2);
+  for (int j = 0; j < n + 2; ++j)
+    derivative_[j] = ((j >= 1 ? smooth_[j - 1] : 0.0) - (j + 1 < n + 2 ? smooth_[j + 1] : 0.0)) / (2.0 * dt_s);
+}
+
+}  // namespace edwa
