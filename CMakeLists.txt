@@ -136,3 +136,4 @@ endif()
 # Further parts, one file each under cmake/ (keep one include line per part here).
 # -----------------------------------------------------------------------------------------------
 include(cmake/ros_nodes.cmake)
+include(cmake/lcm_sim.cmake)
