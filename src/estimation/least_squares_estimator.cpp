@@ -19,16 +19,14 @@ const char* toString(EstimateQuality q) {
 
 void LeastSquaresParams::validate(const std::string& p) const {
   requireInRange(sample_period_s, 1e-3, 1.0, p + ".sample_period_s");
-  if (filter_half_window < 1 || filter_half_window > 50)
-    throw InvalidInput(p + ".filter_half_window", std::to_string(filter_half_window), "1..50");
-  if (filter_order < 1 || filter_order > 2 * filter_half_window)
-    throw InvalidInput(p + ".filter_order", std::to_string(filter_order), "1..2·filter_half_window");
+  requireInRange(window_s, 2.0 * sample_period_s, 10.0, p + ".window_s");
   requirePositive(force_noise_std_n, p + ".force_noise_std_n");
   requireNonNegative(min_wheel_speed_rps, p + ".min_wheel_speed_rps");
   requirePositive(prior_mass_std_kg, p + ".prior_mass_std_kg");
   requirePositive(prior_com_std_m, p + ".prior_com_std_m");
   requirePositive(prior_inertia_std_kgm2, p + ".prior_inertia_std_kgm2");
-  requirePositive(prior_friction_std, p + ".prior_friction_std");
+  requirePositive(prior_viscous_std_nm_s_per_rad, p + ".prior_viscous_std_nm_s_per_rad");
+  requirePositive(prior_coulomb_std_nm, p + ".prior_coulomb_std_nm");
   requirePositive(target_mass_rel_std, p + ".target_mass_rel_std");
   requirePositive(target_com_std_m, p + ".target_com_std_m");
   requireInRange(identified_std_ratio, 1e-6, 1.0, p + ".identified_std_ratio");
@@ -37,22 +35,20 @@ void LeastSquaresParams::validate(const std::string& p) const {
 LeastSquaresEstimator::LeastSquaresEstimator(const LeastSquaresParams& params, const VehicleSpec& vehicle,
                                              const ResistanceParams& resistance)
     : params_(params), vehicle_(vehicle), resistance_(resistance),
-      filter_(params.filter_half_window, params.filter_order, params.sample_period_s),
       support_map_(supportLoadMap(vehicle)) {
   params_.validate();
   vehicle_.validate();
   resistance_.validate();
-  const std::size_t n = static_cast<std::size_t>(filter_.windowSize());
-  for (auto* r : {&ring_v_, &ring_w_, &ring_tr_, &ring_tl_, &ring_t_}) r->assign(n, 0.0);
-  window_.assign(n, 0.0);
+  window_samples_ = static_cast<int>(std::lround(params_.window_s / params_.sample_period_s)) + 1;
+  ring_.assign(static_cast<std::size_t>(window_samples_), MotionSample{});
   // Prior: the unloaded vehicle, loose.
   const InertialParams& own = vehicle_.own;
   theta0_ << own.mass_kg, own.mass_kg * own.com_x_m, own.mass_kg * own.com_y_m, own.inertiaAboutP(),
       resistance_.viscous_nm_s_per_rad, resistance_.coulomb_nm, resistance_.viscous_nm_s_per_rad, resistance_.coulomb_nm;
   const double sm = params_.prior_mass_std_kg, sr = params_.prior_com_std_m * (own.mass_kg + sm);
   Eigen::Matrix<double, 8, 1> sd;
-  sd << sm, sr, sr, params_.prior_inertia_std_kgm2, params_.prior_friction_std, params_.prior_friction_std,
-      params_.prior_friction_std, params_.prior_friction_std;
+  const double cv = params_.prior_viscous_std_nm_s_per_rad, cc = params_.prior_coulomb_std_nm;
+  sd << sm, sr, sr, params_.prior_inertia_std_kgm2, cv, cc, cv, cc;
   p0_ = sd.array().square().matrix().asDiagonal();
   reset();
 }
@@ -80,48 +76,54 @@ void LeastSquaresEstimator::update(const Eigen::Matrix<double, 8, 1>& phi, doubl
 }
 
 void LeastSquaresEstimator::add(const MotionSample& sample) {
-  const int n = filter_.windowSize();
-  const std::size_t slot = static_cast<std::size_t>(count_ % n);
-  ring_v_[slot] = sample.velocity.v_mps;
-  ring_w_[slot] = sample.velocity.omega_rps;
-  ring_tr_[slot] = sample.torque_nm.right;
-  ring_tl_[slot] = sample.torque_nm.left;
-  ring_t_[slot] = sample.t_s;
+  const int n = window_samples_;
+  ring_[static_cast<std::size_t>(count_ % n)] = sample;
   if (count_ == 0) first_t_ = sample.t_s;
   last_t_ = sample.t_s;
   ++count_;
   if (count_ < n) return;
 
-  // The filtered centre sample of the last 2k+1.
-  const auto filtered = [&](const std::vector<double>& ring, bool derivative) {
-    for (int i = 0; i < n; ++i) window_[static_cast<std::size_t>(i)] = ring[static_cast<std::size_t>((count_ + i) % n)];
-    return derivative ? filter_.derivative(window_.data()) : filter_.smooth(window_.data());
-  };
-  const BodyVelocity u{filtered(ring_v_, false), filtered(ring_w_, false)};
-  const BodyAcceleration a{filtered(ring_v_, true), filtered(ring_w_, true)};
-  const WheelPair tau{filtered(ring_tr_, false), filtered(ring_tl_, false)};
-  const WheelPair phi = wheelSpeeds(u, vehicle_.drive);
-  if (std::min(std::abs(phi.right), std::abs(phi.left)) < params_.min_wheel_speed_rps) return;
-
-  Eigen::Matrix<double, 2, 8> y;
-  y.leftCols<4>() = inertialRegressor(u, a);
-  if (params_.rolling_model) y.leftCols<3>() += rollingRegressor(u, vehicle_, support_map_, resistance_);
-  y.rightCols<4>() = frictionRegressor(u, vehicle_.drive, resistance_.wheel_speed_smoothing_rps);
+  // One row pair for the window ending now: ∫ over its n − 1 intervals by the trapezoid rule.
   const double rr = vehicle_.drive.wheel_radius_m, b = vehicle_.drive.half_track_m;
-  const Eigen::Vector2d out((tau.right + tau.left) / rr, b * (tau.right - tau.left) / rr);
-  // Second row divided by b: both rows in newtons, so one noise level serves them.
-  update(y.row(0).transpose(), out.x());
-  update(y.row(1).transpose() / b, out.y() / b);
+  Eigen::Matrix<double, 2, 8> y = Eigen::Matrix<double, 2, 8>::Zero();
+  Eigen::Vector2d out = Eigen::Vector2d::Zero();
+  const MotionSample* prev = nullptr;
+  for (int i = 0; i < n; ++i) {
+    const MotionSample& s = ring_[static_cast<std::size_t>((count_ + i) % n)];
+    const WheelPair phi = wheelSpeeds(s.velocity, vehicle_.drive);
+    if (std::min(std::abs(phi.right), std::abs(phi.left)) < params_.min_wheel_speed_rps) return;
+    if (prev && std::abs(s.t_s - prev->t_s - params_.sample_period_s) > 0.25 * params_.sample_period_s)
+      return;  // a gap or a jump in time: this window is not equally spaced
+    const double w = (i == 0 || i == n - 1 ? 0.5 : 1.0) * params_.sample_period_s;
+    // Velocity-dependent terms of the regressor (u̇ = 0 part), integrated.
+    Eigen::Matrix<double, 2, 8> yi = Eigen::Matrix<double, 2, 8>::Zero();
+    yi.leftCols<4>() = inertialRegressor(s.velocity, {});
+    if (params_.rolling_model) yi.leftCols<3>() += rollingRegressor(s.velocity, vehicle_, support_map_, resistance_);
+    yi.rightCols<4>() = frictionRegressor(s.velocity, vehicle_.drive, resistance_.wheel_speed_smoothing_rps);
+    y += w * yi;
+    out += w * Eigen::Vector2d((s.torque_nm.right + s.torque_nm.left) / rr, b * (s.torque_nm.right - s.torque_nm.left) / rr);
+    prev = &s;
+  }
+  // The acceleration terms integrate exactly to the change of velocity over the window.
+  const MotionSample& first = ring_[static_cast<std::size_t>(count_ % n)];
+  const MotionSample& last = sample;
+  const BodyAcceleration delta{last.velocity.v_mps - first.velocity.v_mps,
+                               last.velocity.omega_rps - first.velocity.omega_rps};
+  y.leftCols<4>() += inertialRegressor({0.0, 0.0}, delta);
+  // Rows in N·s; the second divided by b so both carry the same noise.
+  const double scale = 1.0 / params_.window_s;  // keep the rows in newtons (mean force over the window)
+  update(scale * y.row(0).transpose(), scale * out.x());
+  update(scale * y.row(1).transpose() / b, scale * out.y() / b);
 
   // Excitation of the inertial parameters, columns scaled by the prior so units do not matter.
-  Eigen::Matrix<double, 2, 4> ys = y.leftCols<4>();
+  Eigen::Matrix<double, 2, 4> ys = scale * y.leftCols<4>();
   ys.row(1) /= b;
   for (int j = 0; j < 4; ++j) ys.col(j) *= std::sqrt(p0_(j, j));
   info_ += ys.transpose() * ys;
   ++used_;
 }
 
-Eigen::Matrix4d LeastSquaresEstimator::physicalCovariance() const {
+Eigen::Matrix4d LeastSquaresEstimator::physicalCovariance(bool scaled) const {
   // Delta method: (m, r_x, r_y, I_G) = (θ1, θ2/θ1, θ3/θ1, θ4 − (θ2² + θ3²)/θ1).
   const double t1 = theta_[0], t2 = theta_[1], t3 = theta_[2];
   Eigen::Matrix4d j = Eigen::Matrix4d::Zero();
@@ -134,17 +136,19 @@ Eigen::Matrix4d LeastSquaresEstimator::physicalCovariance() const {
   j(3, 1) = -2.0 * t2 / t1;
   j(3, 2) = -2.0 * t3 / t1;
   j(3, 3) = 1.0;
-  // Honest spread: when the innovations are larger than R says (more noise, or what the model
-  // leaves out), widen the covariance by their normalised mean square.
-  const double scale = rows_ > 0 ? std::max(1.0, nis_sum_ / rows_) : 1.0;
+  // R is a guess; scale the spread by the normalised innovations, which average 1 when R (and the
+  // model) are right, so the reported σ follows the data. (Overlapping windows share samples, but
+  // the dominant error, velocity noise, enters through Δu, whose endpoints no two windows share.)
+  const double scale = scaled && rows_ > 0 ? nis_sum_ / rows_ : 1.0;
   return scale * j * p_.topLeftCorner<4, 4>() * j.transpose();
 }
 
 bool LeastSquaresEstimator::converged() const {
-  if (used_ < 2 * filter_.windowSize() || theta_[0] <= 0.0) return false;
+  if (used_ < window_samples_ || theta_[0] <= 0.0) return false;
   const Eigen::Matrix4d c = physicalCovariance();
-  return std::sqrt(c(0, 0)) < params_.target_mass_rel_std * theta_[0] && std::sqrt(c(1, 1)) < params_.target_com_std_m &&
-         std::sqrt(c(2, 2)) < params_.target_com_std_m;
+  const bool rx_identified = std::sqrt(physicalCovariance(false)(1, 1)) < params_.identified_std_ratio * params_.prior_com_std_m;
+  return rx_identified && std::sqrt(c(0, 0)) < params_.target_mass_rel_std * theta_[0] &&
+         std::sqrt(c(1, 1)) < params_.target_com_std_m && std::sqrt(c(2, 2)) < params_.target_com_std_m;
 }
 
 LoadEstimate LeastSquaresEstimator::estimate() const {
@@ -152,9 +156,9 @@ LoadEstimate LeastSquaresEstimator::estimate() const {
   out.method = method();
   out.samples = used_;
   out.window_s = count_ > 0 ? last_t_ - first_t_ : 0.0;
-  if (used_ < 2 * filter_.windowSize() || !(theta_[0] > 0.0)) {
+  if (used_ < window_samples_ || !(theta_[0] > 0.0)) {
     out.quality = EstimateQuality::kBad;
-    out.status = "too little data: " + std::to_string(used_) + " filtered samples";
+    out.status = "too little data: " + std::to_string(used_) + " windows of motion";
     out.inertial = vehicle_.own;
     return out;
   }
@@ -164,9 +168,10 @@ LoadEstimate LeastSquaresEstimator::estimate() const {
   const double lo = std::max(eig.eigenvalues().minCoeff(), 1e-300);
   out.condition_number = eig.eigenvalues().maxCoeff() / lo;
 
-  // r_x is identified once its posterior σ is well below its prior σ.
+  // r_x is identified once the data, not the prior, fix it: its posterior σ for the assumed noise
+  // R (not rescaled by the residuals, which vanish on clean data) well below its prior σ.
   const double prior_rx_std = params_.prior_com_std_m;
-  out.com_x_identified = out.comXStd() < params_.identified_std_ratio * prior_rx_std;
+  out.com_x_identified = std::sqrt(physicalCovariance(false)(1, 1)) < params_.identified_std_ratio * prior_rx_std;
   std::string notes;
   if (!out.com_x_identified) {
     out.inertial.com_x_m = vehicle_.own.com_x_m;  // say so rather than guess: keep the prior's value
@@ -192,7 +197,7 @@ LoadEstimate LeastSquaresEstimator::estimate() const {
   if (clipped || !mass_ok || !com_ok) out.quality = (mass_ok || com_ok) && !clipped ? EstimateQuality::kWeak : EstimateQuality::kBad;
   else out.quality = out.com_x_identified ? EstimateQuality::kGood : EstimateQuality::kWeak;
   char buf[200];
-  std::snprintf(buf, sizeof(buf), "m %.1f±%.1f kg, r_x %.3f±%.3f m, r_y %.3f±%.3f m from %d samples (%.1f s)",
+  std::snprintf(buf, sizeof(buf), "m %.1f±%.1f kg, r_x %.3f±%.3f m, r_y %.3f±%.3f m from %d windows (%.1f s)",
                 out.inertial.mass_kg, out.massStd(), out.inertial.com_x_m, out.comXStd(), out.inertial.com_y_m,
                 out.comYStd(), used_, out.window_s);
   out.status = notes + buf;

@@ -146,7 +146,7 @@ TEST(LeastSquaresEstimator, RejectsInvalidParameters) {
   p.force_noise_std_n = -1.0;
   EXPECT_THROW(LeastSquaresEstimator(p, cfg().vehicle(), cfg().resistance), InvalidInput);
   p = LeastSquaresParams{};
-  p.filter_order = 20;
+  p.window_s = 0.001;
   EXPECT_THROW(LeastSquaresEstimator(p, cfg().vehicle(), cfg().resistance), InvalidInput);
 }
 

@@ -16,6 +16,9 @@ class SavitzkyGolay {
   // half_window k >= 1, polynomial order in [1, 2k], sample period dt > 0. Throws InvalidInput.
   SavitzkyGolay(int half_window, int order, double dt_s);
   int halfWindow() const { return k_; }
+  // Variance gain of smooth() on white noise, Σ s². Filtered samples are correlated over the
+  // window; 1/Σ s² is by how much that inflates the variance of a least-squares fit on them.
+  double noiseGain() const { return smooth_.squaredNorm(); }
   int windowSize() const { return 2 * k_ + 3; }
   // `window` holds windowSize() consecutive samples, oldest first.
   double smooth(const double* window) const { return smooth_.dot(Eigen::Map<const Eigen::VectorXd>(window, windowSize())); }
