@@ -97,6 +97,7 @@ set_target_properties(edwa_sim PROPERTIES POSITION_INDEPENDENT_CODE ON)
 
 # Estimation: the load identifier (least squares) and the paper's MLP estimator.
 add_library(edwa_estimation
+  src/estimation/estimation_session.cpp
   src/estimation/least_squares_estimator.cpp
   src/estimation/savitzky_golay.cpp
 )
@@ -110,6 +111,9 @@ set_target_properties(edwa_estimation PROPERTIES POSITION_INDEPENDENT_CODE ON)
 # -----------------------------------------------------------------------------------------------
 add_executable(fig4_demo src/tools/fig4_demo.cpp)
 target_link_libraries(fig4_demo edwa_core)
+add_executable(estimator_bench src/tools/estimator_bench.cpp)
+target_link_libraries(estimator_bench edwa_sim edwa_estimation)
+target_compile_definitions(estimator_bench PRIVATE EDWA_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 add_executable(sim_bench src/tools/sim_bench.cpp)
 target_link_libraries(sim_bench edwa_sim)
 target_compile_definitions(sim_bench PRIVATE EDWA_SOURCE_DIR="${PROJECT_SOURCE_DIR}")

@@ -30,6 +30,8 @@ void LeastSquaresParams::validate(const std::string& p) const {
   requirePositive(target_mass_rel_std, p + ".target_mass_rel_std");
   requirePositive(target_com_std_m, p + ".target_com_std_m");
   requireInRange(identified_std_ratio, 1e-6, 1.0, p + ".identified_std_ratio");
+  requireNonNegative(model_com_std_m, p + ".model_com_std_m");
+  requireNonNegative(model_mass_rel_std, p + ".model_mass_rel_std");
 }
 
 LeastSquaresEstimator::LeastSquaresEstimator(const LeastSquaresParams& params, const VehicleSpec& vehicle,
@@ -101,7 +103,11 @@ void LeastSquaresEstimator::add(const MotionSample& sample) {
     if (params_.rolling_model) yi.leftCols<3>() += rollingRegressor(s.velocity, vehicle_, support_map_, resistance_);
     yi.rightCols<4>() = frictionRegressor(s.velocity, vehicle_.drive, resistance_.wheel_speed_smoothing_rps);
     y += w * yi;
-    out += w * Eigen::Vector2d((s.torque_nm.right + s.torque_nm.left) / rr, b * (s.torque_nm.right - s.torque_nm.left) / rr);
+    // Efforts are the torque held over the period ending at their stamp (a drive reports its
+    // period's mean current): the window's impulse is Σ τ_i dt over the samples after the first.
+    if (i > 0)
+      out += params_.sample_period_s *
+             Eigen::Vector2d((s.torque_nm.right + s.torque_nm.left) / rr, b * (s.torque_nm.right - s.torque_nm.left) / rr);
     prev = &s;
   }
   // The acceleration terms integrate exactly to the change of velocity over the window.
@@ -164,6 +170,9 @@ LoadEstimate LeastSquaresEstimator::estimate() const {
   }
   out.inertial = inertialParams(theta_.head<4>());
   out.covariance = physicalCovariance();
+  out.covariance(0, 0) += std::pow(params_.model_mass_rel_std * out.inertial.mass_kg, 2);
+  out.covariance(1, 1) += params_.model_com_std_m * params_.model_com_std_m;
+  out.covariance(2, 2) += params_.model_com_std_m * params_.model_com_std_m;
   const Eigen::SelfAdjointEigenSolver<Eigen::Matrix4d> eig(info_);
   const double lo = std::max(eig.eigenvalues().minCoeff(), 1e-300);
   out.condition_number = eig.eigenvalues().maxCoeff() / lo;
@@ -193,7 +202,7 @@ LoadEstimate LeastSquaresEstimator::estimate() const {
   if (clipped) notes += "a parameter hit its physical bound; ";
 
   const bool mass_ok = out.massStd() < 3.0 * params_.target_mass_rel_std * out.inertial.mass_kg;
-  const bool com_ok = out.comYStd() < 3.0 * params_.target_com_std_m;
+  const bool com_ok = out.comYStd() < 3.0 * params_.target_com_std_m + params_.model_com_std_m;
   if (clipped || !mass_ok || !com_ok) out.quality = (mass_ok || com_ok) && !clipped ? EstimateQuality::kWeak : EstimateQuality::kBad;
   else out.quality = out.com_x_identified ? EstimateQuality::kGood : EstimateQuality::kWeak;
   char buf[200];

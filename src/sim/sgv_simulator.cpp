@@ -171,7 +171,8 @@ SgvSimulator::SgvSimulator(const SgvConfig& sgv, const SimParams& params, const 
     o.obstacle_geoms.push_back(g);
   }
   if (params_.lidar.enabled) {
-    lidar_ = std::make_unique<Lidar>(params_.lidar, map_.get(), obstacles_);
+    lidar_ = std::make_unique<Lidar>(params_.lidar, map_.get(), obstacles_);  // built for section ""
+    for (const Obstacle& ob : obstacles_) present_obstacles_.push_back(ob.presentOn(""));
     lidar_period_steps_ = std::max(1, static_cast<int>(std::lround(1.0 / (params_.lidar.rate_hz * params_.physics.step_s))));
   }
   setSection("");
@@ -342,9 +343,11 @@ void SgvSimulator::reset(const Pose2D& pose) {
   } else {
     AsmcGains g = params_.control.asmc;
     g.torque_limit_nm = sgv_.motor.torque_limit_nm;
-    controller_ = std::make_unique<AdaptiveSlidingModeController>(g, loaded_.inertial, vehicle_.drive,
+    // Seeded with the unloaded vehicle: the controller is not told the load, it adapts to it.
+    controller_ = std::make_unique<AdaptiveSlidingModeController>(g, vehicle_.own, vehicle_.drive,
                                                                   sgv_.resistance.wheel_speed_smoothing_rps);
   }
+  controlTick(control_period_steps_ * params_.physics.step_s);  // readouts and torque for t = 0
 }
 
 void SgvSimulator::setLoads(const std::vector<BoxLoad>& loads) {
@@ -360,11 +363,15 @@ void SgvSimulator::setLoads(const std::vector<BoxLoad>& loads) {
 
 void SgvSimulator::setSection(const std::string& section) {
   section_ = section;
+  std::vector<bool> present(obstacles_.size());
   for (std::size_t i = 0; i < obstacles_.size(); ++i) {
-    if (obstacles_[i].presentOn(section)) dGeomEnable(ode_->obstacle_geoms[i]);
+    present[i] = obstacles_[i].presentOn(section);
+    if (present[i]) dGeomEnable(ode_->obstacle_geoms[i]);
     else dGeomDisable(ode_->obstacle_geoms[i]);
   }
-  if (lidar_) lidar_->setSection(section);
+  // The lidar's octree walks the whole map: rebuild it only when the obstacles present change.
+  if (lidar_ && present != present_obstacles_) lidar_->setSection(section);
+  present_obstacles_ = present;
 }
 
 bool SgvSimulator::commandVelocity(const BodyVelocity& command) {
@@ -447,7 +454,6 @@ void SgvSimulator::controlTick(double dt) {
 void SgvSimulator::step() {
   Ode& o = *ode_;
   const double h = params_.physics.step_s;
-  if (steps_ % static_cast<std::uint64_t>(control_period_steps_) == 0) controlTick(control_period_steps_ * h);
 
   // Motors: saturated torque on each hinge, minus drivetrain friction at that wheel.
   const double limit = sgv_.motor.torque_limit_nm;
@@ -502,6 +508,9 @@ void SgvSimulator::step() {
   ++steps_;
   time_s_ = steps_ * h;
   checkFinite();
+  // The controller ticks at the end of its period: the readouts it takes are stamped now, and the
+  // efforts they report are the torque held over the period just ended.
+  if (steps_ % static_cast<std::uint64_t>(control_period_steps_) == 0) controlTick(control_period_steps_ * h);
   if (lidar_ && steps_ % static_cast<std::uint64_t>(lidar_period_steps_) == 0) {
     lidar_->scan(basePose(), time_s_, rng_, scan_);
     ++scan_sequence_;

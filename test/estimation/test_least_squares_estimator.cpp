@@ -57,6 +57,18 @@ Truth truthFor(double x, double y, double mass) {
   return {lv, KineticModel(lv.inertial, v.drive, Resistance::fromStaticLoads(cfg().resistance, v, lv.inertial))};
 }
 
+// The torque a drive reports at t: its mean over the period ending at t.
+WheelPair heldTorque(const Truth& truth, const Manoeuvre& m, double t) {
+  WheelPair sum;
+  for (int j = 0; j < 10; ++j) {
+    const double tj = t - 0.02 + (j + 0.5) * 0.002;
+    const WheelPair tau = truth.model.inverse(m.u(tj), m.a(tj));
+    sum.right += 0.1 * tau.right;
+    sum.left += 0.1 * tau.left;
+  }
+  return sum;
+}
+
 LoadEstimate identify(const Truth& truth, const Manoeuvre& m, double seconds, double v_noise, double tau_noise,
                       LeastSquaresEstimator* keep = nullptr) {
   LeastSquaresEstimator own(LeastSquaresParams{}, cfg().vehicle("table2_sgv"), cfg().resistance);
@@ -65,8 +77,7 @@ LoadEstimate identify(const Truth& truth, const Manoeuvre& m, double seconds, do
   std::normal_distribution<double> n(0.0, 1.0);
   for (int k = 0; k * 0.02 <= seconds; ++k) {
     const double t = k * 0.02;
-    const WheelPair tau = truth.model.inverse(m.u(t), m.a(t));
-    MotionSample s{t, m.u(t), tau};
+    MotionSample s{t, m.u(t), heldTorque(truth, m, t)};
     s.velocity.v_mps += v_noise * n(rng);
     s.velocity.omega_rps += v_noise / 0.38 * n(rng);
     s.torque_nm.right += tau_noise * n(rng);
@@ -133,7 +144,7 @@ TEST(LeastSquaresEstimator, ConvergesOnceTheSTurnHasExcitedEverything) {
   int converged_at = -1;
   for (int k = 0; k < 300 && converged_at < 0; ++k) {
     const double t = k * 0.02;
-    est.add({t, m.u(t), truth.model.inverse(m.u(t), m.a(t))});
+    est.add({t, m.u(t), heldTorque(truth, m, t)});
     if (est.converged()) converged_at = k;
   }
   ASSERT_GT(converged_at, 0);

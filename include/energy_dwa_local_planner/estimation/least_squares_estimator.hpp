@@ -46,6 +46,11 @@ struct LeastSquaresParams {
   // Converged when all of these hold (1σ).
   double target_mass_rel_std = 0.01;
   double target_com_std_m = 0.005;
+  // What the rigid-body model leaves out (the wheels' spin inertia, dynamic load transfer in turns)
+  // biases the estimate by about this much on the ODE simulator (estimator_bench); it is added in
+  // quadrature to the reported spread so that the reported σ is honest, not just the noise's.
+  double model_com_std_m = 0.008;
+  double model_mass_rel_std = 0.006;
   // r_x counts as identified once its posterior σ is below this share of its prior σ.
   double identified_std_ratio = 0.1;
   void validate(const std::string& prefix = "least_squares") const;

@@ -8,7 +8,8 @@
 
 namespace edwa {
 
-// One synchronised measurement: body velocity (odometry) and wheel torques (joint efforts).
+// One synchronised measurement: body velocity (odometry) at t and wheel torques (joint efforts)
+// held over the sample period ending at t.
 struct MotionSample {
   double t_s = 0.0;
   BodyVelocity velocity;

@@ -90,7 +90,8 @@ class SgvSimulator {
   // Open-loop wheel torques (bypass the controller) until the next velocity command.
   void commandTorques(const WheelPair& torque_nm);
   // Replaces the load set at the current pose (a station). Validates first: on InvalidInput
-  // nothing changes. The vehicle keeps its pose and velocity; the controller restarts.
+  // nothing changes. The vehicle keeps its pose and velocity; the controller restarts from the
+  // unloaded vehicle's parameters (it is never told the load).
   void setLoads(const std::vector<BoxLoad>& loads);
   // Which unexpected obstacles are present (those listing `section`, and those listing none).
   void setSection(const std::string& section);
@@ -156,6 +157,7 @@ class SgvSimulator {
   std::vector<BoxLoad> loads_;
   LoadedVehicle loaded_;
   std::string section_;
+  std::vector<bool> present_obstacles_;  // as the lidar's octree was last built
   double time_s_ = 0.0;
   std::uint64_t steps_ = 0;
   int control_period_steps_ = 20;
