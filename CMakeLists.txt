@@ -21,7 +21,7 @@ if(EDWA_NATIVE_ARCH)
 endif()
 
 set(EDWA_ROS_COMPONENTS
-  roscpp std_msgs std_srvs geometry_msgs nav_msgs sensor_msgs rosgraph_msgs
+  roscpp std_msgs std_srvs geometry_msgs nav_msgs sensor_msgs rosgraph_msgs diagnostic_msgs
   tf2 tf2_ros tf2_geometry_msgs)
 find_package(catkin REQUIRED COMPONENTS ${EDWA_ROS_COMPONENTS} message_generation)
 find_package(Eigen3 3.3 REQUIRED NO_MODULE)

@@ -1,20 +1,27 @@
 # The thin ROS layer: nodes translating messages to core types and back (DESIGN.md §2).
 add_library(edwa_ros
   src/ros/conversions.cpp
+  src/ros/estimator_node.cpp
   src/ros/sim_node.cpp
 )
 target_include_directories(edwa_ros PUBLIC
   $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}/include>)
 target_include_directories(edwa_ros SYSTEM PUBLIC ${catkin_INCLUDE_DIRS})
-target_link_libraries(edwa_ros PUBLIC edwa_sim ${catkin_LIBRARIES})
+target_link_libraries(edwa_ros PUBLIC edwa_sim edwa_estimation ${catkin_LIBRARIES})
 add_dependencies(edwa_ros ${PROJECT_NAME}_generate_messages_cpp)
 
 add_executable(sim_node src/nodes/sim_node_main.cpp)
 target_link_libraries(sim_node edwa_ros)
+add_executable(estimator_node src/nodes/estimator_node_main.cpp)
+target_link_libraries(estimator_node edwa_ros)
 
 if(CATKIN_ENABLE_TESTING)
   find_package(rostest REQUIRED)
   add_rostest_gtest(test_sim_node test/ros/sim_node.test test/ros/test_sim_node.cpp)
   target_link_libraries(test_sim_node edwa_ros GTest::gtest)
   target_include_directories(test_sim_node SYSTEM PRIVATE ${catkin_INCLUDE_DIRS})
+  add_rostest_gtest(test_estimator_node test/ros/estimator.test test/ros/test_estimator_node.cpp)
+  target_link_libraries(test_estimator_node ${catkin_LIBRARIES} GTest::gtest)
+  target_include_directories(test_estimator_node SYSTEM PRIVATE ${catkin_INCLUDE_DIRS})
+  add_dependencies(test_estimator_node ${PROJECT_NAME}_generate_messages_cpp)
 endif()

@@ -206,7 +206,7 @@ LoadEstimate LeastSquaresEstimator::estimate() const {
   if (clipped || !mass_ok || !com_ok) out.quality = (mass_ok || com_ok) && !clipped ? EstimateQuality::kWeak : EstimateQuality::kBad;
   else out.quality = out.com_x_identified ? EstimateQuality::kGood : EstimateQuality::kWeak;
   char buf[200];
-  std::snprintf(buf, sizeof(buf), "m %.1f±%.1f kg, r_x %.3f±%.3f m, r_y %.3f±%.3f m from %d windows (%.1f s)",
+  std::snprintf(buf, sizeof(buf), "m %.1f +/- %.1f kg, r_x %.3f +/- %.3f m, r_y %.3f +/- %.3f m from %d windows (%.1f s)",
                 out.inertial.mass_kg, out.massStd(), out.inertial.com_x_m, out.comXStd(), out.inertial.com_y_m,
                 out.comYStd(), used_, out.window_s);
   out.status = notes + buf;
