@@ -37,7 +37,7 @@ generate_messages(DEPENDENCIES std_msgs geometry_msgs)
 
 catkin_package(
   INCLUDE_DIRS include
-  LIBRARIES edwa_core edwa_sim edwa_estimation
+  LIBRARIES edwa_core edwa_sim edwa_estimation edwa_planning
   CATKIN_DEPENDS ${EDWA_ROS_COMPONENTS} message_runtime
 )
 
@@ -106,6 +106,27 @@ target_include_directories(edwa_estimation PUBLIC
 target_link_libraries(edwa_estimation PUBLIC edwa_core)
 set_target_properties(edwa_estimation PROPERTIES POSITION_INDEPENDENT_CODE ON)
 
+# Planning: the energy-aware DWA core (rollouts, critics, costmap views).
+add_library(edwa_planning
+  src/planning/dwa_planner.cpp
+  src/planning/energy_critic.cpp
+  src/planning/footprint.cpp
+  src/planning/grid_distance.cpp
+  src/planning/local_grid.cpp
+  src/planning/obstacle_critic.cpp
+  src/planning/obstacle_field.cpp
+  src/planning/path_critics.cpp
+  src/planning/planner_params.cpp
+  src/planning/torque_predictor.cpp
+  src/planning/trajectory_generator.cpp
+)
+target_include_directories(edwa_planning PUBLIC
+  $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}/include>)
+target_include_directories(edwa_planning SYSTEM PUBLIC ${OpenCV_INCLUDE_DIRS})
+target_link_libraries(edwa_planning PUBLIC edwa_core edwa_sim opencv_core opencv_imgproc)
+target_compile_definitions(edwa_planning PRIVATE EDWA_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+set_target_properties(edwa_planning PROPERTIES POSITION_INDEPENDENT_CODE ON)
+
 # -----------------------------------------------------------------------------------------------
 # Tools
 # -----------------------------------------------------------------------------------------------
@@ -129,11 +150,13 @@ edwa_core_gtest(test_sgv_config test/common/test_sgv_config.cpp)
 edwa_core_gtest(test_occupancy_map test/sim/test_occupancy_map.cpp)
 edwa_core_gtest(test_simulator test/sim/test_simulator.cpp)
 edwa_core_gtest(test_least_squares_estimator test/estimation/test_least_squares_estimator.cpp)
+edwa_core_gtest(test_planner test/planning/test_planner.cpp)
 if(CATKIN_ENABLE_TESTING)
   target_link_libraries(test_occupancy_map edwa_sim opencv_imgcodecs)
   target_include_directories(test_occupancy_map SYSTEM PRIVATE ${OpenCV_INCLUDE_DIRS})
   target_link_libraries(test_simulator edwa_sim)
   target_link_libraries(test_least_squares_estimator edwa_estimation)
+  target_link_libraries(test_planner edwa_planning)
 endif()
 
 # -----------------------------------------------------------------------------------------------

@@ -1,0 +1,53 @@
+# config/planner.yaml: the energy-aware DWA (DESIGN.md §8). Names and meanings follow
+# dwa_local_planner wherever they apply to a differential drive, so an existing DWA configuration
+# works unchanged; the energy terms are ours. SI units. The nav_core plugin and planner_node read
+# the same names as ROS parameters; cfg/EnergyDWAPlanner.cfg makes them live-tunable.
+
+# --- robot limits
+max_vel_x: 0.8               # m/s
+min_vel_x: 0.0               # m/s (no reversing)
+max_vel_theta: 1.0           # rad/s
+min_vel_theta: 0.0           # rad/s: slower turns than this are not sampled (except 0)
+acc_lim_x: 1.0               # m/s² (the simulator's controller follows at the same limit)
+acc_lim_theta: 2.0           # rad/s²
+trans_stopped_vel: 0.05      # m/s
+theta_stopped_vel: 0.05      # rad/s
+
+# --- forward simulation
+sim_time: 1.7                # s
+sim_granularity: 0.05        # m between checked poses at most
+sim_dt: 0.05                 # s per rollout step
+vx_samples: 20
+vth_samples: 40
+controller_frequency: 20.0   # Hz: the dynamic window spans one period
+
+# --- cost weights (dwa_local_planner's scaling)
+path_distance_bias: 32.0
+goal_distance_bias: 24.0
+occdist_scale: 0.01
+forward_point_distance: 0.325
+forward_velocity_scale: 0.0  # γ of eq. 9
+energy_scale: 0.0            # δ of eq. 9: 0 is the general DWA (E0); the energy-aware DWA sets it
+
+# --- obstacles
+footprint_padding: 0.02      # m around the SGV's 1.65 × 0.76 m body
+inflation_radius: 0.55       # m
+cost_scaling_factor: 10.0    # 1/m
+
+# --- oscillation guard
+oscillation_reset_dist: 0.05 # m
+oscillation_reset_angle: 0.2 # rad
+
+# --- goal
+xy_goal_tolerance: 0.10      # m
+yaw_goal_tolerance: 0.10     # rad
+latch_xy_goal_tolerance: true
+prune_plan: true
+
+# --- energy critic
+energy_predictor: physics    # mlp (model 2) | physics (the kinetic model's inverse dynamics)
+energy_normalization: per_metre   # per_metre (J/m of arc) | per_horizon (J)
+energy_model_path: ''        # model 2 file; '' = models/model2_extended.json
+
+# --- stopping safely
+no_valid_patience_s: 2.0     # s without a valid trajectory before aborting

@@ -1,0 +1,53 @@
+// Critic: one term of the DWA cost G (eq. 9), with the life cycle of DWB's critics — prepare once
+// per cycle with what all candidates share, score the whole batch at once, debrief with the
+// chosen one. A critic adds its weighted cost to Rollouts::cost and rejects a candidate by
+// setting it to +inf. score() never throws and never allocates.
+#pragma once
+
+#include <vector>
+
+#include <Eigen/Core>
+
+#include "energy_dwa_local_planner/common/pose2d.hpp"
+#include "energy_dwa_local_planner/dynamics/body_motion.hpp"
+#include "energy_dwa_local_planner/dynamics/inertial_params.hpp"
+#include "energy_dwa_local_planner/planning/grid_distance.hpp"
+#include "energy_dwa_local_planner/planning/obstacle_field.hpp"
+#include "energy_dwa_local_planner/planning/rollouts.hpp"
+
+namespace edwa {
+
+// What every critic may read in one planning cycle (all poses in the planning frame).
+struct PlanningContext {
+  Pose2D robot;
+  BodyVelocity velocity;
+  const ObstacleField* field = nullptr;
+  // The local plan: the global plan from the robot's closest point to where it leaves the
+  // window, thinned to ≥ 0.1 m spacing; its last point is the local goal.
+  const std::vector<Pose2D>* local_plan = nullptr;
+  Pose2D local_goal;
+  // Distances through free space to the local plan and to the local goal (dwa's path/goal grids).
+  const GridDistance* path_distance = nullptr;
+  const GridDistance* goal_distance = nullptr;
+  // An obstacle the plan does not know blocks it before the local goal: then the path critics
+  // stand aside and the free-space goal distance leads round it (either side; energy may choose).
+  bool plan_blocked = false;
+  InertialParams load;      // the loaded SGV the energy critic assumes
+  bool load_estimated = false;
+};
+
+class Critic {
+ public:
+  virtual ~Critic() = default;
+  virtual const char* name() const = 0;
+  virtual void prepare(const PlanningContext& context) { (void)context; }
+  virtual void score(const Rollouts& rollouts, Eigen::Ref<Eigen::ArrayXf> cost) = 0;
+  virtual void debrief(int chosen, const Rollouts& rollouts) { (void)chosen, (void)rollouts; }
+  // This critic's last unweighted term per candidate (for markers and tests); may be empty.
+  virtual const Eigen::ArrayXf& lastTerm() const { return empty_; }
+
+ private:
+  Eigen::ArrayXf empty_;
+};
+
+}  // namespace edwa

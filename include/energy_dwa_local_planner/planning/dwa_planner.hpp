@@ -1,0 +1,92 @@
+// DwaPlanner: the energy-aware DWA core (paper §V, DESIGN.md §8). No ROS: the nav_core plugin and
+// planner_node feed it poses, velocities, a plan, a costmap view and the load, and send its
+// command. One cycle: generate the rollouts (eq. 7), let every critic score the batch (eq. 9),
+// pick the cheapest admissible one; near the goal, stop and turn to the goal's yaw.
+// computeVelocity() never throws and allocates nothing after the first cycle.
+#pragma once
+
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "energy_dwa_local_planner/planning/critic.hpp"
+#include "energy_dwa_local_planner/planning/energy_critic.hpp"
+#include "energy_dwa_local_planner/planning/footprint.hpp"
+#include "energy_dwa_local_planner/planning/obstacle_critic.hpp"
+#include "energy_dwa_local_planner/planning/planner_params.hpp"
+#include "energy_dwa_local_planner/planning/trajectory_generator.hpp"
+#include "energy_dwa_local_planner/sgv_config.hpp"
+
+namespace edwa {
+
+enum class PlannerStatus {
+  kFollowing,          // a DWA trajectory was chosen
+  kStoppingAtGoal,     // within the xy tolerance: braking before turning in place
+  kRotatingToGoal,     // turning in place to the goal's yaw
+  kGoalReached,
+  kNoValidTrajectory,  // every candidate collides or is rejected: the command is zero
+  kNoPlan,             // no plan, or the robot has left the window around it
+};
+const char* toString(PlannerStatus s);
+
+struct PlanningResult {
+  BodyVelocity command;
+  PlannerStatus status = PlannerStatus::kNoPlan;
+  int chosen = -1;     // index into rollouts(), or −1
+  float cost = 0.0f;
+  int admissible = 0;  // candidates not rejected
+  bool ok() const { return status != PlannerStatus::kNoValidTrajectory && status != PlannerStatus::kNoPlan; }
+};
+
+class DwaPlanner {
+ public:
+  // `vehicle` is the unloaded SGV (footprint, geometry, nominal load); the predictor turns motion
+  // into torques for the energy critic. Throws InvalidInput for bad parameters.
+  DwaPlanner(const PlannerParams& params, const VehicleSpec& vehicle, const SgvConfig& sgv,
+             std::unique_ptr<TorquePredictor> predictor);
+
+  // A new global plan in the planning frame. Returns false with `error` set when it is unusable
+  // (empty, non-finite); the previous plan is then dropped.
+  bool setPlan(const std::vector<Pose2D>& plan, std::string* error);
+  // The load the energy critic assumes: the estimate when trusted, else the nominal unloaded SGV.
+  void setLoad(const InertialParams& load, bool estimated);
+  void useNominalLoad();
+  const InertialParams& load() const { return context_.load; }
+  bool loadEstimated() const { return context_.load_estimated; }
+
+  // One planning cycle; `view` must already be updated around the robot.
+  PlanningResult computeVelocity(const Pose2D& robot, const BodyVelocity& velocity, const CostmapView& view);
+  bool goalReached() const { return goal_reached_; }
+
+  // New parameters (dynamic_reconfigure). Validates first; on InvalidInput nothing changes.
+  void reconfigure(const PlannerParams& params);
+  const PlannerParams& params() const { return params_; }
+  const Rollouts& rollouts() const { return rollouts_; }
+  const std::vector<Pose2D>& localPlan() const { return local_plan_; }
+  const std::vector<std::unique_ptr<Critic>>& critics() const { return critics_; }
+  const Critic* critic(const std::string& name) const;
+  const Footprint& footprint() const { return footprint_; }
+
+ private:
+  void buildCritics();
+  bool updateLocalPlan(const Pose2D& robot, const ObstacleField& field);
+  PlanningResult approachGoal(const Pose2D& robot, const BodyVelocity& velocity, const ObstacleField& field);
+
+  PlannerParams params_;
+  VehicleSpec vehicle_;
+  SgvConfig sgv_;
+  Footprint footprint_;
+  TrajectoryGenerator generator_;
+  std::unique_ptr<TorquePredictor> predictor_;  // handed to the energy critic when built
+  EnergyCritic* energy_ = nullptr;
+  std::vector<std::unique_ptr<Critic>> critics_;
+  Rollouts rollouts_;
+  PlanningContext context_;
+  std::vector<Pose2D> plan_, local_plan_, goal_cell_;
+  GridDistance path_grid_, goal_grid_;
+  std::size_t closest_ = 0;
+  std::size_t goal_index_ = 0;  // the goal in plan_ (followed by a short extension)
+  bool latched_ = false, goal_reached_ = false;
+};
+
+}  // namespace edwa

@@ -1,0 +1,57 @@
+// GridDistance: distances through free space from seed cells over the obstacle field's window —
+// dwa_local_planner's path and goal grids. Cells where the footprint's inscribed circle would hit
+// an obstacle are walls, so the distance to a plan blocked by an unexpected obstacle runs around
+// it, and a rollout ending in front of the obstacle is not "closer to the goal". Dial's bucket
+// Dijkstra on the 8-connected grid with the 5-7 chamfer weights (7/5 ≈ √2 to 1 %): linear time.
+// Buffers are sized with the window; no allocation after.
+#pragma once
+
+#include <algorithm>
+#include <cstdint>
+#include <vector>
+
+#include <opencv2/core.hpp>
+
+#include "energy_dwa_local_planner/common/pose2d.hpp"
+#include "energy_dwa_local_planner/planning/obstacle_field.hpp"
+
+namespace edwa {
+
+class GridDistance {
+ public:
+  // Seeds: the cells of `points` (in the field's window) that are free. wall_clearance_m: cells
+  // closer than this to a lethal cell are impassable. Returns the number of seeds used.
+  int compute(const ObstacleField& field, const std::vector<Pose2D>& points, double wall_clearance_m);
+  // Distance (m) at a point, interpolated bilinearly between cell centres so that moves smaller
+  // than a cell still count; `unreachable` outside the window or where no path leads.
+  float at(float x_m, float y_m) const {
+    const float gx = (x_m - origin_x_) * inv_res_ - 0.5f, gy = (y_m - origin_y_) * inv_res_ - 0.5f;
+    if (!(gx >= 0.0f && gy >= 0.0f && gx < width_ - 1 && gy < height_ - 1)) return cell(x_m, y_m);
+    const int i = static_cast<int>(gx), j = static_cast<int>(gy);
+    const float fx = gx - i, fy = gy - j;
+    const float* row0 = &dist_[static_cast<std::size_t>(j) * width_ + i];
+    const float* row1 = row0 + width_;
+    const float d00 = row0[0], d10 = row0[1], d01 = row1[0], d11 = row1[1];
+    if (std::max(std::max(d00, d10), std::max(d01, d11)) >= unreachable_) return cell(x_m, y_m);
+    return (1 - fy) * ((1 - fx) * d00 + fx * d10) + fy * ((1 - fx) * d01 + fx * d11);
+  }
+  // The value of the cell containing the point.
+  float cell(float x_m, float y_m) const {
+    const int i = static_cast<int>((x_m - origin_x_) * inv_res_), j = static_cast<int>((y_m - origin_y_) * inv_res_);
+    if (x_m < origin_x_ || y_m < origin_y_ || i >= width_ || j >= height_) return unreachable_;
+    return dist_[static_cast<std::size_t>(j) * width_ + i];
+  }
+  float unreachable() const { return unreachable_; }
+  bool free(double x_m, double y_m) const;
+
+ private:
+  int width_ = 0, height_ = 0;
+  float origin_x_ = 0, origin_y_ = 0, inv_res_ = 20, res_ = 0.05f;
+  float unreachable_ = 1e3f;
+  std::vector<float> dist_;
+  std::vector<int> steps_;  // chamfer distance in fifths of a cell
+  std::vector<std::uint8_t> passable_;
+  std::vector<int> buckets_[8];
+};
+
+}  // namespace edwa

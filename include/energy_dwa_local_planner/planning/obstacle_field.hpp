@@ -1,0 +1,55 @@
+// ObstacleField: a local window of the costmap as lethal cells and the distance from every cell
+// to the nearest lethal one (cv::distanceTransform). The planner's obstacle critic reads only
+// this, so it runs the same on costmap_2d (plugin) and on the core's LocalGrid.
+#pragma once
+
+#include <opencv2/core.hpp>
+
+namespace edwa {
+
+class ObstacleField {
+ public:
+  // Sizes the window (cells) once; resize() again only when the window's size changes.
+  void resize(int width, int height, double resolution_m);
+  // The window's lower-left corner in the planning frame; cells are row j = y, column i = x.
+  void setOrigin(double x_m, double y_m) { origin_x_ = x_m, origin_y_ = y_m; }
+  cv::Mat& lethal() { return lethal_; }  // CV_8U, 255 = lethal, 0 = free; fill, then recompute()
+  const cv::Mat& lethal() const { return lethal_; }
+  // Recomputes the distances (metres) from the lethal mask. OpenCV allocates scratch inside, so
+  // this is the costmap's update, done when the costmap changes, not part of the planning cycle.
+  void recompute();
+
+  int width() const { return lethal_.cols; }
+  int height() const { return lethal_.rows; }
+  double resolution() const { return resolution_; }
+  const cv::Mat& distance() const { return distance_; }  // CV_32F, metres
+  double originX() const { return origin_x_; }
+  double originY() const { return origin_y_; }
+  // Distance (m) from the point to the nearest lethal cell; −1 outside the window (unknown).
+  float clearance(float x_m, float y_m) const {
+    const int i = static_cast<int>((x_m - static_cast<float>(origin_x_)) * inv_res_);
+    const int j = static_cast<int>((y_m - static_cast<float>(origin_y_)) * inv_res_);
+    if (x_m < origin_x_ || y_m < origin_y_ || i >= distance_.cols || j >= distance_.rows) return -1.0f;
+    return distance_.ptr<float>(j)[i];
+  }
+  bool contains(double x_m, double y_m) const {
+    return x_m >= origin_x_ && y_m >= origin_y_ && x_m < origin_x_ + width() * resolution_ &&
+           y_m < origin_y_ + height() * resolution_;
+  }
+
+ private:
+  cv::Mat lethal_, free_, distance_;
+  double resolution_ = 0.05, origin_x_ = 0.0, origin_y_ = 0.0;
+  float inv_res_ = 20.0f;
+};
+
+// The view of a costmap the planner gets: refreshed once per cycle around the robot.
+class CostmapView {
+ public:
+  virtual ~CostmapView() = default;
+  // Refresh the field for the robot at `robot_x_m`, `robot_y_m` (planning frame).
+  virtual void update(double robot_x_m, double robot_y_m) = 0;
+  virtual const ObstacleField& field() const = 0;
+};
+
+}  // namespace edwa

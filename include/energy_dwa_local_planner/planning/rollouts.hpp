@@ -1,0 +1,35 @@
+// Rollouts: all candidate trajectories of one planning cycle as arrays (batch × steps), the way
+// nav2's MPPI holds them, so every critic scores the whole batch in one call. Column k of the
+// pose arrays is the pose after k steps (column 0 the start); v, w are the velocities during
+// step k. Sized once; no allocation per cycle.
+#pragma once
+
+#include <Eigen/Core>
+
+namespace edwa {
+
+struct Rollouts {
+  int batch = 0;
+  int steps = 0;
+  float dt = 0.05f;
+  int ramp_steps = 1;              // steps before the sample velocity is held
+  Eigen::ArrayXf v_sample, w_sample;  // the sampled (held) velocity of each trajectory
+  Eigen::ArrayXf v_accel, w_accel;    // acceleration during the ramp
+  Eigen::ArrayXf ramp_fraction;       // per ramp step: share of the ramp's Δu reached mid-step
+  Eigen::ArrayXXf x, y, yaw;          // batch × (steps + 1)
+  Eigen::ArrayXXf cos_yaw, sin_yaw;   // of yaw, computed once for every critic
+  Eigen::ArrayXXf v, w;               // batch × steps
+  Eigen::ArrayXf arc_length;          // m travelled over the horizon
+  Eigen::ArrayXf cost;                // total cost (+inf: rejected)
+
+  void resize(int batch_size, int step_count) {
+    batch = batch_size;
+    steps = step_count;
+    for (Eigen::ArrayXf* a : {&v_sample, &w_sample, &v_accel, &w_accel, &arc_length, &cost}) a->resize(batch);
+    for (Eigen::ArrayXXf* a : {&x, &y, &yaw, &cos_yaw, &sin_yaw}) a->resize(batch, steps + 1);
+    v.resize(batch, steps);
+    w.resize(batch, steps);
+  }
+};
+
+}  // namespace edwa

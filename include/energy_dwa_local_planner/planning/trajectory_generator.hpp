@@ -1,0 +1,31 @@
+// TrajectoryGenerator: the velocity search space V_r = V_s ∩ V_a ∩ V_d of eq. 7 and the rollouts.
+//   V_s: the robot's limits (min/max_vel_x, max_vel_theta);
+//   V_d: the dynamic window, velocities reachable from the current one within one control period
+//        at the acceleration limits (dwa_local_planner's use_dwa);
+//   V_a: admissible velocities, those from which the robot can brake to a stop before the first
+//        collision on their arc; applied by the obstacle critic, which knows the collisions.
+// vx_samples × vth_samples samples span the window (ω = 0 included whenever it is inside it);
+// each trajectory ramps from the current velocity to its sample over one control period at
+// constant acceleration, then holds it (Fox et al.), integrated exactly as circular arcs.
+#pragma once
+
+#include "energy_dwa_local_planner/common/pose2d.hpp"
+#include "energy_dwa_local_planner/dynamics/body_motion.hpp"
+#include "energy_dwa_local_planner/planning/planner_params.hpp"
+#include "energy_dwa_local_planner/planning/rollouts.hpp"
+
+namespace edwa {
+
+class TrajectoryGenerator {
+ public:
+  explicit TrajectoryGenerator(const PlannerParams& params);
+  void reconfigure(const PlannerParams& params);  // resizes only if the batch or steps change
+  // Fills `out` (sized by reconfigure) for the robot at `pose` moving at `velocity`.
+  void generate(const Pose2D& pose, const BodyVelocity& velocity, Rollouts& out) const;
+  const PlannerParams& params() const { return params_; }
+
+ private:
+  PlannerParams params_;
+};
+
+}  // namespace edwa

@@ -1,0 +1,78 @@
+#include "energy_dwa_local_planner/planning/grid_distance.hpp"
+
+#include <algorithm>
+#include <cmath>
+
+namespace edwa {
+
+bool GridDistance::free(double x_m, double y_m) const {
+  const int i = static_cast<int>((x_m - origin_x_) * inv_res_), j = static_cast<int>((y_m - origin_y_) * inv_res_);
+  return x_m >= origin_x_ && y_m >= origin_y_ && i < width_ && j < height_ && passable_[static_cast<std::size_t>(j) * width_ + i];
+}
+
+int GridDistance::compute(const ObstacleField& field, const std::vector<Pose2D>& points, double wall_clearance_m) {
+  const int w = field.width(), h = field.height();
+  const std::size_t n = static_cast<std::size_t>(w) * h;
+  if (dist_.size() != n) {  // only when the window changes size
+    dist_.resize(n);
+    steps_.resize(n);
+    passable_.resize(n);
+    for (auto& b : buckets_) b.reserve(n);  // a bucket holds one distance value: at most n cells
+  }
+  width_ = w, height_ = h;
+  res_ = static_cast<float>(field.resolution());
+  inv_res_ = 1.0f / res_;
+  origin_x_ = static_cast<float>(field.originX()), origin_y_ = static_cast<float>(field.originY());
+  unreachable_ = 4.0f * (w + h) * res_;
+  constexpr int kInf = 1 << 30;
+  const float wall = static_cast<float>(wall_clearance_m);
+  const cv::Mat& clearance = field.distance();
+  for (int j = 0; j < h; ++j) {
+    const float* row = clearance.ptr<float>(j);
+    for (int i = 0; i < w; ++i) passable_[static_cast<std::size_t>(j) * w + i] = row[i] >= wall;
+  }
+  std::fill(steps_.begin(), steps_.end(), kInf);
+  for (auto& b : buckets_) b.clear();
+  int seeds = 0;
+  for (const Pose2D& p : points) {
+    const int i = static_cast<int>((static_cast<float>(p.x_m) - origin_x_) * inv_res_);
+    const int j = static_cast<int>((static_cast<float>(p.y_m) - origin_y_) * inv_res_);
+    if (i < 0 || j < 0 || i >= w || j >= h) continue;
+    const int c = j * w + i;
+    if (!passable_[static_cast<std::size_t>(c)] || steps_[static_cast<std::size_t>(c)] == 0) continue;
+    steps_[static_cast<std::size_t>(c)] = 0;
+    buckets_[0].push_back(c);
+    ++seeds;
+  }
+  // Dial: process distances in increasing order; weights 5 and 7 land in later buckets only.
+  static constexpr int kDi[8] = {1, -1, 0, 0, 1, 1, -1, -1};
+  static constexpr int kDj[8] = {0, 0, 1, -1, 1, -1, 1, -1};
+  static constexpr int kW[8] = {5, 5, 5, 5, 7, 7, 7, 7};
+  std::size_t pending = static_cast<std::size_t>(seeds);
+  for (int d = 0; pending > 0; ++d) {
+    std::vector<int>& bucket = buckets_[d & 7];
+    for (std::size_t k = 0; k < bucket.size(); ++k) {
+      const int c = bucket[k];
+      if (steps_[static_cast<std::size_t>(c)] != d) continue;  // reached sooner since
+      const int ci = c % w, cj = c / w;
+      for (int e = 0; e < 8; ++e) {
+        const int ni = ci + kDi[e], nj = cj + kDj[e];
+        if (ni < 0 || nj < 0 || ni >= w || nj >= h) continue;
+        const std::size_t nc = static_cast<std::size_t>(nj) * w + ni;
+        const int nd = d + kW[e];
+        if (passable_[nc] && nd < steps_[nc]) {
+          steps_[nc] = nd;
+          buckets_[nd & 7].push_back(static_cast<int>(nc));
+          ++pending;
+        }
+      }
+    }
+    pending -= bucket.size();
+    bucket.clear();
+  }
+  const float scale = res_ / 5.0f;
+  for (std::size_t c = 0; c < n; ++c) dist_[c] = steps_[c] == kInf ? unreachable_ : steps_[c] * scale;
+  return seeds;
+}
+
+}  // namespace edwa

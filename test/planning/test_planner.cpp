@@ -1,0 +1,302 @@
+#include <cmath>
+#include <cstdlib>
+#include <new>
+
+#include <gtest/gtest.h>
+
+#include "../support/test_config.hpp"
+#include "energy_dwa_local_planner/common/invalid_input.hpp"
+#include "energy_dwa_local_planner/dynamics/load_composition.hpp"
+#include "energy_dwa_local_planner/planning/dwa_planner.hpp"
+#include "energy_dwa_local_planner/planning/local_grid.hpp"
+#include "energy_dwa_local_planner/planning/path_critics.hpp"
+#include "energy_dwa_local_planner/sim/sim_params.hpp"
+
+// Counts heap allocations of this test binary (the planning cycle must make none).
+static std::size_t g_allocations = 0;
+void* operator new(std::size_t n) {
+  ++g_allocations;
+  if (void* p = std::malloc(n ? n : 1)) return p;
+  throw std::bad_alloc();
+}
+void operator delete(void* p) noexcept { std::free(p); }
+void operator delete(void* p, std::size_t) noexcept { std::free(p); }
+
+namespace edwa {
+namespace {
+
+const SgvConfig& cfg() { return test::shippedConfig(); }
+
+PlannerParams params() { return loadPlannerParams(test::sourcePath("config/planner.yaml")); }
+
+std::unique_ptr<TorquePredictor> physics() {
+  return std::make_unique<PhysicsTorquePredictor>(cfg().vehicle("table2_sgv"), cfg().resistance);
+}
+
+// An open floor of `w` × `h` m with optional box obstacles (cells), as the planner's costmap.
+struct Floor : CostmapView {
+  ObstacleField f;
+  Floor(double w, double h) {
+    f.resize(static_cast<int>(std::lround(w / 0.05)), static_cast<int>(std::lround(h / 0.05)), 0.05);
+    f.setOrigin(0, 0);
+    f.recompute();
+  }
+  void box(double x0, double y0, double x1, double y1) {
+    for (long j = std::lround(y0 / 0.05); j < std::lround(y1 / 0.05); ++j)
+      for (long i = std::lround(x0 / 0.05); i < std::lround(x1 / 0.05); ++i) f.lethal().at<std::uint8_t>(j, i) = 255;
+    f.recompute();
+  }
+  void update(double, double) override {}
+  const ObstacleField& field() const override { return f; }
+};
+
+std::vector<Pose2D> straightPlan(double x0, double x1, double y) {
+  std::vector<Pose2D> plan;
+  for (double x = x0; x <= x1 + 1e-9; x += 0.05) plan.push_back({x, y, 0.0});
+  return plan;
+}
+
+TEST(TrajectoryGenerator, SamplesTheDynamicWindowAndIntegratesArcsExactly) {
+  PlannerParams p = params();
+  p.vx_samples = 5;
+  p.vth_samples = 7;
+  const TrajectoryGenerator gen(p);
+  Rollouts r;
+  gen.generate({1.0, 2.0, 0.3}, {0.5, 0.1}, r);
+  ASSERT_EQ(r.batch, 35);
+  const double period = 1.0 / p.controller_frequency;
+  EXPECT_NEAR(r.v_sample.minCoeff(), 0.5 - p.acc_lim_x * period, 1e-6);  // V_d
+  EXPECT_NEAR(r.v_sample.maxCoeff(), 0.5 + p.acc_lim_x * period, 1e-6);
+  EXPECT_NEAR(r.w_sample.maxCoeff(), 0.1 + p.acc_lim_theta * period, 1e-6);
+  EXPECT_NEAR(r.w_sample.minCoeff(), 0.1 - p.acc_lim_theta * period, 1e-6);
+  EXPECT_EQ((r.w_sample == 0.0f).count(), 5);  // ω = 0 is in the window: sampled for every v
+  // A held sample after the one-period ramp follows its circle exactly.
+  for (int b = 0; b < r.batch; ++b) {
+    double x = 1.0, y = 2.0, th = 0.3;
+    for (int k = 0; k < r.steps; ++k) {
+      const double v = r.v(b, k), w = r.w(b, k), dt = r.dt;
+      if (std::abs(w) > 1e-9) {
+        x += v / w * (std::sin(th + w * dt) - std::sin(th));
+        y -= v / w * (std::cos(th + w * dt) - std::cos(th));
+      } else {
+        x += v * dt * std::cos(th), y += v * dt * std::sin(th);
+      }
+      th += w * dt;
+    }
+    EXPECT_NEAR(r.x(b, r.steps), x, 2e-4);
+    EXPECT_NEAR(r.y(b, r.steps), y, 2e-4);
+    EXPECT_NEAR(r.yaw(b, r.steps), th, 1e-5);
+  }
+  // Near the limits the window is clipped (V_s).
+  gen.generate({0, 0, 0}, {0.0, 0.0}, r);
+  EXPECT_GE(r.v_sample.minCoeff(), 0.0f);
+}
+
+TEST(ObstacleCritic, RejectsCollidingRolloutsAndKeepsFreeOnes) {
+  Floor floor(10, 6);
+  floor.box(2.6, 2.6, 3.2, 3.4);  // a box 0.6 m ahead of the SGV's front bumper
+  PlannerParams p = params();
+  p.max_vel_x = 1.0;
+  p.acc_lim_theta = 20.0;  // a wide window of turn rates, so some candidates can get round
+  const Footprint fp = Footprint::fromVehicle(cfg().vehicle(), p.footprint_padding);
+  EXPECT_LE(fp.overshoot_m, 0.1f);
+  ObstacleCritic critic(p, fp);
+  TrajectoryGenerator gen(p);
+  Rollouts r;
+  gen.generate({1.0, 3.0, 0.0}, {0.6, 0.0}, r);
+  PlanningContext ctx;
+  ctx.field = &floor.field();
+  critic.prepare(ctx);
+  critic.score(r, r.cost);
+  int straight_rejected = 0, straight = 0;
+  for (int b = 0; b < r.batch; ++b) {
+    if (r.w_sample[b] == 0.0f) {
+      ++straight;
+      straight_rejected += std::isinf(r.cost[b]);
+    }
+    // Every kept rollout really keeps its footprint off the box (sampled densely here).
+    if (std::isfinite(r.cost[b]))
+      for (int k = 0; k <= r.steps; ++k)
+        for (double u = -0.845; u <= 0.845; u += 0.05)
+          for (double v = -0.40; v <= 0.40; v += 0.05) {
+            const double c = std::cos(r.yaw(b, k)), s = std::sin(r.yaw(b, k));
+            const double x = r.x(b, k) + c * u - s * v, y = r.y(b, k) + s * u + c * v;
+            ASSERT_FALSE(x >= 2.6 && x < 3.2 && y >= 2.6 && y < 3.4) << "rollout " << b << " step " << k;
+          }
+  }
+  EXPECT_EQ(straight_rejected, straight);
+  EXPECT_LT((r.cost.isInf()).count(), r.batch);  // some turn away in time
+  EXPECT_GT((r.cost.isInf()).count(), 0);
+}
+
+TEST(EnergyCritic, PrefersWhatThePhysicsSaysIsCheaper) {
+  const PlannerParams p = params();
+  EnergyCritic critic(p, PowerModel(cfg().power_model, cfg().motor), cfg().vehicle().drive, physics());
+  PlanningContext ctx;
+  ctx.load = composeLoads(cfg().vehicle("table2_sgv"), {BoxLoad{68, 0.4, 0.3, 0.25, 0.0, 0.2, 0.125}}).inertial;
+  critic.prepare(ctx);
+  TrajectoryGenerator gen(p);
+  Rollouts r;
+  gen.generate({0, 0, 0}, {0.5, 0.0}, r);
+  critic.score(r, r.cost);
+  const Eigen::ArrayXf& e = critic.lastTerm();
+  // Among equal speeds, a left turn (toward the loaded side) costs less than the mirror right turn.
+  for (int b = 0; b < r.batch; ++b)
+    for (int c = 0; c < r.batch; ++c)
+      if (r.v_sample[b] == r.v_sample[c] && r.v_sample[b] > 0.2f && r.w_sample[b] > 0.3f &&
+          std::abs(r.w_sample[b] + r.w_sample[c]) < 1e-6f)
+        EXPECT_LT(e[b], e[c]) << "v " << r.v_sample[b] << " w " << r.w_sample[b];
+  // Accelerating costs more over the horizon than holding the speed.
+  int hold = -1, faster = -1;
+  for (int b = 0; b < r.batch; ++b) {
+    if (r.w_sample[b] != 0.0f) continue;
+    if (std::abs(r.v_sample[b] - 0.5f) < 0.02f) hold = b;
+    if (r.v_sample[b] == r.v_sample.maxCoeff()) faster = b;
+  }
+  ASSERT_GE(hold, 0);
+  EXPECT_GT(e[faster], e[hold]);
+}
+
+// Drives the planner's own commands (ideal tracking, 20 Hz) until the goal or `cycles`; returns
+// the lateral offset from the plan's line where the SGV passes `pass_x`.
+double passOffset(DwaPlanner& planner, CostmapView& view, Pose2D pose, double pass_x, double line_y, int cycles) {
+  BodyVelocity u{0.0, 0.0};
+  double offset = 0.0;
+  for (int c = 0; c < cycles && !planner.goalReached(); ++c) {
+    view.update(pose.x_m, pose.y_m);
+    const PlanningResult res = planner.computeVelocity(pose, u, view);
+    u = res.ok() ? res.command : BodyVelocity{};
+    const double dt = 0.05, mid = pose.yaw_rad + 0.5 * u.omega_rps * dt;
+    const double x0 = pose.x_m;
+    pose = {pose.x_m + u.v_mps * std::cos(mid) * dt, pose.y_m + u.v_mps * std::sin(mid) * dt, pose.yaw_rad + u.omega_rps * dt};
+    if (x0 < pass_x && pose.x_m >= pass_x) offset = pose.y_m - line_y;
+  }
+  return offset;
+}
+
+// The paper's headline behaviour: passing an obstacle on the plan, the energy-aware DWA goes round
+// on the side the load sits on (turning toward the loaded side is cheaper), and flips when the
+// load moves to the other side. The world is symmetric about the plan, so only energy decides.
+TEST(DwaPlanner, LeftOrRightAroundAnObstacleFollowsTheLoadsSide) {
+  const double line = 3.025;  // a cell centre: the grids are symmetric about it
+  for (const double side : {0.2, -0.2}) {
+    Floor floor(14, 6.05);
+    floor.box(6.0, 2.75, 6.6, 3.30);  // centred on the line
+    PlannerParams p = params();
+    p.vth_samples = 41;  // symmetric about ω = 0
+    p.energy_scale = 0.3;
+    DwaPlanner planner(p, cfg().vehicle("table2_sgv"), cfg(), physics());
+    ASSERT_TRUE(planner.setPlan(straightPlan(0.5, 12.0, line), nullptr));
+    planner.setLoad(composeLoads(cfg().vehicle("table2_sgv"), {BoxLoad{68, 0.4, 0.3, 0.25, 0.0, side, 0.125}}).inertial, true);
+    const double offset = passOffset(planner, floor, {2.0, line, 0.0}, 6.3, line, 400);
+    EXPECT_GT(std::copysign(1.0, side) * offset, 0.5) << "load at y = " << side << " m: passed at " << offset << " m";
+    EXPECT_TRUE(planner.goalReached());
+  }
+}
+
+TEST(DwaPlanner, PicksACollisionFreeCommandInTheObstacleWorld) {
+  const Scenario sc = loadScenario(scenarioPath("obstacle"), cfg());
+  auto map = std::make_shared<const OccupancyMap>(OccupancyMap::load(sc.map_path));
+  LocalGrid grid(map, LocalGridParams{});
+  // The unexpected box as the lidar would mark it.
+  SimParams sp = loadSimParams(test::sourcePath("config/sim.yaml"));
+  sp.lidar.noise_std_m = 0.0;
+  const Lidar lidar(sp.lidar, map.get(), sc.obstacles);
+  std::mt19937_64 rng(1);
+  LaserScanData scan;
+  DwaPlanner planner(params(), cfg().vehicle(), cfg(), physics());
+  std::vector<Pose2D> plan{sc.start};
+  for (const PlanarWaypoint& w : sc.sections[0].waypoints) plan.push_back({w.x_m, w.y_m, 0.0});
+  ASSERT_TRUE(planner.setPlan(plan, nullptr));
+  // Drive the planner's own commands (ideal tracking) past the obstacle.
+  Pose2D pose = sc.start;
+  BodyVelocity u{0, 0};
+  const Obstacle& box = sc.obstacles[0];
+  double min_gap = 1e9;
+  int stalled = 0;
+  for (int cycle = 0; cycle < 600 && !planner.goalReached(); ++cycle) {
+    lidar.scan(pose, 0.0, rng, scan);
+    grid.addScan({pose.x_m + std::cos(pose.yaw_rad) * sp.lidar.x_m, pose.y_m + std::sin(pose.yaw_rad) * sp.lidar.x_m, pose.yaw_rad}, scan);
+    grid.update(pose.x_m, pose.y_m);
+    const PlanningResult res = planner.computeVelocity(pose, u, grid);
+    stalled += !res.ok();  // a cycle without a valid trajectory: the host stops for that cycle
+    u = res.ok() ? res.command : BodyVelocity{};
+    const double dt = 0.05, mid = pose.yaw_rad + 0.5 * u.omega_rps * dt;
+    pose = {pose.x_m + u.v_mps * std::cos(mid) * dt, pose.y_m + u.v_mps * std::sin(mid) * dt, pose.yaw_rad + u.omega_rps * dt};
+    // Clearance of the true rectangle to the box.
+    for (double a = -0.825; a <= 0.825; a += 0.05)
+      for (double b = -0.38; b <= 0.38; b += 0.05) {
+        const double x = pose.x_m + std::cos(pose.yaw_rad) * a - std::sin(pose.yaw_rad) * b;
+        const double y = pose.y_m + std::sin(pose.yaw_rad) * a + std::cos(pose.yaw_rad) * b;
+        const double gx = std::max(std::abs(x - box.x_m) - 0.5 * box.length_m, 0.0);
+        const double gy = std::max(std::abs(y - box.y_m) - 0.5 * box.width_m, 0.0);
+        min_gap = std::min(min_gap, std::hypot(gx, gy));
+      }
+  }
+  EXPECT_TRUE(planner.goalReached());
+  EXPECT_LT(stalled, 10);
+  EXPECT_GT(min_gap, 0.05) << "came within " << min_gap << " m of the box";
+  EXPECT_NEAR(pose.x_m, sc.sections[0].goal.x_m, 0.15);
+}
+
+TEST(DwaPlanner, PlanningCycleAllocatesNothingAfterWarmUp) {
+  Floor floor(12, 6);
+  floor.box(6.0, 2.7, 6.6, 3.3);
+  DwaPlanner planner(params(), cfg().vehicle("table2_sgv"), cfg(), physics());
+  ASSERT_TRUE(planner.setPlan(straightPlan(0.5, 11.0, 3.0), nullptr));
+  planner.computeVelocity({2.0, 3.0, 0.0}, {0.5, 0.0}, floor);  // warm-up
+  const std::size_t before = g_allocations;
+  for (int i = 0; i < 20; ++i) planner.computeVelocity({2.0 + 0.02 * i, 3.0, 0.0}, {0.5, 0.05}, floor);
+  EXPECT_EQ(g_allocations - before, 0u);
+}
+
+TEST(DwaPlanner, StopsThenTurnsToTheGoalYaw) {
+  Floor floor(8, 6);
+  PlannerParams p = params();
+  DwaPlanner planner(p, cfg().vehicle(), cfg(), physics());
+  std::vector<Pose2D> plan = straightPlan(1.0, 3.0, 3.0);
+  plan.back().yaw_rad = 1.2;
+  ASSERT_TRUE(planner.setPlan(plan, nullptr));
+  PlanningResult r = planner.computeVelocity({2.95, 3.0, 0.0}, {0.4, 0.0}, floor);
+  EXPECT_EQ(r.status, PlannerStatus::kStoppingAtGoal);
+  EXPECT_NEAR(r.command.v_mps, 0.4 - p.acc_lim_x / p.controller_frequency, 1e-9);
+  r = planner.computeVelocity({2.97, 3.0, 0.0}, {0.0, 0.0}, floor);
+  EXPECT_EQ(r.status, PlannerStatus::kRotatingToGoal);
+  EXPECT_GT(r.command.omega_rps, 0.0);
+  EXPECT_EQ(r.command.v_mps, 0.0);
+  // Latched: drifting out of the xy tolerance does not restart the approach.
+  r = planner.computeVelocity({2.85, 3.0, 1.15}, {0.0, 0.1}, floor);
+  EXPECT_EQ(r.status, PlannerStatus::kGoalReached);
+  EXPECT_TRUE(planner.goalReached());
+}
+
+TEST(DwaPlanner, BadPlansAndParametersAreRejectedWithReasons) {
+  PlannerParams p = params();
+  DwaPlanner planner(p, cfg().vehicle(), cfg(), physics());
+  std::string why;
+  EXPECT_FALSE(planner.setPlan({}, &why));
+  EXPECT_EQ(why, "the plan is empty");
+  EXPECT_FALSE(planner.setPlan({{0, 0, 0}, {NAN, 0, 0}}, &why));
+  EXPECT_EQ(why, "plan pose 1 is not finite");
+  Floor floor(4, 4);
+  EXPECT_EQ(planner.computeVelocity({1, 1, 0}, {0, 0}, floor).status, PlannerStatus::kNoPlan);
+  const auto rejects = [&](auto edit, const std::string& text) {
+    PlannerParams bad = params();
+    edit(bad);
+    try {
+      planner.reconfigure(bad);
+      ADD_FAILURE() << "accepted: " << text;
+    } catch (const InvalidInput& err) {
+      EXPECT_NE(std::string(err.what()).find(text), std::string::npos) << err.what();
+    }
+  };
+  rejects([](PlannerParams& q) { q.max_vel_x = -0.5; }, "max_vel_x = -0.5");
+  rejects([](PlannerParams& q) { q.vx_samples = 0; }, "vx_samples = 0");
+  rejects([](PlannerParams& q) { q.energy_scale = NAN; }, "energy_scale = nan");
+  rejects([](PlannerParams& q) { q.acc_lim_theta = 0; }, "acc_lim_theta = 0");
+  rejects([](PlannerParams& q) { q.min_vel_x = 2.0; }, "min_vel_x = 2");
+  EXPECT_EQ(planner.params().max_vel_x, p.max_vel_x);  // unchanged after the rejections
+}
+
+}  // namespace
+}  // namespace edwa
