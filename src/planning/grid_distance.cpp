@@ -5,13 +5,20 @@
 
 namespace edwa {
 
+namespace {
+constexpr int kCoarsen = 2;
+}
+
 bool GridDistance::free(double x_m, double y_m) const {
   const int i = static_cast<int>((x_m - origin_x_) * inv_res_), j = static_cast<int>((y_m - origin_y_) * inv_res_);
   return x_m >= origin_x_ && y_m >= origin_y_ && i < width_ && j < height_ && passable_[static_cast<std::size_t>(j) * width_ + i];
 }
 
 int GridDistance::compute(const ObstacleField& field, const std::vector<Pose2D>& points, double wall_clearance_m) {
-  const int w = field.width(), h = field.height();
+  // On cells of kCoarsen × kCoarsen field cells (4× fewer): the grids shape costs, they need not
+  // resolve 5 cm; a coarse cell is passable when all its fine cells are.
+  const int fw = field.width(), fh = field.height();
+  const int w = (fw + kCoarsen - 1) / kCoarsen, h = (fh + kCoarsen - 1) / kCoarsen;
   const std::size_t n = static_cast<std::size_t>(w) * h;
   if (dist_.size() != n) {  // only when the window changes size
     dist_.resize(n);
@@ -20,16 +27,18 @@ int GridDistance::compute(const ObstacleField& field, const std::vector<Pose2D>&
     for (auto& b : buckets_) b.reserve(n);  // a bucket holds one distance value: at most n cells
   }
   width_ = w, height_ = h;
-  res_ = static_cast<float>(field.resolution());
+  res_ = static_cast<float>(field.resolution() * kCoarsen);
   inv_res_ = 1.0f / res_;
   origin_x_ = static_cast<float>(field.originX()), origin_y_ = static_cast<float>(field.originY());
   unreachable_ = 4.0f * (w + h) * res_;
   constexpr int kInf = 1 << 30;
   const float wall = static_cast<float>(wall_clearance_m);
   const cv::Mat& clearance = field.distance();
-  for (int j = 0; j < h; ++j) {
-    const float* row = clearance.ptr<float>(j);
-    for (int i = 0; i < w; ++i) passable_[static_cast<std::size_t>(j) * w + i] = row[i] >= wall;
+  std::fill(passable_.begin(), passable_.end(), std::uint8_t{1});
+  for (int fj = 0; fj < fh; ++fj) {
+    const float* row = clearance.ptr<float>(fj);
+    std::uint8_t* out = &passable_[static_cast<std::size_t>(fj / kCoarsen) * w];
+    for (int fi = 0; fi < fw; ++fi) out[fi / kCoarsen] &= row[fi] >= wall;
   }
   std::fill(steps_.begin(), steps_.end(), kInf);
   for (auto& b : buckets_) b.clear();
