@@ -22,7 +22,8 @@ endif()
 
 set(EDWA_ROS_COMPONENTS
   roscpp std_msgs std_srvs geometry_msgs nav_msgs sensor_msgs rosgraph_msgs diagnostic_msgs
-  tf2 tf2_ros tf2_geometry_msgs)
+  visualization_msgs tf2 tf2_ros tf2_geometry_msgs actionlib actionlib_msgs move_base_msgs
+  dynamic_reconfigure)
 find_package(catkin REQUIRED COMPONENTS ${EDWA_ROS_COMPONENTS} message_generation)
 find_package(Eigen3 3.3 REQUIRED NO_MODULE)
 find_package(yaml-cpp REQUIRED)
@@ -34,6 +35,7 @@ pkg_check_modules(ODE REQUIRED IMPORTED_TARGET ode)
 add_message_files(DIRECTORY msg FILES BoxLoad.msg LoadChanged.msg LoadEstimate.msg SgvPower.msg)
 add_service_files(DIRECTORY srv FILES GetGroundTruth.srv SetLoads.srv)
 generate_messages(DEPENDENCIES std_msgs geometry_msgs)
+generate_dynamic_reconfigure_options(cfg/EnergyDWAPlanner.cfg)
 
 catkin_package(
   INCLUDE_DIRS include
@@ -118,6 +120,7 @@ add_library(edwa_planning
   src/planning/path_critics.cpp
   src/planning/planner_params.cpp
   src/planning/torque_predictor.cpp
+  src/planning/torque_predictor_factory.cpp
   src/planning/trajectory_generator.cpp
 )
 target_include_directories(edwa_planning PUBLIC

@@ -2,18 +2,22 @@
 add_library(edwa_ros
   src/ros/conversions.cpp
   src/ros/estimator_node.cpp
+  src/ros/planner_node.cpp
+  src/ros/planner_params_ros.cpp
   src/ros/sim_node.cpp
 )
 target_include_directories(edwa_ros PUBLIC
   $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}/include>)
 target_include_directories(edwa_ros SYSTEM PUBLIC ${catkin_INCLUDE_DIRS})
-target_link_libraries(edwa_ros PUBLIC edwa_sim edwa_estimation ${catkin_LIBRARIES})
-add_dependencies(edwa_ros ${PROJECT_NAME}_generate_messages_cpp)
+target_link_libraries(edwa_ros PUBLIC edwa_sim edwa_estimation edwa_planning ${catkin_LIBRARIES})
+add_dependencies(edwa_ros ${PROJECT_NAME}_generate_messages_cpp ${PROJECT_NAME}_gencfg)
 
 add_executable(sim_node src/nodes/sim_node_main.cpp)
 target_link_libraries(sim_node edwa_ros)
 add_executable(estimator_node src/nodes/estimator_node_main.cpp)
 target_link_libraries(estimator_node edwa_ros)
+add_executable(planner_node src/nodes/planner_node_main.cpp)
+target_link_libraries(planner_node edwa_ros)
 
 if(CATKIN_ENABLE_TESTING)
   find_package(rostest REQUIRED)
@@ -24,4 +28,9 @@ if(CATKIN_ENABLE_TESTING)
   target_link_libraries(test_estimator_node ${catkin_LIBRARIES} GTest::gtest)
   target_include_directories(test_estimator_node SYSTEM PRIVATE ${catkin_INCLUDE_DIRS})
   add_dependencies(test_estimator_node ${PROJECT_NAME}_generate_messages_cpp)
+  add_executable(test_navigation EXCLUDE_FROM_ALL test/ros/test_navigation.cpp)
+  target_link_libraries(test_navigation edwa_ros GTest::gtest)
+  add_dependencies(tests test_navigation)
+  add_rostest(test/ros/navigation_corridor.test DEPENDENCIES test_navigation)
+  add_rostest(test/ros/navigation_obstacle.test DEPENDENCIES test_navigation)
 endif()

@@ -2,11 +2,13 @@
 <!-- The load estimator: roslaunch energy_dwa_local_planner estimator.launch vehicle:=table2_sgv -->
 <launch>
   <arg name="method" default="least_squares" doc="least_squares (physics, default) | mlp (the paper's model 1)"/>
-  <arg name="vehicle" default="" doc="unloaded SGV preset of config/sgv.yaml ('' = its default_vehicle)"/>
+  <arg name="vehicle" default="" doc="unloaded SGV preset of config/sgv.yaml ('' = the world's, else the default)"/>
+  <arg name="world" default="" doc="scenario whose vehicle to use when vehicle is ''"/>
   <arg name="config_dir" default="$(find energy_dwa_local_planner)/config"/>
   <node pkg="energy_dwa_local_planner" type="estimator_node" name="estimator_node" output="screen">
     <param name="method" value="$(arg method)"/>
     <param name="vehicle" value="$(arg vehicle)"/>
+    <param name="world" value="$(arg world)"/>
     <param name="config_dir" value="$(arg config_dir)"/>
     <!-- joint names in sensor_msgs/JointState (efforts = wheel torques, N·m) -->
     <param name="right_joint" value="wheel_right_joint"/>

@@ -10,8 +10,8 @@ constexpr int kCoarsen = 2;
 }
 
 bool GridDistance::free(double x_m, double y_m) const {
-  const int i = static_cast<int>((x_m - origin_x_) * inv_res_), j = static_cast<int>((y_m - origin_y_) * inv_res_);
-  return x_m >= origin_x_ && y_m >= origin_y_ && i < width_ && j < height_ && passable_[static_cast<std::size_t>(j) * width_ + i];
+  int i, j;
+  return index(x_m, y_m, i, j) && passable_[static_cast<std::size_t>(j) * width_ + i];
 }
 
 int GridDistance::compute(const ObstacleField& field, const std::vector<Pose2D>& points, double wall_clearance_m) {
@@ -44,9 +44,8 @@ int GridDistance::compute(const ObstacleField& field, const std::vector<Pose2D>&
   for (auto& b : buckets_) b.clear();
   int seeds = 0;
   for (const Pose2D& p : points) {
-    const int i = static_cast<int>((static_cast<float>(p.x_m) - origin_x_) * inv_res_);
-    const int j = static_cast<int>((static_cast<float>(p.y_m) - origin_y_) * inv_res_);
-    if (i < 0 || j < 0 || i >= w || j >= h) continue;
+    int i, j;
+    if (!index(p.x_m, p.y_m, i, j)) continue;
     const int c = j * w + i;
     if (!passable_[static_cast<std::size_t>(c)] || steps_[static_cast<std::size_t>(c)] == 0) continue;
     steps_[static_cast<std::size_t>(c)] = 0;

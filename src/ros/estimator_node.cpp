@@ -8,6 +8,7 @@
 #include "energy_dwa_local_planner/common/invalid_input.hpp"
 #include "energy_dwa_local_planner/estimation/least_squares_estimator.hpp"
 #include "energy_dwa_local_planner/sgv_config.hpp"
+#include "energy_dwa_local_planner/sim/scenario.hpp"
 
 namespace edwa {
 
@@ -25,7 +26,11 @@ T param(ros::NodeHandle& nh, const std::string& name, const T& fallback) {
 EstimatorNode::EstimatorNode(ros::NodeHandle& nh, ros::NodeHandle& pnh) : nh_(nh), pnh_(pnh) {
   const std::string config_dir = param<std::string>(pnh_, "config_dir", "");
   const SgvConfig sgv = loadSgvConfig(config_dir.empty() ? defaultSgvConfigPath() : config_dir + "/sgv.yaml");
-  const VehicleSpec& vehicle = sgv.vehicle(param<std::string>(pnh_, "vehicle", ""));
+  // The unloaded SGV: ~vehicle, else the vehicle of ~world's scenario, else the config's default.
+  std::string vehicle_name = param<std::string>(pnh_, "vehicle", "");
+  const std::string world = param<std::string>(pnh_, "world", "");
+  if (vehicle_name.empty() && !world.empty()) vehicle_name = loadScenario(scenarioPath(world), sgv).vehicle;
+  const VehicleSpec& vehicle = sgv.vehicle(vehicle_name);
   right_joint_ = param<std::string>(pnh_, "right_joint", "wheel_right_joint");
   left_joint_ = param<std::string>(pnh_, "left_joint", "wheel_left_joint");
   base_frame_ = param<std::string>(pnh_, "base_frame", "base_link");

@@ -66,6 +66,9 @@ class DwaPlanner {
   const std::vector<std::unique_ptr<Critic>>& critics() const { return critics_; }
   const Critic* critic(const std::string& name) const;
   const Footprint& footprint() const { return footprint_; }
+  const GridDistance& pathGrid() const { return path_grid_; }
+  const GridDistance& goalGrid() const { return goal_grid_; }
+  const PlanningContext& context() const { return context_; }
 
  private:
   void buildCritics();

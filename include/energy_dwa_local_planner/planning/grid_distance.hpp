@@ -37,12 +37,23 @@ class GridDistance {
   }
   // The value of the cell containing the point.
   float cell(float x_m, float y_m) const {
-    const int i = static_cast<int>((x_m - origin_x_) * inv_res_), j = static_cast<int>((y_m - origin_y_) * inv_res_);
-    if (x_m < origin_x_ || y_m < origin_y_ || i >= width_ || j >= height_) return unreachable_;
-    return dist_[static_cast<std::size_t>(j) * width_ + i];
+    int i, j;
+    return index(x_m, y_m, i, j) ? dist_[static_cast<std::size_t>(j) * width_ + i] : unreachable_;
   }
   float unreachable() const { return unreachable_; }
   bool free(double x_m, double y_m) const;
+
+ private:
+  // The cell of a point, one rule for seeds, look-ups and free() (mixing float and double here
+  // once put a seed one cell outside the grid while free() called it inside).
+  bool index(double x_m, double y_m, int& i, int& j) const {
+    const double gx = (x_m - origin_x_) * inv_res_, gy = (y_m - origin_y_) * inv_res_;
+    if (!(gx >= 0.0 && gy >= 0.0)) return false;
+    i = static_cast<int>(gx), j = static_cast<int>(gy);
+    return i < width_ && j < height_;
+  }
+
+ public:
 
  private:
   int width_ = 0, height_ = 0;

@@ -1,0 +1,90 @@
+// PlannerNode: a move_base-style host for the energy-aware DWA on machines without move_base
+// (Debian 12 has none). It runs the same planner core as the nav_core plugin on the core's own
+// costmap (LocalGrid: the /map plus lidar obstacles), at controller_frequency.
+//
+// Goals       move_base (move_base_msgs/MoveBaseAction), /move_base_simple/goal
+// Plan        the latest nav_msgs/Path on ~plan ending at the goal; else, with ~world set, the
+//             scenario section whose goal it is (its waypoints); else a straight line
+// Subscribes  map (nav_msgs/OccupancyGrid), scan, odom, load_estimate (LoadEstimate)
+// Publishes   cmd_vel; ~local_plan (nav_msgs/Path), ~candidates (MarkerArray: rollouts coloured by
+//             cost and by energy)
+// Stops       (zero velocity) on stale odometry or scan, while no trajectory is valid — aborting
+//             the goal after no_valid_patience_s — and at the goal.
+#pragma once
+
+#include <memory>
+#include <optional>
+#include <string>
+
+#include <actionlib/server/simple_action_server.h>
+#include <dynamic_reconfigure/server.h>
+#include <geometry_msgs/PoseStamped.h>
+#include <move_base_msgs/MoveBaseAction.h>
+#include <nav_msgs/OccupancyGrid.h>
+#include <nav_msgs/Odometry.h>
+#include <nav_msgs/Path.h>
+#include <ros/ros.h>
+#include <sensor_msgs/LaserScan.h>
+#include <tf2_ros/buffer.h>
+#include <tf2_ros/transform_listener.h>
+
+#include "energy_dwa_local_planner/EnergyDWAPlannerConfig.h"
+#include "energy_dwa_local_planner/LoadEstimate.h"
+#include "energy_dwa_local_planner/planning/dwa_planner.hpp"
+#include "energy_dwa_local_planner/planning/local_grid.hpp"
+#include "energy_dwa_local_planner/sim/scenario.hpp"
+
+namespace edwa {
+
+class PlannerNode {
+ public:
+  PlannerNode(ros::NodeHandle& nh, ros::NodeHandle& pnh);  // throws InvalidInput for bad parameters
+
+ private:
+  void onMap(const nav_msgs::OccupancyGrid::ConstPtr& msg);
+  void onScan(const sensor_msgs::LaserScan::ConstPtr& msg);
+  void onOdom(const nav_msgs::Odometry::ConstPtr& msg);
+  void onLoadEstimate(const energy_dwa_local_planner::LoadEstimate::ConstPtr& msg);
+  void onPath(const nav_msgs::Path::ConstPtr& msg);
+  void onSimpleGoal(const geometry_msgs::PoseStamped::ConstPtr& msg);
+  void onActionGoal();
+  void onPreempt();
+  void onReconfigure(energy_dwa_local_planner::EnergyDWAPlannerConfig& config, uint32_t level);
+  void startGoal(const Pose2D& goal);
+  void cycle(const ros::TimerEvent&);
+  void stop();
+  void finish(bool success, const std::string& why);
+  bool robotPose(Pose2D& out);
+  void publishDebug(const Pose2D& robot, const PlanningResult& result);
+
+  ros::NodeHandle nh_, pnh_;
+  SgvConfig sgv_;
+  VehicleSpec vehicle_;
+  PlannerParams params_;
+  std::unique_ptr<DwaPlanner> planner_;
+  std::unique_ptr<LocalGrid> grid_;
+  LocalGridParams grid_params_;
+  std::optional<Scenario> scenario_;
+  std::string map_frame_, base_frame_;
+  double odom_timeout_s_ = 0.5, scan_timeout_s_ = 1.0;
+
+  tf2_ros::Buffer tf_;
+  tf2_ros::TransformListener tf_listener_;
+  ros::Subscriber map_sub_, scan_sub_, odom_sub_, load_sub_, path_sub_, simple_goal_sub_;
+  ros::Publisher cmd_pub_, local_plan_pub_, markers_pub_;
+  ros::Timer timer_;
+  actionlib::SimpleActionServer<move_base_msgs::MoveBaseAction> action_;
+  std::unique_ptr<dynamic_reconfigure::Server<energy_dwa_local_planner::EnergyDWAPlannerConfig>> reconfigure_;
+  bool reconfigure_ready_ = false;
+
+  BodyVelocity velocity_;
+  ros::Time last_odom_, last_scan_;
+  nav_msgs::Path::ConstPtr latest_path_;
+  bool active_ = false;
+  bool action_goal_ = false;
+  Pose2D goal_;
+  ros::Time invalid_since_;
+  bool load_warned_ = false;
+};
+
+}  // namespace edwa

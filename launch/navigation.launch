@@ -1,0 +1,28 @@
+<?xml version="1.0"?>
+<!-- The whole stack on the simulator: sim_node (the robot), estimator_node (the load), planner_node
+     (the energy-aware DWA). Send a goal with the move_base action or /move_base_simple/goal:
+       roslaunch energy_dwa_local_planner navigation.launch world:=corridor -->
+<launch>
+  <arg name="world" default="obstacle"/>
+  <arg name="realtime_factor" default="1.0"/>
+  <arg name="energy_scale" default="1.0"/>
+  <arg name="energy_predictor" default="physics"/>
+  <arg name="estimator" default="least_squares"/>
+  <arg name="noise" default="1"/>
+  <arg name="auto_stations" default="true"/>
+  <include file="$(find energy_dwa_local_planner)/launch/sim.launch">
+    <arg name="world" value="$(arg world)"/>
+    <arg name="realtime_factor" value="$(arg realtime_factor)"/>
+    <arg name="noise" value="$(arg noise)"/>
+    <arg name="auto_stations" value="$(arg auto_stations)"/>
+  </include>
+  <include file="$(find energy_dwa_local_planner)/launch/estimator.launch">
+    <arg name="method" value="$(arg estimator)"/>
+    <arg name="world" value="$(arg world)"/>
+  </include>
+  <include file="$(find energy_dwa_local_planner)/launch/planner.launch">
+    <arg name="world" value="$(arg world)"/>
+    <arg name="energy_scale" value="$(arg energy_scale)"/>
+    <arg name="energy_predictor" value="$(arg energy_predictor)"/>
+  </include>
+</launch>
