@@ -47,10 +47,16 @@ void Lidar::rebuild(const std::string& section) {
   for (const Obstacle& o : obstacles_) {
     if (!o.presentOn(section) || o.height_m < params_.z_m) continue;
     const double reach = o.shape == Obstacle::Shape::kCylinder ? o.radius_m : 0.5 * std::hypot(o.length_m, o.width_m);
-    // Rasterise the footprint at the tree's resolution.
-    for (double x = o.x_m - reach; x <= o.x_m + reach + 1e-9; x += res)
-      for (double y = o.y_m - reach; y <= o.y_m + reach + 1e-9; y += res)
-        if (o.contains(x, y)) tree_->updateNode(octomap::point3d(x, y, z), true, true);
+    // Rasterise the footprint voxel by voxel (the tree's own keys, so no voxel is skipped by
+    // rounding): a voxel is occupied when its centre lies within half a voxel of the footprint.
+    const octomap::OcTreeKey lo = tree_->coordToKey(o.x_m - reach - res, o.y_m - reach - res, z);
+    const octomap::OcTreeKey hi = tree_->coordToKey(o.x_m + reach + res, o.y_m + reach + res, z);
+    for (unsigned kx = lo[0]; kx <= hi[0]; ++kx)
+      for (unsigned ky = lo[1]; ky <= hi[1]; ++ky) {
+        const octomap::OcTreeKey key(static_cast<octomap::key_type>(kx), static_cast<octomap::key_type>(ky), lo[2]);
+        const octomap::point3d c = tree_->keyToCoord(key);
+        if (o.contains(c.x(), c.y(), 0.5 * res)) tree_->updateNode(key, true, true);
+      }
   }
   tree_->updateInnerOccupancy();
 }
