@@ -51,6 +51,8 @@ struct SgvSimulator::Ode {
   double wheel_rho = 0.0;
   const PhysicsParams* physics = nullptr;
   bool touching = false;
+  Kind touch_kind = Kind::kWall;
+  double touch_pos[2] = {0.0, 0.0};
   std::array<dJointFeedback, kFeedbackPool> feedback{};
   std::array<int, kFeedbackPool> feedback_owner{};  // 0, 1: wheels; 2 + i: caster i
   int feedback_used = 0;
@@ -72,7 +74,12 @@ void nearCallback(void* data, dGeomID a, dGeomID b) {
   if (n == 0) return;
   const PhysicsParams& p = *ode->physics;
   const bool support = kb == Kind::kGround && ka != Kind::kBody;
-  if (!support) ode->touching = true;
+  if (!support) {
+    ode->touching = true;
+    ode->touch_kind = kb;
+    ode->touch_pos[0] = contact[0].geom.pos[0];
+    ode->touch_pos[1] = contact[0].geom.pos[1];
+  }
   for (int i = 0; i < n; ++i) {
     dSurfaceParameters& s = contact[i].surface;
     s.mode = dContactSoftERP | dContactSoftCFM | dContactApprox1;
@@ -350,6 +357,16 @@ void SgvSimulator::reset(const Pose2D& pose) {
   controlTick(control_period_steps_ * params_.physics.step_s);  // readouts and torque for t = 0
 }
 
+void SgvSimulator::placeAt(const Pose2D& pose) {
+  buildVehicle(pose, {});
+  command_ = {};
+  command_time_s_ = -1e9;
+  reference_ = {};
+  reference_rate_ = {};
+  motor_torque_ = applied_torque_ = {};
+  controller_->reset();
+}
+
 void SgvSimulator::setLoads(const std::vector<BoxLoad>& loads) {
   const LoadedVehicle loaded = composeLoads(vehicle_, loads);  // throws before anything changes
   const Pose2D pose = basePose();
@@ -503,6 +520,12 @@ void SgvSimulator::step() {
   if (o.touching && !collisions_.in_contact) {
     ++collisions_.events;
     if (collisions_.first_time_s < 0) collisions_.first_time_s = time_s_;
+    collisions_.last_time_s = time_s_;
+    collisions_.last_with = o.touch_kind == Kind::kObstacle ? "an unexpected obstacle"
+                            : o.touch_kind == Kind::kGround ? "the ground (the chassis tipped)"
+                                                             : "a wall of the map";
+    collisions_.last_x_m = o.touch_pos[0];
+    collisions_.last_y_m = o.touch_pos[1];
   }
   collisions_.in_contact = o.touching;
   ++steps_;

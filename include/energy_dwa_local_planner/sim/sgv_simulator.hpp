@@ -73,6 +73,10 @@ struct CollisionReadout {
   int events = 0;          // separate contact episodes with walls or obstacles
   bool in_contact = false;
   double first_time_s = -1.0;
+  // The latest episode: when, with what and where.
+  double last_time_s = -1.0;
+  std::string last_with;
+  double last_x_m = 0.0, last_y_m = 0.0;
 };
 
 class SgvSimulator {
@@ -97,6 +101,9 @@ class SgvSimulator {
   void setSection(const std::string& section);
   // Vehicle at rest at `pose`; clock, energy, odometry, battery and collision counts restart.
   void reset(const Pose2D& pose);
+  // Vehicle at rest at `pose` (carried there), everything else kept: a mission that gave up on a
+  // section goes on from the next station.
+  void placeAt(const Pose2D& pose);
 
   // --- stepping
   void step();                  // one physics step; throws SimulationDiverged
