@@ -19,7 +19,8 @@ sim_granularity: 0.05        # m between checked poses at most
 sim_dt: 0.05                 # s per rollout step
 vx_samples: 20
 vth_samples: 40
-controller_frequency: 20.0   # Hz: the dynamic window spans one period
+controller_frequency: 20.0   # Hz: the planning rate
+use_dwa: true                # true: window of one control period; false: reachable within sim_time
 
 # --- cost weights (dwa_local_planner's scaling)
 path_distance_bias: 32.0
@@ -27,7 +28,7 @@ goal_distance_bias: 24.0
 occdist_scale: 0.01
 forward_point_distance: 0.325
 forward_velocity_scale: 0.0  # γ of eq. 9
-energy_scale: 0.0            # δ of eq. 9: 0 is the general DWA (E0); the energy-aware DWA sets it
+energy_scale: 3.0            # δ of eq. 9 (cost per J); 0 is the general DWA (E0). Chosen by mission_bench
 
 # --- obstacles
 footprint_padding: 0.02      # m around the SGV's 1.65 × 0.76 m body
@@ -46,7 +47,7 @@ prune_plan: true
 
 # --- energy critic
 energy_predictor: physics    # mlp (model 2) | physics (the kinetic model's inverse dynamics)
-energy_normalization: per_metre   # per_metre (J/m of arc) | per_horizon (J)
+energy_normalization: to_goal     # to_goal (J to the local goal) | per_metre (J/m of progress) | per_horizon (J)
 energy_model_path: ''        # model 2 file; '' = models/model2_extended.json
 
 # --- stopping safely

@@ -147,6 +147,8 @@ bool DwaPlanner::updateLocalPlan(const Pose2D& robot, const ObstacleField& field
   std::size_t g = goal_in_local;
   while (g > 1 && !path_grid_.free(local_plan_[g - 1].x_m, local_plan_[g - 1].y_m)) --g;
   context_.local_goal = local_plan_[g - 1];
+  context_.goal_is_final = g == goal_in_local && std::min(best_i, goal_index_) + goal_in_local - 1 == goal_index_;
+  context_.goal_tolerance_m = params_.xy_goal_tolerance;
   context_.plan_blocked = false;
   for (std::size_t i = 0; i + 1 < g && !context_.plan_blocked; ++i)
     context_.plan_blocked = !path_grid_.free(local_plan_[i].x_m, local_plan_[i].y_m);
@@ -231,7 +233,7 @@ PlanningResult DwaPlanner::computeVelocity(const Pose2D& robot, const BodyVeloci
   }
   out.chosen = best;
   out.cost = best_cost;
-  out.command = {rollouts_.v_sample[best], rollouts_.w_sample[best]};
+  out.command = {rollouts_.commandV(best), rollouts_.commandW(best)};
   out.status = PlannerStatus::kFollowing;
   return out;
 }

@@ -22,6 +22,7 @@ LocalGrid::LocalGrid(std::shared_ptr<const OccupancyMap> map, const LocalGridPar
   for (int j = 0; j < map_->height(); ++j)
     for (int i = 0; i < map_->width(); ++i) static_.at<std::uint8_t>(j, i) = map_->occupied(i, j) ? 255 : 0;
   marks_ = cv::Mat::zeros(map_->height(), map_->width(), CV_8U);
+  guard_ = cv::Mat::zeros(map_->height(), map_->width(), CV_8U);
   window_cells_ = static_cast<int>(std::ceil(params_.window_m / map_->resolution()));
   field_.resize(window_cells_, window_cells_, map_->resolution());
 }
@@ -32,20 +33,39 @@ void LocalGrid::addScan(const Pose2D& sensor, const LaserScanData& scan) {
   const OccupancyMap& m = *map_;
   const int si = m.cellX(sensor.x_m), sj = m.cellY(sensor.y_m);
   if (!m.inside(si, sj)) return;
-  for (std::size_t k = 0; k < scan.ranges.size(); ++k) {
+  // The end cell of ray k, and whether it is a hit that marks.
+  const auto end = [&](std::size_t k, int& ei, int& ej) {
     const float r = scan.ranges[k];
-    if (std::isnan(r)) continue;
-    const bool hit = std::isfinite(r) && r <= params_.obstacle_range_m;
     const double reach = std::min(std::isfinite(r) ? static_cast<double>(r) : params_.raytrace_range_m, params_.raytrace_range_m);
     const double a = sensor.yaw_rad + scan.angle_min_rad + k * scan.angle_increment_rad;
-    const int ei = m.cellX(sensor.x_m + reach * std::cos(a)), ej = m.cellY(sensor.y_m + reach * std::sin(a));
-    // Clear the cells the ray crossed (not the hit cell), then mark the hit. LineIterator clips
-    // the ray to the grid.
+    ei = m.cellX(sensor.x_m + reach * std::cos(a)), ej = m.cellY(sensor.y_m + reach * std::sin(a));
+    return std::isfinite(r) && r <= params_.obstacle_range_m && m.inside(ei, ej);
+  };
+  // A ray that grazes a face crosses cells of that face that its neighbours hit: the cells
+  // around this scan's hits are guarded from clearing, so faces seen at a shallow angle stay.
+  const auto guard = [&](int ei, int ej, std::uint8_t value) {
+    for (int dj = -1; dj <= 1; ++dj)
+      for (int di = -1; di <= 1; ++di)
+        if (m.inside(ei + di, ej + dj)) guard_.at<std::uint8_t>(ej + dj, ei + di) = value;
+  };
+  int ei = 0, ej = 0;
+  for (std::size_t k = 0; k < scan.ranges.size(); ++k)
+    if (!std::isnan(scan.ranges[k]) && end(k, ei, ej)) guard(ei, ej, 255);
+  for (std::size_t k = 0; k < scan.ranges.size(); ++k) {
+    if (std::isnan(scan.ranges[k])) continue;
+    const bool hit = end(k, ei, ej);
+    // Clear the unguarded cells the ray crossed (not the hit cell). LineIterator clips the ray
+    // to the grid.
     cv::LineIterator line(marks_, cv::Point(si, sj), cv::Point(ei, ej), 8);
-    const bool end_inside = m.inside(ei, ej);
-    for (int n = 0; n < line.count - (hit && end_inside ? 1 : 0); ++n, ++line) **line = 0;
-    if (hit && end_inside) marks_.at<std::uint8_t>(ej, ei) = 255;
+    cv::LineIterator guarded(guard_, cv::Point(si, sj), cv::Point(ei, ej), 8);
+    for (int n = 0; n < line.count - (hit ? 1 : 0); ++n, ++line, ++guarded)
+      if (**guarded == 0) **line = 0;
   }
+  for (std::size_t k = 0; k < scan.ranges.size(); ++k)
+    if (!std::isnan(scan.ranges[k]) && end(k, ei, ej)) {
+      marks_.at<std::uint8_t>(ej, ei) = 255;
+      guard(ei, ej, 0);
+    }
 }
 
 void LocalGrid::update(double robot_x_m, double robot_y_m) {

@@ -61,13 +61,21 @@ EnergyPredictor parseEnergyPredictor(const std::string& text, const std::string&
 }
 
 EnergyNormalization parseEnergyNormalization(const std::string& text, const std::string& field) {
+  if (text == "to_goal") return EnergyNormalization::kToGoal;
   if (text == "per_horizon") return EnergyNormalization::kPerHorizon;
   if (text == "per_metre") return EnergyNormalization::kPerMetre;
-  throw InvalidInput(field, "'" + text + "'", "per_horizon or per_metre");
+  throw InvalidInput(field, "'" + text + "'", "to_goal, per_horizon or per_metre");
 }
 
 const char* toString(EnergyPredictor p) { return p == EnergyPredictor::kMlp ? "mlp" : "physics"; }
-const char* toString(EnergyNormalization n) { return n == EnergyNormalization::kPerHorizon ? "per_horizon" : "per_metre"; }
+const char* toString(EnergyNormalization n) {
+  switch (n) {
+    case EnergyNormalization::kToGoal: return "to_goal";
+    case EnergyNormalization::kPerHorizon: return "per_horizon";
+    case EnergyNormalization::kPerMetre: return "per_metre";
+  }
+  return "?";
+}
 
 PlannerParams loadPlannerParams(const std::string& path) {
   const YamlReader y = YamlReader::fromFile(path);
@@ -77,7 +85,7 @@ PlannerParams loadPlannerParams(const std::string& path) {
                "forward_point_distance", "forward_velocity_scale", "energy_scale", "footprint_padding",
                "inflation_radius", "cost_scaling_factor", "oscillation_reset_dist", "oscillation_reset_angle",
                "xy_goal_tolerance", "yaw_goal_tolerance", "latch_xy_goal_tolerance", "prune_plan", "energy_predictor",
-               "energy_normalization", "energy_model_path", "no_valid_patience_s"});
+               "energy_normalization", "energy_model_path", "no_valid_patience_s", "use_dwa"});
   PlannerParams p;
   const auto num = [&](const char* k, double& v) { v = y.number(k, v); };
   num("max_vel_x", p.max_vel_x);
@@ -115,6 +123,7 @@ PlannerParams loadPlannerParams(const std::string& path) {
   num("no_valid_patience_s", p.no_valid_patience_s);
   p.latch_xy_goal_tolerance = y.flag("latch_xy_goal_tolerance", p.latch_xy_goal_tolerance);
   p.prune_plan = y.flag("prune_plan", p.prune_plan);
+  p.use_dwa = y.flag("use_dwa", p.use_dwa);
   p.energy_predictor = parseEnergyPredictor(y.text("energy_predictor", toString(p.energy_predictor)), y.where("energy_predictor"));
   p.energy_normalization = parseEnergyNormalization(y.text("energy_normalization", toString(p.energy_normalization)),
                                                     y.where("energy_normalization"));

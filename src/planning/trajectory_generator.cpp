@@ -34,11 +34,15 @@ void TrajectoryGenerator::generate(const Pose2D& pose, const BodyVelocity& u0, R
   const double period = 1.0 / p.controller_frequency;
   const double dt = p.stepDt();
   out.dt = static_cast<float>(dt);
-  // V_s ∩ V_d: the dynamic window over one control period, within the limits.
-  const double v_lo = std::max(p.min_vel_x, u0.v_mps - p.acc_lim_x * period);
-  const double v_hi = std::max(v_lo, std::min(p.max_vel_x, u0.v_mps + p.acc_lim_x * period));
-  const double w_lo = std::max(-p.max_vel_theta, u0.omega_rps - p.acc_lim_theta * period);
-  const double w_hi = std::max(w_lo, std::min(p.max_vel_theta, u0.omega_rps + p.acc_lim_theta * period));
+  out.period = static_cast<float>(period);
+  out.v0 = static_cast<float>(u0.v_mps);
+  out.w0 = static_cast<float>(u0.omega_rps);
+  // V_s ∩ V_d: what the acceleration limits reach within one period (use_dwa) or the horizon.
+  const double reach = p.use_dwa ? period : p.sim_time;
+  const double v_lo = std::max(p.min_vel_x, u0.v_mps - p.acc_lim_x * reach);
+  const double v_hi = std::max(v_lo, std::min(p.max_vel_x, u0.v_mps + p.acc_lim_x * reach));
+  const double w_lo = std::max(-p.max_vel_theta, u0.omega_rps - p.acc_lim_theta * reach);
+  const double w_hi = std::max(w_lo, std::min(p.max_vel_theta, u0.omega_rps + p.acc_lim_theta * reach));
   double vs[200], ws[400];
   linspace(v_lo, v_hi, p.vx_samples, vs);
   linspace(w_lo, w_hi, p.vth_samples, ws);
@@ -50,29 +54,29 @@ void TrajectoryGenerator::generate(const Pose2D& pose, const BodyVelocity& u0, R
       out.v_sample[k] = static_cast<float>(vs[i]);
       out.w_sample[k] = static_cast<float>(w);
     }
-  // Ramp: reach the sample after one control period (at most the limits' acceleration), then hold.
-  out.ramp_steps = std::max(1, static_cast<int>(std::ceil(period / dt - 1e-9)));
-  out.ramp_steps = std::min(out.ramp_steps, ns);
-  out.ramp_fraction.resize(out.ramp_steps);  // no-op after the first cycle
-  for (int k = 0; k < out.ramp_steps; ++k) out.ramp_fraction[k] = static_cast<float>(std::min(1.0, (k + 0.5) * dt / period));
-  const float inv_period = static_cast<float>(1.0 / period);
-  out.v_accel = (out.v_sample - static_cast<float>(u0.v_mps)) * inv_period;
-  out.w_accel = (out.w_sample - static_cast<float>(u0.omega_rps)) * inv_period;
+  // Ramp: v and ω reach the sample together at constant acceleration, within the limits and not
+  // sooner than one period; then the sample is held.
+  const float v0 = out.v0, w0 = out.w0;
+  const auto dv = out.v_sample - v0, dw = out.w_sample - w0;
+  out.ramp_s = (dv.abs() / static_cast<float>(p.acc_lim_x)).max(dw.abs() / static_cast<float>(p.acc_lim_theta)).max(out.period);
+  out.v_accel = dv / out.ramp_s;
+  out.w_accel = dw / out.ramp_s;
 
   out.x.col(0).setConstant(static_cast<float>(pose.x_m));
   out.y.col(0).setConstant(static_cast<float>(pose.y_m));
   out.yaw.col(0).setConstant(static_cast<float>(pose.yaw_rad));
   out.arc_length.setZero();
   const float fdt = static_cast<float>(dt);
+  // Mean velocity over step k of u(t) = u0 + a min(t, T): with G(t) = ∫0^t min(s, T) ds
+  // (t²/2 before T, T t − T²/2 after), the mean is u0 + a (G(t1) − G(t0)) / dt.
+  const auto ramp = out.ramp_s;
   for (int k = 0; k < ns; ++k) {
-    if (k < out.ramp_steps) {  // mean velocity over the step on the linear ramp
-      const float f = out.ramp_fraction[k];
-      out.v.col(k) = static_cast<float>(u0.v_mps) + f * (out.v_sample - static_cast<float>(u0.v_mps));
-      out.w.col(k) = static_cast<float>(u0.omega_rps) + f * (out.w_sample - static_cast<float>(u0.omega_rps));
-    } else {
-      out.v.col(k) = out.v_sample;
-      out.w.col(k) = out.w_sample;
-    }
+    const float t0 = k * fdt, t1 = (k + 1) * fdt;
+    const auto g0 = (ramp >= t0).select(Eigen::ArrayXf::Constant(nb, 0.5f * t0 * t0), ramp * t0 - 0.5f * ramp * ramp);
+    const auto g1 = (ramp >= t1).select(Eigen::ArrayXf::Constant(nb, 0.5f * t1 * t1), ramp * t1 - 0.5f * ramp * ramp);
+    const auto reached = (g1 - g0) / fdt;  // mean of min(t, T) over the step
+    out.v.col(k) = v0 + out.v_accel * reached;
+    out.w.col(k) = w0 + out.w_accel * reached;
     // Exact circular arc over the step: Δx = v/ω (sin(θ+ωdt) − sin θ), Δy = −v/ω (cos(θ+ωdt) − cos θ);
     // written with the chord so that ω → 0 needs no special case: chord = v dt sinc(ω dt / 2).
     const auto th = out.yaw.col(k);

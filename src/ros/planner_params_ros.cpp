@@ -33,6 +33,7 @@ namespace edwa::ros_conv {
   X(yaw_goal_tolerance) \
   X(latch_xy_goal_tolerance) \
   X(prune_plan) \
+  X(use_dwa) \
   X(no_valid_patience_s)
 
 PlannerParams plannerParams(const ros::NodeHandle& nh, const PlannerParams& base) {

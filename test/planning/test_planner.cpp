@@ -92,6 +92,65 @@ TEST(TrajectoryGenerator, SamplesTheDynamicWindowAndIntegratesArcsExactly) {
   EXPECT_GE(r.v_sample.minCoeff(), 0.0f);
 }
 
+TEST(TrajectoryGenerator, WithoutDwaRampsAcrossTheHorizonAndCommandsOnePeriodAhead) {
+  PlannerParams p = params();
+  p.use_dwa = false;
+  const TrajectoryGenerator gen(p);
+  Rollouts r;
+  gen.generate({0, 0, 0}, {0.0, 0.0}, r);
+  const double period = 1.0 / p.controller_frequency, horizon = r.steps * r.dt;
+  EXPECT_FLOAT_EQ(r.v_sample.maxCoeff(), p.max_vel_x);  // reachable within sim_time
+  int full = -1;
+  for (int b = 0; b < r.batch; ++b)
+    if (r.w_sample[b] == 0.0f && r.v_sample[b] == r.v_sample.maxCoeff()) full = b;
+  ASSERT_GE(full, 0);
+  const double t_ramp = p.max_vel_x / p.acc_lim_x;  // 0 → max at the limit
+  EXPECT_NEAR(r.ramp_s[full], t_ramp, 1e-6);
+  EXPECT_NEAR(r.commandV(full), p.acc_lim_x * period, 1e-6);  // the profile one period ahead
+  EXPECT_NEAR(r.arc_length[full], 0.5 * p.acc_lim_x * t_ramp * t_ramp + p.max_vel_x * (horizon - t_ramp), 1e-4);
+  EXPECT_NEAR(r.x(full, r.steps), r.arc_length[full], 1e-4);
+  // No ramp is quicker than one period or steeper than the limits.
+  EXPECT_GE(r.ramp_s.minCoeff(), period - 1e-6);
+  EXPECT_LE(r.v_accel.abs().maxCoeff(), p.acc_lim_x + 1e-4);
+  EXPECT_LE(r.w_accel.abs().maxCoeff(), p.acc_lim_theta + 1e-4);
+  // With the dynamic window every ramp lasts exactly one period and the command is the sample.
+  p.use_dwa = true;
+  TrajectoryGenerator(p).generate({0, 0, 0}, {0.3, 0.1}, r);
+  EXPECT_NEAR(r.ramp_s.maxCoeff(), period, 1e-6);
+  for (int b = 0; b < r.batch; b += 37) EXPECT_NEAR(r.commandV(b), r.v_sample[b], 1e-6);
+}
+
+TEST(LocalGrid, AFaceSeenAtAGrazingAngleKeepsItsCells) {
+  // An open 10 × 5 m map; the lidar at (1, 1) looking along +x sees a wall along y ≈ 2 from the
+  // side, at angles down to ~15°. Two scans put the wall in neighbouring cell rows (range noise):
+  // the second scan's rays cross the first scan's row on their way, at a grazing angle, just
+  // before their own hits. The face is still there, so the first row must stay marked.
+  auto map = std::make_shared<const OccupancyMap>(200, 100, 0.05, 0.0, 0.0,
+                                                  std::vector<OccupancyMap::Cell>(200 * 100, OccupancyMap::Cell::kFree));
+  LocalGridParams gp;
+  gp.window_m = 10.0;
+  LocalGrid grid(map, gp);
+  const auto wallScan = [](double wall_y) {
+    LaserScanData scan;
+    scan.angle_min_rad = 0.25;
+    scan.angle_increment_rad = 0.0025;
+    for (int k = 0; k < 500; ++k) scan.ranges.push_back(static_cast<float>((wall_y - 1.0) / std::sin(scan.angle_min_rad + k * scan.angle_increment_rad)));
+    return scan;
+  };
+  const auto rowMarks = [&](double y) {
+    grid.update(5.0, 2.5);
+    int n = 0;
+    for (double x = 1.525; x < 4.0; x += 0.05) n += grid.field().clearance(x, y) <= 0.0f;
+    return n;
+  };
+  grid.addScan({1.0, 1.0, 0.0}, wallScan(2.02));  // row y ∈ [2.00, 2.05)
+  const int first = rowMarks(2.025);
+  EXPECT_EQ(first, 50);
+  grid.addScan({1.0, 1.0, 0.0}, wallScan(2.07));  // the next row up
+  EXPECT_EQ(rowMarks(2.075), 50);
+  EXPECT_EQ(rowMarks(2.025), first);
+}
+
 TEST(ObstacleCritic, RejectsCollidingRolloutsAndKeepsFreeOnes) {
   Floor floor(10, 6);
   floor.box(2.6, 2.6, 3.2, 3.4);  // a box 0.6 m ahead of the SGV's front bumper
@@ -191,6 +250,32 @@ TEST(DwaPlanner, LeftOrRightAroundAnObstacleFollowsTheLoadsSide) {
     const double offset = passOffset(planner, floor, {2.0, line, 0.0}, 6.3, line, 400);
     EXPECT_GT(std::copysign(1.0, side) * offset, 0.5) << "load at y = " << side << " m: passed at " << offset << " m";
     EXPECT_TRUE(planner.goalReached());
+  }
+}
+
+// The to_goal energy term is an estimate of the energy left to the goal, so a strong weight (here
+// over three times config/planner.yaml's) does not make standing still, braking or crawling up to
+// the goal look cheap. Known limit: with the DWA window from rest, every candidate is a crawl held
+// over sim_time, and from about 20x the default weight the crawl's per-second losses make standing
+// look cheaper; the planner then waits at rest (mission_bench's delta sweep stays well below).
+TEST(DwaPlanner, AHeavyEnergyWeightStillStartsCruisesAndArrives) {
+  Floor floor(14, 6);
+  PlannerParams p = params();
+  p.energy_scale = 10.0;
+  for (const bool use_dwa : {true, false}) {
+    p.use_dwa = use_dwa;
+    DwaPlanner planner(p, cfg().vehicle("table2_sgv"), cfg(), physics());
+    planner.setLoad(composeLoads(cfg().vehicle("table2_sgv"), {BoxLoad{68, 0.4, 0.3, 0.25, 0.2, 0.1, 0.125}}).inertial, true);
+    ASSERT_TRUE(planner.setPlan(straightPlan(1.0, 9.0, 3.0), nullptr));
+    // From rest it moves off.
+    PlanningResult r = planner.computeVelocity({1.0, 3.0, 0.0}, {0.0, 0.0}, floor);
+    EXPECT_GT(r.command.v_mps, 0.04) << "use_dwa " << use_dwa;
+    // Cruising on a straight plan it holds its speed.
+    r = planner.computeVelocity({4.0, 3.0, 0.0}, {p.max_vel_x, 0.0}, floor);
+    EXPECT_GE(r.command.v_mps, p.max_vel_x - 1e-6) << "use_dwa " << use_dwa;
+    // And it drives all the way to the goal.
+    passOffset(planner, floor, {1.0, 3.0, 0.0}, 5.0, 3.0, 400);
+    EXPECT_TRUE(planner.goalReached()) << "use_dwa " << use_dwa;
   }
 }
 

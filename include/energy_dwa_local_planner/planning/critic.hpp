@@ -26,6 +26,10 @@ struct PlanningContext {
   // window, thinned to ≥ 0.1 m spacing; its last point is the local goal.
   const std::vector<Pose2D>* local_plan = nullptr;
   Pose2D local_goal;
+  // The local goal is the plan's goal (not just where the plan leaves the window); a rollout that
+  // comes within goal_tolerance_m of it has arrived there.
+  bool goal_is_final = false;
+  double goal_tolerance_m = 0.1;
   // Distances through free space to the local plan and to the local goal (dwa's path/goal grids).
   const GridDistance* path_distance = nullptr;
   const GridDistance* goal_distance = nullptr;

@@ -25,7 +25,8 @@ struct LocalGridParams {
 class LocalGrid final : public CostmapView {
  public:
   LocalGrid(std::shared_ptr<const OccupancyMap> map, const LocalGridParams& params);
-  // Marks the hit of each ray (within obstacle_range) and clears the cells it passed.
+  // Marks the hit of each ray (within obstacle_range) and clears the cells it passed, except
+  // those next to a hit of the same scan.
   void addScan(const Pose2D& sensor_pose, const LaserScanData& scan);
   void clearObstacles();
   void update(double robot_x_m, double robot_y_m) override;
@@ -39,6 +40,7 @@ class LocalGrid final : public CostmapView {
   LocalGridParams params_;
   cv::Mat static_;  // CV_8U over the whole map, row j = map row j (y up), 255 = occupied
   cv::Mat marks_;   // CV_8U lidar obstacle layer, same geometry
+  cv::Mat guard_;   // CV_8U, non-zero around the current scan's hits while it is applied
   ObstacleField field_;
   int window_cells_ = 160;
 };

@@ -8,7 +8,7 @@
 namespace edwa {
 
 enum class EnergyPredictor { kMlp, kPhysics };
-enum class EnergyNormalization { kPerHorizon, kPerMetre };
+enum class EnergyNormalization { kToGoal, kPerHorizon, kPerMetre };
 
 struct PlannerParams {
   // --- robot limits (m/s, rad/s, m/s², rad/s²)
@@ -26,7 +26,11 @@ struct PlannerParams {
   double sim_dt = 0.05;             // s, rollout step (shortened to respect sim_granularity)
   int vx_samples = 20;
   int vth_samples = 40;
-  double controller_frequency = 20.0;  // Hz: the dynamic window spans one period (use_dwa)
+  double controller_frequency = 20.0;  // Hz, the planning rate (one control period = 1/f)
+  // true: dwa_local_planner's dynamic window, velocities reachable within one control period;
+  // false: those reachable within sim_time, each rollout accelerating to its sample at the limits
+  // (base_local_planner's trajectory rollout) — a realistic profile from a standstill.
+  bool use_dwa = true;
   // --- cost weights (dwa_local_planner's, same scaling: metres for distances, 0-254 for costs)
   double path_distance_bias = 32.0;
   double goal_distance_bias = 24.0;
@@ -48,7 +52,7 @@ struct PlannerParams {
   bool prune_plan = true;
   // --- energy critic
   EnergyPredictor energy_predictor = EnergyPredictor::kMlp;
-  EnergyNormalization energy_normalization = EnergyNormalization::kPerMetre;
+  EnergyNormalization energy_normalization = EnergyNormalization::kToGoal;
   std::string energy_model_path;          // model 2 file ('' = models/model2_extended.json)
   // --- stopping safely (planner_node and the plugin)
   double no_valid_patience_s = 2.0;       // abort after this long without a valid trajectory

@@ -1,12 +1,15 @@
 // TrajectoryGenerator: the velocity search space V_r = V_s ∩ V_a ∩ V_d of eq. 7 and the rollouts.
 //   V_s: the robot's limits (min/max_vel_x, max_vel_theta);
-//   V_d: the dynamic window, velocities reachable from the current one within one control period
-//        at the acceleration limits (dwa_local_planner's use_dwa);
+//   V_d: the dynamic window, velocities reachable from the current one at the acceleration
+//        limits within one control period (use_dwa, dwa_local_planner's default) or within the
+//        horizon (use_dwa false, base_local_planner's trajectory rollout);
 //   V_a: admissible velocities, those from which the robot can brake to a stop before the first
 //        collision on their arc; applied by the obstacle critic, which knows the collisions.
 // vx_samples × vth_samples samples span the window (ω = 0 included whenever it is inside it);
-// each trajectory ramps from the current velocity to its sample over one control period at
-// constant acceleration, then holds it (Fox et al.), integrated exactly as circular arcs.
+// each trajectory ramps from the current velocity to its sample at constant acceleration — v and ω
+// together, within the limits, over at least one control period — then holds it (Fox et al.),
+// integrated as circular arcs (exact once held). The planner commands the profile's velocity one
+// period ahead, so the robot drives what was scored.
 #pragma once
 
 #include "energy_dwa_local_planner/common/pose2d.hpp"
