@@ -39,7 +39,7 @@ generate_dynamic_reconfigure_options(cfg/EnergyDWAPlanner.cfg)
 
 catkin_package(
   INCLUDE_DIRS include
-  LIBRARIES edwa_core edwa_sim edwa_estimation edwa_planning
+  LIBRARIES edwa_core edwa_sim edwa_estimation edwa_planning edwa_mission
   CATKIN_DEPENDS ${EDWA_ROS_COMPONENTS} message_runtime
 )
 
@@ -130,6 +130,13 @@ target_link_libraries(edwa_planning PUBLIC edwa_core edwa_sim opencv_core opencv
 target_compile_definitions(edwa_planning PRIVATE EDWA_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 set_target_properties(edwa_planning PROPERTIES POSITION_INDEPENDENT_CODE ON)
 
+# Mission: the warehouse and lab missions on the simulator with the planner and estimator.
+add_library(edwa_mission src/mission/mission_runner.cpp)
+target_include_directories(edwa_mission PUBLIC
+  $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}/include>)
+target_link_libraries(edwa_mission PUBLIC edwa_planning edwa_estimation edwa_sim)
+set_target_properties(edwa_mission PROPERTIES POSITION_INDEPENDENT_CODE ON)
+
 # -----------------------------------------------------------------------------------------------
 # Tools
 # -----------------------------------------------------------------------------------------------
@@ -138,6 +145,9 @@ target_link_libraries(fig4_demo edwa_core)
 add_executable(estimator_bench src/tools/estimator_bench.cpp)
 target_link_libraries(estimator_bench edwa_sim edwa_estimation)
 target_compile_definitions(estimator_bench PRIVATE EDWA_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+add_executable(mission_bench src/tools/mission_bench.cpp)
+target_link_libraries(mission_bench edwa_mission)
+target_compile_definitions(mission_bench PRIVATE EDWA_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 add_executable(sim_bench src/tools/sim_bench.cpp)
 target_link_libraries(sim_bench edwa_sim)
 target_compile_definitions(sim_bench PRIVATE EDWA_SOURCE_DIR="${PROJECT_SOURCE_DIR}")

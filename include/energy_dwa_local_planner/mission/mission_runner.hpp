@@ -1,0 +1,96 @@
+// MissionRunner: drives a scenario section by section on the simulator with the planner core and
+// the load estimator, headless and deterministic (issue 7). At each station it sets the section's
+// loads, estimates them from the first motion, plans at the controller frequency (20 Hz) and
+// steps the physics at 1 kHz. One variant per run: the general DWA (δ = 0), or the energy-aware
+// DWA with the estimated, the nominal (unloaded) or the true (oracle) load, with either torque
+// predictor.
+#pragma once
+
+#include <cstdint>
+#include <functional>
+#include <string>
+#include <vector>
+
+#include "energy_dwa_local_planner/estimation/estimation_session.hpp"
+#include "energy_dwa_local_planner/estimation/least_squares_estimator.hpp"
+#include "energy_dwa_local_planner/planning/local_grid.hpp"
+#include "energy_dwa_local_planner/planning/planner_params.hpp"
+#include "energy_dwa_local_planner/sgv_config.hpp"
+#include "energy_dwa_local_planner/sim/scenario.hpp"
+#include "energy_dwa_local_planner/sim/sim_params.hpp"
+
+namespace edwa {
+
+enum class LoadKnowledge { kNominal, kEstimated, kOracle };
+const char* toString(LoadKnowledge k);
+
+struct MissionVariant {
+  std::string name;                // E0, E, E-nominal, E-oracle, ...
+  double energy_scale = 0.0;       // δ of eq. 9
+  EnergyPredictor predictor = EnergyPredictor::kPhysics;
+  LoadKnowledge load = LoadKnowledge::kEstimated;
+};
+
+struct SectionResult {
+  std::string name, from, to;
+  double total_mass_kg = 0;
+  double load_com_x_m = 0, load_com_y_m = 0;     // CoM_l of the loads
+  double real_com_x_m = 0, real_com_y_m = 0;     // CoM_g
+  double est_mass_kg = 0, est_com_x_m = 0, est_com_y_m = 0;
+  std::string est_quality = "none";
+  double est_time_s = 0;                         // motion time until the estimate
+  double time_s = 0, distance_m = 0, energy_j = 0;
+  double energy_right_j = 0, energy_left_j = 0;
+  double dod_end = 0;                            // battery depth of discharge at the section's end
+  int collisions = 0;
+  bool success = false;
+  std::string reason;                            // why it failed ('' on success)
+  double route_length_m = 0;                     // the waypoints' polyline
+};
+
+struct TraceSample {
+  float t, x, y, v, w, p_right, p_left;
+  int section;
+};
+
+struct MissionResult {
+  MissionVariant variant;
+  std::uint64_t seed = 0;
+  std::vector<SectionResult> sections;
+  std::vector<TraceSample> trace;  // 10 Hz
+  double wall_s = 0;
+  double planner_cycle_median_ms = 0;
+  double totalEnergyJ() const;
+  double totalTimeS() const;
+  double totalDistanceM() const;
+  int totalCollisions() const;
+  int failedSections() const;
+};
+
+struct MissionOptions {
+  double controller_frequency_hz = 20.0;
+  NoiseType noise = NoiseType::kType1;
+  double section_timeout_factor = 4.0;   // timeout = factor × route length / 0.5 m/s + 20 s
+  LocalGridParams grid;
+  LeastSquaresParams estimator;
+  SessionParams session;
+};
+
+class MissionRunner {
+ public:
+  MissionRunner(const SgvConfig& sgv, const SimParams& sim, const PlannerParams& planner, const Scenario& scenario,
+                const MissionOptions& options);
+  // Runs every section; a failed section is reported with its reason and the next one starts at
+  // its station. Progress lines go to `progress` when set.
+  MissionResult run(const MissionVariant& variant, std::uint64_t seed,
+                    const std::function<void(const std::string&)>& progress = {}) const;
+
+ private:
+  SgvConfig sgv_;
+  SimParams sim_;
+  PlannerParams planner_;
+  Scenario scenario_;
+  MissionOptions options_;
+};
+
+}  // namespace edwa

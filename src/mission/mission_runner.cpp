@@ -1,0 +1,238 @@
+#include "energy_dwa_local_planner/mission/mission_runner.hpp"
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+
+#include "energy_dwa_local_planner/common/invalid_input.hpp"
+#include "energy_dwa_local_planner/estimation/estimation_session.hpp"
+#include "energy_dwa_local_planner/planning/dwa_planner.hpp"
+#include "energy_dwa_local_planner/planning/torque_predictor_factory.hpp"
+#include "energy_dwa_local_planner/sim/sgv_simulator.hpp"
+
+namespace edwa {
+
+const char* toString(LoadKnowledge k) {
+  switch (k) {
+    case LoadKnowledge::kNominal: return "nominal";
+    case LoadKnowledge::kEstimated: return "estimated";
+    case LoadKnowledge::kOracle: return "oracle";
+  }
+  return "?";
+}
+
+double MissionResult::totalEnergyJ() const {
+  double s = 0;
+  for (const auto& r : sections) s += r.energy_j;
+  return s;
+}
+double MissionResult::totalTimeS() const {
+  double s = 0;
+  for (const auto& r : sections) s += r.time_s;
+  return s;
+}
+double MissionResult::totalDistanceM() const {
+  double s = 0;
+  for (const auto& r : sections) s += r.distance_m;
+  return s;
+}
+int MissionResult::totalCollisions() const {
+  int s = 0;
+  for (const auto& r : sections) s += r.collisions;
+  return s;
+}
+int MissionResult::failedSections() const {
+  int s = 0;
+  for (const auto& r : sections) s += !r.success;
+  return s;
+}
+
+MissionRunner::MissionRunner(const SgvConfig& sgv, const SimParams& sim, const PlannerParams& planner,
+                             const Scenario& scenario, const MissionOptions& options)
+    : sgv_(sgv), sim_(sim), planner_(planner), scenario_(scenario), options_(options) {
+  planner_.validate();
+  options_.grid.validate();
+  options_.estimator.validate();
+  options_.session.validate();
+  requirePositive(options_.controller_frequency_hz, "mission.controller_frequency_hz");
+  requirePositive(options_.section_timeout_factor, "mission.section_timeout_factor");
+  if (std::abs(1000.0 / options_.controller_frequency_hz - std::round(1000.0 / options_.controller_frequency_hz)) > 1e-9)
+    throw InvalidInput("mission.controller_frequency_hz", formatNumber(options_.controller_frequency_hz),
+                       "a rate whose period is a whole number of milliseconds");
+}
+
+MissionResult MissionRunner::run(const MissionVariant& variant, std::uint64_t seed,
+                                 const std::function<void(const std::string&)>& progress) const {
+  const auto wall_start = std::chrono::steady_clock::now();
+  MissionResult out;
+  out.variant = variant;
+  out.seed = seed;
+  const VehicleSpec& vehicle = sgv_.vehicle(scenario_.vehicle);
+  auto map = std::make_shared<const OccupancyMap>(OccupancyMap::load(scenario_.map_path));
+  SimParams sp = sim_;
+  sp.seed = seed;
+  sp.sensors.noise = options_.noise;
+  sp.lidar.enabled = true;
+  SgvSimulator sim(sgv_, sp, vehicle, map, scenario_.obstacles);
+  PlannerParams pp = planner_;
+  pp.energy_scale = variant.energy_scale;
+  pp.energy_predictor = variant.predictor;
+  pp.controller_frequency = options_.controller_frequency_hz;
+  DwaPlanner planner(pp, vehicle, sgv_, makeTorquePredictor(pp, vehicle, sgv_));
+  LocalGrid grid(map, options_.grid);
+  EstimationSession session(options_.session,
+                            std::make_unique<LeastSquaresEstimator>(options_.estimator, vehicle, sgv_.resistance));
+  std::vector<double> cycle_ms;
+  cycle_ms.reserve(8192);
+
+  // Chunks of 10 ms: the estimator samples every 20 ms (the controller's rate), the planner runs
+  // every 1/f (50 ms at 20 Hz), the physics at 1 kHz inside.
+  constexpr double kChunk = 0.01;
+  const int plan_every = static_cast<int>(std::lround(1.0 / (options_.controller_frequency_hz * kChunk)));
+  const int sample_every = static_cast<int>(std::lround(1.0 / (sp.control.rate_hz * kChunk)));
+  const double rho = sp.lidar.x_m, lidar_y = sp.lidar.y_m;
+
+  sim.reset(scenario_.start);
+  for (std::size_t k = 0; k < scenario_.sections.size(); ++k) {
+    const Section& s = scenario_.sections[k];
+    SectionResult r;
+    r.name = s.name, r.from = s.from, r.to = s.to;
+    const Pose2D start = scenario_.sectionStart(k);
+    r.route_length_m = s.routeLengthM(start);
+    if (k > 0 && std::hypot(sim.groundTruth().pose.x_m - start.x_m, sim.groundTruth().pose.y_m - start.y_m) > 0.5) {
+      sim.placeAt(start);  // the previous section failed away from its station: start this one there
+    }
+    sim.setSection(s.name);
+    try {
+      sim.setLoads(s.loads);
+    } catch (const InvalidInput& err) {
+      r.success = false;
+      r.reason = std::string("invalid load set: ") + err.what();
+      out.sections.push_back(r);
+      continue;
+    }
+    const LoadedVehicle& lv = sim.loadedVehicle();
+    r.total_mass_kg = lv.inertial.mass_kg;
+    r.load_com_x_m = lv.load_com_x_m, r.load_com_y_m = lv.load_com_y_m;
+    r.real_com_x_m = lv.inertial.com_x_m, r.real_com_y_m = lv.inertial.com_y_m;
+    switch (variant.load) {
+      case LoadKnowledge::kOracle: planner.setLoad(lv.inertial, true); break;
+      case LoadKnowledge::kNominal:
+      case LoadKnowledge::kEstimated: planner.useNominalLoad(); break;
+    }
+    session.start();
+
+    std::vector<Pose2D> plan{sim.groundTruth().pose};
+    for (const PlanarWaypoint& w : s.waypoints) plan.push_back({w.x_m, w.y_m, 0.0});
+    plan.back() = s.goal;
+    std::string why;
+    if (!planner.setPlan(plan, &why)) {
+      r.reason = "unusable plan: " + why;
+      out.sections.push_back(r);
+      continue;
+    }
+    grid.clearObstacles();
+    const double t0 = sim.time(), e0 = sim.power().total_energy_j;
+    const WheelPair m0 = sim.power().energy_j;
+    const int c0 = sim.collisions().events;
+    const double timeout = options_.section_timeout_factor * r.route_length_m / 0.5 + 20.0;
+    Pose2D last = sim.groundTruth().pose;
+    std::uint64_t last_scan = sim.scanSequence();
+    double invalid_since = -1.0;
+    BodyVelocity command{};
+    bool done = false;
+    for (int chunk = 0; !done; ++chunk) {
+      if (chunk % plan_every == 0) {
+        const GroundTruth g = sim.groundTruth();
+        if (sim.scanSequence() != last_scan) {
+          last_scan = sim.scanSequence();
+          const double c = std::cos(g.pose.yaw_rad), sn = std::sin(g.pose.yaw_rad);
+          grid.addScan({g.pose.x_m + c * rho - sn * lidar_y, g.pose.y_m + sn * rho + c * lidar_y, g.pose.yaw_rad + sp.lidar.yaw_rad},
+                       sim.scan());
+        }
+        grid.update(g.pose.x_m, g.pose.y_m);
+        const auto t_plan = std::chrono::steady_clock::now();
+        const PlanningResult res = planner.computeVelocity(g.pose, sim.odometry().velocity, grid);
+        cycle_ms.push_back(std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t_plan).count());
+        if (res.status == PlannerStatus::kGoalReached) {
+          r.success = true;
+          done = true;
+        } else if (!res.ok()) {
+          command = {};
+          if (invalid_since < 0) invalid_since = sim.time();
+          if (sim.time() - invalid_since > pp.no_valid_patience_s) {
+            r.reason = std::string(toString(res.status)) + " for " + formatNumber(pp.no_valid_patience_s) + " s at (" +
+                       formatNumber(std::round(g.pose.x_m * 100) / 100) + ", " + formatNumber(std::round(g.pose.y_m * 100) / 100) + ")";
+            done = true;
+          }
+        } else {
+          invalid_since = -1.0;
+          command = res.command;
+        }
+        if (sim.time() - t0 > timeout) {
+          r.reason = "timeout after " + formatNumber(std::round(timeout)) + " s";
+          done = true;
+        }
+        if (done) command = {};
+        sim.commandVelocity(command);
+      }
+      if (done) break;
+      try {
+        sim.run(kChunk);
+      } catch (const SimulationDiverged& err) {
+        r.reason = err.what();
+        break;
+      }
+      const GroundTruth g = sim.groundTruth();
+      r.distance_m += std::hypot(g.pose.x_m - last.x_m, g.pose.y_m - last.y_m);
+      last = g.pose;
+      if (chunk % sample_every == sample_every - 1 && session.state() != EstimationSession::State::kDone) {
+        if (session.add({sim.time(), sim.odometry().velocity, sim.wheels().effort_nm})) {
+          const LoadEstimate& e = session.result();
+          r.est_mass_kg = e.inertial.mass_kg, r.est_com_x_m = e.inertial.com_x_m, r.est_com_y_m = e.inertial.com_y_m;
+          r.est_quality = toString(e.quality);
+          r.est_time_s = session.motionTime();
+          if (variant.load == LoadKnowledge::kEstimated && e.quality != EstimateQuality::kBad) planner.setLoad(e.inertial, true);
+        }
+      }
+      if (chunk % 10 == 0) {
+        const PowerReadout p = sim.power();
+        out.trace.push_back({static_cast<float>(sim.time()), static_cast<float>(g.pose.x_m), static_cast<float>(g.pose.y_m),
+                             static_cast<float>(g.velocity.v_mps), static_cast<float>(g.velocity.omega_rps),
+                             static_cast<float>(p.power_w.right), static_cast<float>(p.power_w.left), static_cast<int>(k)});
+      }
+    }
+    r.time_s = sim.time() - t0;
+    const PowerReadout p = sim.power();
+    r.energy_j = p.total_energy_j - e0;
+    r.energy_right_j = p.energy_j.right - m0.right, r.energy_left_j = p.energy_j.left - m0.left;
+    r.dod_end = p.depth_of_discharge;
+    r.collisions = sim.collisions().events - c0;
+    if (r.collisions > 0) {
+      const CollisionReadout& c = sim.collisions();
+      r.reason += std::string(r.reason.empty() ? "" : "; ") + std::to_string(r.collisions) + " collision(s), the last with " +
+                  c.last_with + " at (" + formatNumber(std::round(c.last_x_m * 100) / 100) + ", " +
+                  formatNumber(std::round(c.last_y_m * 100) / 100) + ")";
+    }
+    // Stand at the station: brake to rest (not counted in the section).
+    sim.commandVelocity({0.0, 0.0});
+    sim.run(1.0);
+    out.sections.push_back(r);
+    if (progress) {
+      char line[256];
+      std::snprintf(line, sizeof line, "  %s %s: %s %.1f s %.1f m %.0f J%s%s", variant.name.c_str(), r.name.c_str(),
+                    r.success ? "ok" : "FAILED", r.time_s, r.distance_m, r.energy_j, r.reason.empty() ? "" : ": ",
+                    r.reason.c_str());
+      progress(line);
+    }
+  }
+  if (!cycle_ms.empty()) {
+    std::nth_element(cycle_ms.begin(), cycle_ms.begin() + cycle_ms.size() / 2, cycle_ms.end());
+    out.planner_cycle_median_ms = cycle_ms[cycle_ms.size() / 2];
+  }
+  out.wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - wall_start).count();
+  return out;
+}
+
+}  // namespace edwa

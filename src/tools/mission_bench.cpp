@@ -1,0 +1,144 @@
+// mission_bench: the warehouse mission (Table 2) or the lab experiment (Table 3) headless on the
+// simulator, for the general DWA and the energy-aware variants (issue 7). Writes
+// <out>/mission[_lab].json (per variant and repetition, per section) and <out>/mission[_lab]_trace.csv
+// (the first repetition of every variant at 10 Hz, for the figures); scripts/mission_report.py
+// turns them into the tables and the PNG figures.
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <fstream>
+#include <iostream>
+#include <sstream>
+
+#include "energy_dwa_local_planner/common/invalid_input.hpp"
+#include "energy_dwa_local_planner/mission/mission_runner.hpp"
+
+namespace edwa {
+namespace {
+
+std::string quoted(const std::string& s) {
+  std::string out = "\"";
+  for (char c : s) out += (c == '"' || c == '\\') ? std::string("\\") + c : std::string(1, c);
+  return out + "\"";
+}
+
+void usage() {
+  std::cout << "usage: mission_bench [--world warehouse|lab|PATH] [--repeat N] [--variants LIST] [--energy-scale D]\n"
+               "                     [--out-dir DIR] [--seed S]\n"
+               "  --world         scenario (default warehouse)\n"
+               "  --repeat        repetitions of each variant with different seeds (default 1)\n"
+               "  --variants      comma list of E0, E, E-nominal, E-oracle, E-mlp, E-mlp-nominal, E-mlp-oracle\n"
+               "                  (default: all; the mlp ones use model 2, the others the inverse dynamics)\n"
+               "  --energy-scale  delta of the energy-aware variants (default: config/planner.yaml's, else 1)\n"
+               "  --out-dir       where the JSON and trace go (default: the package's report/)\n";
+}
+
+int run(int argc, char** argv) {
+  std::string world = "warehouse", out_dir = std::string(EDWA_SOURCE_DIR) + "/report", list;
+  int repeat = 1;
+  double delta = -1.0;
+  std::uint64_t seed = 1;
+  for (int i = 1; i < argc; ++i) {
+    const std::string a = argv[i];
+    const auto next = [&]() -> std::string {
+      if (i + 1 >= argc) throw InvalidInput(a, "missing", "a value");
+      return argv[++i];
+    };
+    if (a == "--world") world = next();
+    else if (a == "--repeat") repeat = std::atoi(next().c_str());
+    else if (a == "--variants") list = next();
+    else if (a == "--energy-scale") delta = std::atof(next().c_str());
+    else if (a == "--out-dir") out_dir = next();
+    else if (a == "--seed") seed = std::strtoull(next().c_str(), nullptr, 10);
+    else if (a == "-h" || a == "--help") return usage(), 0;
+    else throw InvalidInput("argument", "'" + a + "'", "one of the options of --help");
+  }
+  if (repeat < 1) throw InvalidInput("--repeat", std::to_string(repeat), ">= 1");
+  const SgvConfig sgv = loadSgvConfig(defaultSgvConfigPath());
+  const SimParams sim = loadSimParams(defaultSimConfigPath());
+  const PlannerParams planner = loadPlannerParams(defaultPlannerConfigPath());
+  const Scenario sc = loadScenario(scenarioPath(world), sgv);
+  if (delta < 0) delta = planner.energy_scale > 0 ? planner.energy_scale : 1.0;
+  requireFinite(delta, "--energy-scale");
+
+  std::vector<MissionVariant> all = {
+      {"E0", 0.0, EnergyPredictor::kPhysics, LoadKnowledge::kNominal},
+      {"E", delta, EnergyPredictor::kPhysics, LoadKnowledge::kEstimated},
+      {"E-nominal", delta, EnergyPredictor::kPhysics, LoadKnowledge::kNominal},
+      {"E-oracle", delta, EnergyPredictor::kPhysics, LoadKnowledge::kOracle},
+      {"E-mlp", delta, EnergyPredictor::kMlp, LoadKnowledge::kEstimated},
+      {"E-mlp-nominal", delta, EnergyPredictor::kMlp, LoadKnowledge::kNominal},
+      {"E-mlp-oracle", delta, EnergyPredictor::kMlp, LoadKnowledge::kOracle}};
+  std::vector<MissionVariant> variants;
+  if (list.empty()) {
+    variants = all;
+  } else {
+    std::stringstream ss(list);
+    for (std::string name; std::getline(ss, name, ',');) {
+      const auto it = std::find_if(all.begin(), all.end(), [&](const MissionVariant& v) { return v.name == name; });
+      if (it == all.end()) throw InvalidInput("--variants", "'" + name + "'", "E0, E, E-nominal, E-oracle, E-mlp, E-mlp-nominal or E-mlp-oracle");
+      variants.push_back(*it);
+    }
+  }
+
+  const MissionRunner runner(sgv, sim, planner, sc, MissionOptions{});
+  const std::string stem = out_dir + "/mission" + (sc.name == "warehouse" ? "" : "_" + sc.name);
+  std::ofstream trace(stem + "_trace.csv");
+  if (!trace) throw InvalidInput("--out-dir", "'" + out_dir + "'", "a writable folder");
+  trace << "variant,section,t_s,x_m,y_m,v_mps,omega_rps,power_right_w,power_left_w\n";
+  std::ostringstream js;
+  js << "{\n  \"world\": " << quoted(sc.name) << ",\n  \"energy_scale\": " << delta << ",\n  \"repeat\": " << repeat
+     << ",\n  \"power_model\": " << quoted(toString(sgv.power_model)) << ",\n  \"runs\": [\n";
+  const auto start = std::chrono::steady_clock::now();
+  bool first_run = true;
+  for (const MissionVariant& v : variants) {
+    for (int rep = 0; rep < repeat; ++rep) {
+      std::fprintf(stderr, "%s, repetition %d/%d\n", v.name.c_str(), rep + 1, repeat);
+      const MissionResult m = runner.run(v, seed + rep, [](const std::string& line) { std::fprintf(stderr, "%s\n", line.c_str()); });
+      if (rep == 0)
+        for (const TraceSample& t : m.trace)
+          trace << v.name << ',' << sc.sections[static_cast<std::size_t>(t.section)].name << ',' << t.t << ',' << t.x << ','
+                << t.y << ',' << t.v << ',' << t.w << ',' << t.p_right << ',' << t.p_left << '\n';
+      js << (first_run ? "" : ",\n") << "    {\"variant\": " << quoted(v.name) << ", \"energy_scale\": " << v.energy_scale
+         << ", \"predictor\": " << quoted(toString(v.predictor)) << ", \"load\": " << quoted(toString(v.load))
+         << ", \"seed\": " << m.seed << ", \"wall_s\": " << m.wall_s << ", \"planner_cycle_median_ms\": "
+         << m.planner_cycle_median_ms << ",\n     \"sections\": [";
+      first_run = false;
+      for (std::size_t k = 0; k < m.sections.size(); ++k) {
+        const SectionResult& r = m.sections[k];
+        js << (k ? ",\n" : "\n") << "       {\"section\": " << quoted(r.name) << ", \"from\": " << quoted(r.from) << ", \"to\": "
+           << quoted(r.to) << ", \"total_mass_kg\": " << r.total_mass_kg << ", \"load_com_x_m\": " << r.load_com_x_m
+           << ", \"load_com_y_m\": " << r.load_com_y_m << ", \"real_com_x_m\": " << r.real_com_x_m << ", \"real_com_y_m\": "
+           << r.real_com_y_m << ", \"est_mass_kg\": " << r.est_mass_kg << ", \"est_com_x_m\": " << r.est_com_x_m
+           << ", \"est_com_y_m\": " << r.est_com_y_m << ", \"est_quality\": " << quoted(r.est_quality)
+           << ", \"est_time_s\": " << r.est_time_s << ", \"time_s\": " << r.time_s << ", \"distance_m\": " << r.distance_m
+           << ", \"route_length_m\": " << r.route_length_m << ", \"energy_j\": " << r.energy_j << ", \"energy_right_j\": "
+           << r.energy_right_j << ", \"energy_left_j\": " << r.energy_left_j << ", \"dod_end\": " << r.dod_end
+           << ", \"collisions\": " << r.collisions << ", \"success\": " << (r.success ? "true" : "false")
+           << ", \"reason\": " << quoted(r.reason) << "}";
+      }
+      js << "]}";
+      std::printf("%-14s rep %d: %7.1f s %7.1f m %8.0f J, %d collision(s), %d failed section(s), %.1f s wall, planner %.2f ms median\n",
+                  v.name.c_str(), rep + 1, m.totalTimeS(), m.totalDistanceM(), m.totalEnergyJ(), m.totalCollisions(),
+                  m.failedSections(), m.wall_s, m.planner_cycle_median_ms);
+    }
+  }
+  const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  js << "\n  ],\n  \"wall_s\": " << wall << "\n}\n";
+  std::ofstream(stem + ".json") << js.str();
+  std::printf("all variants in %.1f s wall; wrote %s.json and %s_trace.csv\n", wall, stem.c_str(), stem.c_str());
+  return 0;
+}
+
+}  // namespace
+}  // namespace edwa
+
+int main(int argc, char** argv) {
+  try {
+    return edwa::run(argc, argv);
+  } catch (const edwa::InvalidInput& err) {
+    std::cerr << "mission_bench: " << err.what() << "\n";
+    return 2;
+  }
+}
