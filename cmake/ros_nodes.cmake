@@ -2,6 +2,7 @@
 add_library(edwa_ros
   src/ros/conversions.cpp
   src/ros/estimator_node.cpp
+  src/ros/planner_debug.cpp
   src/ros/planner_node.cpp
   src/ros/planner_params_ros.cpp
   src/ros/sim_node.cpp

@@ -8,6 +8,7 @@
 #include "energy_dwa_local_planner/common/invalid_input.hpp"
 #include "energy_dwa_local_planner/planning/torque_predictor_factory.hpp"
 #include "energy_dwa_local_planner/ros/conversions.hpp"
+#include "energy_dwa_local_planner/ros/planner_debug.hpp"
 #include "energy_dwa_local_planner/ros/planner_params_ros.hpp"
 
 namespace edwa {
@@ -278,56 +279,10 @@ void PlannerNode::cycle(const ros::TimerEvent&) {
 }
 
 void PlannerNode::publishDebug(const Pose2D&, const PlanningResult& result) {
-  const Rollouts& r = planner_->rollouts();
-  if (result.chosen >= 0 && local_plan_pub_.getNumSubscribers() > 0) {
-    nav_msgs::Path path;
-    path.header.stamp = ros::Time::now();
-    path.header.frame_id = map_frame_;
-    for (int k = 0; k <= r.steps; ++k) {
-      geometry_msgs::PoseStamped p;
-      p.header = path.header;
-      p.pose = ros_conv::toPose({r.x(result.chosen, k), r.y(result.chosen, k), r.yaw(result.chosen, k)});
-      path.poses.push_back(p);
-    }
-    local_plan_pub_.publish(path);
-  }
-  if (markers_pub_.getNumSubscribers() == 0) return;
-  // Every 4th candidate as line segments, coloured green (cheap) to red (dear), rejected grey;
-  // once by total cost and once by predicted energy.
-  visualization_msgs::MarkerArray array;
-  const Critic* energy = planner_->critic("energy");
-  for (int which = 0; which < 2; ++which) {
-    visualization_msgs::Marker m;
-    m.header.frame_id = map_frame_;
-    m.header.stamp = ros::Time::now();
-    m.ns = which == 0 ? "cost" : "energy";
-    m.type = visualization_msgs::Marker::LINE_LIST;
-    m.scale.x = 0.01;
-    m.pose.orientation.w = 1.0;
-    const Eigen::ArrayXf* values = which == 0 ? &r.cost : (energy ? &energy->lastTerm() : nullptr);
-    if (!values || values->size() != r.batch) continue;
-    float lo = std::numeric_limits<float>::infinity(), hi = -lo;
-    for (int b = 0; b < r.batch; ++b)
-      if (std::isfinite(r.cost[b])) lo = std::min(lo, (*values)[b]), hi = std::max(hi, (*values)[b]);
-    for (int b = 0; b < r.batch; b += 4) {
-      std_msgs::ColorRGBA c;
-      c.a = 0.8f;
-      if (!std::isfinite(r.cost[b])) {
-        c.r = c.g = c.b = 0.5f;
-      } else {
-        const float t = hi > lo ? ((*values)[b] - lo) / (hi - lo) : 0.0f;
-        c.r = t, c.g = 1.0f - t, c.b = 0.0f;
-      }
-      for (int k = 0; k < r.steps; ++k) {
-        geometry_msgs::Point a, e;
-        a.x = r.x(b, k), a.y = r.y(b, k), e.x = r.x(b, k + 1), e.y = r.y(b, k + 1);
-        m.points.push_back(a), m.points.push_back(e);
-        m.colors.push_back(c), m.colors.push_back(c);
-      }
-    }
-    array.markers.push_back(m);
-  }
-  markers_pub_.publish(array);
+  const ros::Time now = ros::Time::now();
+  if (result.chosen >= 0 && local_plan_pub_.getNumSubscribers() > 0)
+    local_plan_pub_.publish(ros_conv::chosenTrajectory(planner_->rollouts(), result.chosen, map_frame_, now));
+  if (markers_pub_.getNumSubscribers() > 0) markers_pub_.publish(ros_conv::candidateMarkers(*planner_, map_frame_, now));
 }
 
 }  // namespace edwa

@@ -1,0 +1,28 @@
+// What the planner shows in RViz, for both hosts (the nav_core plugin and planner_node): the
+// chosen trajectory as nav_msgs/Path and the candidates as a MarkerArray coloured by total cost
+// (namespace "cost") and by predicted energy (namespace "energy"). Messages only; the callers
+// decide when to publish.
+#pragma once
+
+#include <string>
+#include <vector>
+
+#include <nav_msgs/Path.h>
+#include <ros/time.h>
+#include <visualization_msgs/MarkerArray.h>
+
+#include "energy_dwa_local_planner/common/pose2d.hpp"
+#include "energy_dwa_local_planner/planning/dwa_planner.hpp"
+
+namespace edwa::ros_conv {
+
+// The poses of rollout `chosen` (steps + 1 of them); empty when chosen < 0.
+nav_msgs::Path chosenTrajectory(const Rollouts& rollouts, int chosen, const std::string& frame, const ros::Time& stamp);
+// Planar poses as a path (e.g. the planner's local plan).
+nav_msgs::Path toPath(const std::vector<Pose2D>& poses, const std::string& frame, const ros::Time& stamp);
+// Every 4th candidate as line segments, green (cheap) to red (dear), rejected ones grey; once by
+// total cost and once by the energy critic's term.
+visualization_msgs::MarkerArray candidateMarkers(const DwaPlanner& planner, const std::string& frame,
+                                                 const ros::Time& stamp);
+
+}  // namespace edwa::ros_conv
