@@ -1,6 +1,32 @@
 #include "energy_dwa_local_planner/ros/planner_params_ros.hpp"
 
+#include <sstream>
+
+#include "energy_dwa_local_planner/common/invalid_input.hpp"
+
 namespace edwa::ros_conv {
+
+namespace {
+
+const char* expected(const double&) { return "a number"; }
+const char* expected(const int&) { return "an integer"; }
+const char* expected(const bool&) { return "true or false"; }
+const char* expected(const std::string&) { return "a string"; }
+
+// nh.getParam, except that a value of the wrong type (vx_samples: 20.5, max_vel_x: fast) is an
+// error naming the parameter and the value instead of being ignored.
+template <typename T>
+bool read(const ros::NodeHandle& nh, const std::string& name, T& value) {
+  if (nh.getParam(name, value)) return true;
+  if (!nh.hasParam(name)) return false;
+  XmlRpc::XmlRpcValue raw;
+  nh.getParam(name, raw);
+  std::ostringstream text;
+  text << raw;
+  throw InvalidInput(nh.resolveName(name), text.str(), expected(value));
+}
+
+}  // namespace
 
 // Every numeric and boolean parameter, by the name it has in PlannerParams, as a ROS parameter
 // and in EnergyDWAPlannerConfig: one list for reading, reconfiguring and writing back.
@@ -37,18 +63,18 @@ namespace edwa::ros_conv {
 
 PlannerParams plannerParams(const ros::NodeHandle& nh, const PlannerParams& base) {
   PlannerParams p = base;
-#define EDWA_READ(name) nh.getParam(#name, p.name);
+#define EDWA_READ(name) read(nh, #name, p.name);
   EDWA_PLANNER_PARAMS(EDWA_READ)
 #undef EDWA_READ
   // dwa_local_planner's other names for the same limits, and move_base's controller rate.
-  nh.getParam("max_rot_vel", p.max_vel_theta);
-  nh.getParam("max_vel_trans", p.max_vel_x);
-  nh.getParam("controller_frequency", p.controller_frequency);
+  read(nh, "max_rot_vel", p.max_vel_theta);
+  read(nh, "max_vel_trans", p.max_vel_x);
+  read(nh, "controller_frequency", p.controller_frequency);
   std::string text;
-  if (nh.getParam("energy_predictor", text)) p.energy_predictor = parseEnergyPredictor(text, nh.resolveName("energy_predictor"));
-  if (nh.getParam("energy_normalization", text))
+  if (read(nh, "energy_predictor", text)) p.energy_predictor = parseEnergyPredictor(text, nh.resolveName("energy_predictor"));
+  if (read(nh, "energy_normalization", text))
     p.energy_normalization = parseEnergyNormalization(text, nh.resolveName("energy_normalization"));
-  nh.getParam("energy_model_path", p.energy_model_path);
+  read(nh, "energy_model_path", p.energy_model_path);
   p.validate(nh.getNamespace() + "/");
   return p;
 }
