@@ -167,3 +167,4 @@ endif()
 # -----------------------------------------------------------------------------------------------
 include(cmake/ros_nodes.cmake)
 include(cmake/lcm_sim.cmake)
+include(cmake/nav_core_plugin.cmake)

@@ -62,5 +62,6 @@
   <exec_depend>python3-pytorch-pip</exec_depend>
 
   <export>
+    <nav_core plugin="${prefix}/plugins/energy_dwa_local_planner.xml"/>
   </export>
 </package>

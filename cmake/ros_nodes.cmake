@@ -1,7 +1,11 @@
 # The thin ROS layer: nodes translating messages to core types and back (DESIGN.md §2).
 add_library(edwa_ros
   src/ros/conversions.cpp
+  src/ros/cost_grid.cpp
   src/ros/estimator_node.cpp
+  src/ros/load_estimate_input.cpp
+  src/ros/odometry_velocity.cpp
+  src/ros/plan_transform.cpp
   src/ros/planner_debug.cpp
   src/ros/planner_node.cpp
   src/ros/planner_params_ros.cpp

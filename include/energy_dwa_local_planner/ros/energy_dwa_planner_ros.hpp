@@ -1,0 +1,104 @@
+// EnergyDWAPlannerROS: the energy-aware DWA as a nav_core::BaseLocalPlanner plugin for move_base
+// (pluginlib name energy_dwa_local_planner/EnergyDWAPlannerROS, DESIGN.md §2 and §8). A thin
+// layer: it feeds DwaPlanner the robot pose from the local costmap, the velocity from odometry,
+// the plan in the costmap's global frame, the costmap as an ObstacleField and the load, and hands
+// its command to move_base. Built only where nav_core and costmap_2d are installed.
+//
+// Parameters  under ~/<name> (move_base: /move_base/EnergyDWAPlannerROS): dwa_local_planner's names
+//             and meanings (config/planner.yaml lists them; it is also the default), plus
+//             energy_scale, energy_predictor, energy_normalization, energy_model_path and
+//             config_dir, vehicle, odom_topic (odom), load_topic (load_estimate), odom_timeout_s
+//             (0.5). controller_frequency is move_base's. Invalid values stop initialize() with a
+//             message naming the parameter and value; live changes (dynamic_reconfigure,
+//             cfg/EnergyDWAPlanner.cfg) are validated the same way and rejected whole.
+// Subscribes  odom (nav_msgs/Odometry), load_estimate (LoadEstimate: until one arrives, and while
+//             it is QUALITY_BAD, the energy critic assumes the unloaded SGV)
+// Publishes   ~/<name>/local_plan (nav_msgs/Path: the chosen trajectory), ~/<name>/global_plan
+//             (the part of the plan in the costmap), ~/<name>/candidates (MarkerArray: every 4th
+//             candidate coloured by cost, namespace "cost", and by energy, namespace "energy")
+//
+// Thread safety: move_base calls setPlan / computeVelocityCommands / isGoalReached from its
+// controller thread while odometry, load and reconfigure callbacks arrive on the spinner's; one
+// mutex guards the planner.
+#pragma once
+
+#include <memory>
+#include <mutex>
+#include <string>
+#include <vector>
+
+#include <costmap_2d/costmap_2d_ros.h>
+#include <dynamic_reconfigure/server.h>
+#include <geometry_msgs/PoseStamped.h>
+#include <geometry_msgs/Twist.h>
+#include <nav_core/base_local_planner.h>
+#include <ros/ros.h>
+#include <tf2_ros/buffer.h>
+
+#include "energy_dwa_local_planner/EnergyDWAPlannerConfig.h"
+#include "energy_dwa_local_planner/LoadEstimate.h"
+#include "energy_dwa_local_planner/planning/dwa_planner.hpp"
+#include "energy_dwa_local_planner/ros/costmap_2d_view.hpp"
+#include "energy_dwa_local_planner/ros/load_estimate_input.hpp"
+#include "energy_dwa_local_planner/ros/odometry_velocity.hpp"
+
+namespace edwa {
+
+class EnergyDWAPlannerROS : public nav_core::BaseLocalPlanner {
+ public:
+  EnergyDWAPlannerROS() = default;
+  ~EnergyDWAPlannerROS() override;
+
+  // Throws pluginlib::PluginlibException (which move_base reports and stops on) for invalid
+  // parameters, naming the parameter and the value.
+  void initialize(std::string name, tf2_ros::Buffer* tf, costmap_2d::Costmap2DROS* costmap_ros) override;
+  // False, with the reason logged, for an empty or invalid plan or when it cannot be transformed
+  // into the costmap's global frame; the previous plan is dropped then.
+  bool setPlan(const std::vector<geometry_msgs::PoseStamped>& plan) override;
+  // Never throws: any failure (no pose, stale odometry, tf, no valid trajectory) is a zero
+  // command and false, with the reason logged (throttled).
+  bool computeVelocityCommands(geometry_msgs::Twist& cmd_vel) override;
+  // Within the xy tolerance (latched with latch_xy_goal_tolerance) and the yaw tolerance, and
+  // stopped (trans_stopped_vel, theta_stopped_vel).
+  bool isGoalReached() override;
+
+ private:
+  bool plan(geometry_msgs::Twist& cmd_vel);  // computeVelocityCommands' body; may throw
+  bool followPlanFrame(std::string& why);
+  bool rejectPlan(const std::string& why);
+  void publish(const PlanningResult& result);
+  void onLoadEstimate(const energy_dwa_local_planner::LoadEstimate::ConstPtr& msg);
+  void onReconfigure(energy_dwa_local_planner::EnergyDWAPlannerConfig& config, uint32_t level);
+  void applyLoad();
+
+  bool initialized_ = false;
+  std::string name_;
+  tf2_ros::Buffer* tf_ = nullptr;
+  costmap_2d::Costmap2DROS* costmap_ros_ = nullptr;
+  std::string global_frame_;
+  SgvConfig sgv_;
+  VehicleSpec vehicle_;
+  PlannerParams params_;
+  double odom_timeout_s_ = 0.5;
+
+  std::mutex mutex_;  // guards everything below that the callbacks touch
+  std::unique_ptr<DwaPlanner> planner_;
+  std::unique_ptr<Costmap2DView> view_;
+  ros_conv::LoadEstimateInput load_input_;
+  // The plan as given (its own frame) and as the planner has it (the costmap's global frame).
+  std::vector<Pose2D> plan_source_, plan_global_;
+  std::string plan_frame_;
+  Pose2D plan_to_global_;
+  bool have_plan_ = false;
+  bool goal_logged_ = false;
+  bool markers_shown_ = false;
+  PlannerStatus last_status_ = PlannerStatus::kNoPlan;
+
+  ros_conv::OdometryVelocity odom_;
+  ros::Subscriber load_sub_;
+  ros::Publisher local_plan_pub_, global_plan_pub_, markers_pub_;
+  std::unique_ptr<dynamic_reconfigure::Server<energy_dwa_local_planner::EnergyDWAPlannerConfig>> reconfigure_;
+  bool reconfigure_ready_ = false;
+};
+
+}  // namespace edwa

@@ -1,0 +1,33 @@
+// LoadEstimateInput: which load the energy critic assumes, from the latest LoadEstimate
+// (DESIGN.md §7). The estimate is used when its quality is GOOD or WEAK and its values are valid;
+// until one arrives, and while the latest is QUALITY_BAD or invalid, the nominal unloaded SGV is.
+// Each decision says whether it differs from the previous one, so the host logs once per change
+// rather than once per (latched, repeated) message.
+#pragma once
+
+#include <string>
+
+#include "energy_dwa_local_planner/LoadEstimate.h"
+#include "energy_dwa_local_planner/dynamics/inertial_params.hpp"
+
+namespace edwa::ros_conv {
+
+class LoadEstimateInput {
+ public:
+  enum class Source { kNoneYet, kEstimate, kNotTrusted, kInvalid };
+  struct Decision {
+    Source source = Source::kNoneYet;
+    InertialParams load;  // the estimate when source == kEstimate
+    std::string detail;   // the estimate's method and quality, or why it is not used
+    bool changed = false;
+    bool estimated() const { return source == Source::kEstimate; }
+  };
+
+  Decision onEstimate(const energy_dwa_local_planner::LoadEstimate& msg);
+  const Decision& current() const { return current_; }
+
+ private:
+  Decision current_;
+};
+
+}  // namespace edwa::ros_conv

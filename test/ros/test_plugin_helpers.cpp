@@ -1,0 +1,251 @@
+// The nav_core plugin's ROS-side helpers, tested without a ROS master and without nav_core or
+// costmap_2d: the plan into the costmap's frame, odometry, the load input, the costmap cell copy
+// and the RViz messages. (The plugin class itself needs nav_core and costmap_2d to build.)
+#include <cmath>
+#include <limits>
+
+#include <gtest/gtest.h>
+#include <tf2_ros/buffer.h>
+
+#include "../support/test_config.hpp"
+#include "energy_dwa_local_planner/common/invalid_input.hpp"
+#include "energy_dwa_local_planner/planning/torque_predictor_factory.hpp"
+#include "energy_dwa_local_planner/ros/conversions.hpp"
+#include "energy_dwa_local_planner/ros/cost_grid.hpp"
+#include "energy_dwa_local_planner/ros/load_estimate_input.hpp"
+#include "energy_dwa_local_planner/ros/odometry_velocity.hpp"
+#include "energy_dwa_local_planner/ros/plan_transform.hpp"
+#include "energy_dwa_local_planner/ros/planner_debug.hpp"
+
+namespace edwa::ros_conv {
+namespace {
+
+geometry_msgs::PoseStamped stamped(const std::string& frame, double x, double y, double yaw) {
+  geometry_msgs::PoseStamped p;
+  p.header.frame_id = frame;
+  p.pose = toPose({x, y, yaw});
+  return p;
+}
+
+TEST(PlanFromMsg, ConvertsPosesAndNamesTheirFrame) {
+  std::vector<Pose2D> poses;
+  std::string frame, error;
+  ASSERT_TRUE(planFromMsg({stamped("map", 1, 2, 0.5), stamped("map", 3, 4, -1.0)}, poses, frame, error)) << error;
+  EXPECT_EQ(frame, "map");
+  ASSERT_EQ(poses.size(), 2u);
+  EXPECT_NEAR(poses[1].x_m, 3.0, 1e-12);
+  EXPECT_NEAR(poses[1].yaw_rad, -1.0, 1e-12);
+}
+
+TEST(PlanFromMsg, RejectsEmptyMixedFramesAndNonFinitePosesWithAReason) {
+  std::vector<Pose2D> poses;
+  std::string frame, error;
+  EXPECT_FALSE(planFromMsg({}, poses, frame, error));
+  EXPECT_EQ(error, "the plan is empty");
+  EXPECT_FALSE(planFromMsg({stamped("", 0, 0, 0)}, poses, frame, error));
+  EXPECT_NE(error.find("empty frame_id"), std::string::npos) << error;
+  EXPECT_FALSE(planFromMsg({stamped("map", 0, 0, 0), stamped("odom", 1, 0, 0)}, poses, frame, error));
+  EXPECT_NE(error.find("plan pose 1 is in frame 'odom'"), std::string::npos) << error;
+  auto bad = stamped("map", 0, 0, 0);
+  bad.pose.position.y = std::numeric_limits<double>::quiet_NaN();
+  EXPECT_FALSE(planFromMsg({stamped("map", 0, 0, 0), bad}, poses, frame, error));
+  EXPECT_EQ(error, "plan pose 1 is not finite");
+}
+
+tf2_ros::Buffer& mapToOdom(tf2_ros::Buffer& tf, double x, double y, double yaw) {
+  // odom → map: the odom frame's origin sits at (x, y, yaw) in map.
+  geometry_msgs::TransformStamped t;
+  t.header.frame_id = "map";
+  t.child_frame_id = "odom";
+  t.transform = toTransform({x, y, yaw});
+  tf.setTransform(t, "test", true);
+  return tf;
+}
+
+TEST(LookupPlanar, PutsAPlanInMapIntoOdom) {
+  ros::Time::init();
+  tf2_ros::Buffer tf;
+  mapToOdom(tf, 2.0, 1.0, M_PI / 2);
+  Pose2D map_to_odom;
+  std::string error;
+  ASSERT_TRUE(lookupPlanar(tf, "odom", "map", 0.0, map_to_odom, error)) << error;
+  std::vector<Pose2D> in{{2.0, 2.0, M_PI / 2}}, out;
+  transformPoses(map_to_odom, in, out);
+  ASSERT_EQ(out.size(), 1u);
+  // (2, 2) in map is 1 m along map's y from odom's origin, which is odom's x (odom is turned +90°).
+  EXPECT_NEAR(out[0].x_m, 1.0, 1e-9);
+  EXPECT_NEAR(out[0].y_m, 0.0, 1e-9);
+  EXPECT_NEAR(out[0].yaw_rad, 0.0, 1e-9);
+}
+
+TEST(LookupPlanar, AMissingTransformIsFalseWithTheFramesNotAnException) {
+  ros::Time::init();
+  tf2_ros::Buffer tf;
+  mapToOdom(tf, 0, 0, 0);
+  Pose2D t;
+  std::string error;
+  EXPECT_NO_THROW(EXPECT_FALSE(lookupPlanar(tf, "odom", "elsewhere", 0.0, t, error)));
+  EXPECT_NE(error.find("elsewhere -> odom"), std::string::npos) << error;
+  EXPECT_FALSE(lookupPlanar(tf, "", "map", 0.0, t, error));
+}
+
+TEST(Differs, ComparesTranslationAndWrappedRotation) {
+  EXPECT_FALSE(differs({0, 0, M_PI - 0.001}, {0, 0, -M_PI + 0.001}, 0.01, 0.01));
+  EXPECT_TRUE(differs({0, 0, 0}, {0.02, 0, 0}, 0.01, 0.01));
+  EXPECT_TRUE(differs({0, 0, 0}, {0, 0, 0.02}, 0.01, 0.01));
+}
+
+nav_msgs::Odometry odom(double v, double w) {
+  nav_msgs::Odometry m;
+  m.twist.twist.linear.x = v;
+  m.twist.twist.angular.z = w;
+  return m;
+}
+
+TEST(OdometryVelocity, GivesTheLatestTwistOnlyWhileFresh) {
+  OdometryVelocity o;
+  BodyVelocity u;
+  std::string why;
+  EXPECT_FALSE(o.latest(ros::Time(10.0), 0.5, u, why));
+  EXPECT_EQ(why, "no odometry yet");
+  o.onOdometry(odom(0.4, -0.2), ros::Time(10.0));
+  ASSERT_TRUE(o.latest(ros::Time(10.3), 0.5, u, why)) << why;
+  EXPECT_DOUBLE_EQ(u.v_mps, 0.4);
+  EXPECT_DOUBLE_EQ(u.omega_rps, -0.2);
+  EXPECT_FALSE(o.latest(ros::Time(10.8), 0.5, u, why));
+  EXPECT_EQ(why, "odometry is 0.80 s old (odom_timeout_s 0.50 s)");
+  o.onOdometry(odom(std::numeric_limits<double>::quiet_NaN(), 0.0), ros::Time(11.0));
+  EXPECT_EQ(o.ignored(), 1);
+  EXPECT_FALSE(o.latest(ros::Time(11.0), 0.5, u, why));  // the NaN did not refresh it
+}
+
+energy_dwa_local_planner::LoadEstimate estimate(double mass_kg, double com_y_m, std::uint8_t quality) {
+  energy_dwa_local_planner::LoadEstimate m;
+  m.mass_kg = mass_kg;
+  m.com_x_m = 0.01;
+  m.com_y_m = com_y_m;
+  m.inertia_z_kgm2 = 9.0;
+  m.method = "least_squares";
+  m.quality = quality;
+  m.status = "test";
+  return m;
+}
+
+TEST(LoadEstimateInput, UsesGoodAndWeakEstimatesAndReportsEachChangeOnce) {
+  using energy_dwa_local_planner::LoadEstimate;
+  LoadEstimateInput in;
+  EXPECT_EQ(in.current().source, LoadEstimateInput::Source::kNoneYet);
+  auto d = in.onEstimate(estimate(115.0, 0.04, LoadEstimate::QUALITY_GOOD));
+  EXPECT_TRUE(d.estimated());
+  EXPECT_TRUE(d.changed);
+  EXPECT_DOUBLE_EQ(d.load.mass_kg, 115.0);
+  EXPECT_DOUBLE_EQ(d.load.com_y_m, 0.04);
+  EXPECT_FALSE(in.onEstimate(estimate(115.0, 0.04, LoadEstimate::QUALITY_GOOD)).changed);  // latched repeat
+  d = in.onEstimate(estimate(130.0, -0.05, LoadEstimate::QUALITY_WEAK));
+  EXPECT_TRUE(d.estimated());
+  EXPECT_TRUE(d.changed);
+  EXPECT_NE(d.detail.find("WEAK"), std::string::npos);
+}
+
+TEST(LoadEstimateInput, FallsBackToNominalOnBadOrInvalidEstimates) {
+  using energy_dwa_local_planner::LoadEstimate;
+  LoadEstimateInput in;
+  in.onEstimate(estimate(115.0, 0.04, LoadEstimate::QUALITY_GOOD));
+  auto d = in.onEstimate(estimate(115.0, 0.04, LoadEstimate::QUALITY_BAD));
+  EXPECT_FALSE(d.estimated());
+  EXPECT_EQ(d.source, LoadEstimateInput::Source::kNotTrusted);
+  EXPECT_TRUE(d.changed);
+  EXPECT_FALSE(in.onEstimate(estimate(120.0, 0.0, LoadEstimate::QUALITY_BAD)).changed);  // still nominal
+  d = in.onEstimate(estimate(-3.0, 0.0, LoadEstimate::QUALITY_GOOD));
+  EXPECT_EQ(d.source, LoadEstimateInput::Source::kInvalid);
+  EXPECT_NE(d.detail.find("load_estimate.mass_kg"), std::string::npos) << d.detail;
+  EXPECT_TRUE(d.changed);
+}
+
+TEST(CopyLethalCells, OnlyLethalAndUnknownCellsAreObstaclesNotInflation) {
+  // costmap_2d's values: 0 free, 253 inscribed, 254 lethal, 255 no information.
+  const std::uint8_t cells[4 * 3] = {0, 253, 254, 255,  //
+                                     0, 0, 128, 0,      //
+                                     0, 0, 0, 0};
+  CostGrid g{cells, 4, 3, 0.5, -1.0, 2.0};
+  ObstacleField f;
+  copyLethalCells(g, 254, f);
+  f.recompute();
+  ASSERT_EQ(f.width(), 4);
+  ASSERT_EQ(f.height(), 3);
+  EXPECT_DOUBLE_EQ(f.originX(), -1.0);
+  EXPECT_DOUBLE_EQ(f.originY(), 2.0);
+  EXPECT_EQ(f.lethal().at<std::uint8_t>(0, 1), 0);    // inscribed: the planner checks the true body
+  EXPECT_EQ(f.lethal().at<std::uint8_t>(0, 2), 255);  // lethal
+  EXPECT_EQ(f.lethal().at<std::uint8_t>(0, 3), 255);  // unknown (where the costmap tracks it)
+  EXPECT_EQ(f.lethal().at<std::uint8_t>(1, 2), 0);
+  // Row 0 is the bottom row: the cell at (0.25, 2.25) in the planning frame is lethal.
+  EXPECT_FLOAT_EQ(f.clearance(0.25f, 2.25f), 0.0f);
+  EXPECT_GT(f.clearance(-0.75f, 3.25f), 0.9f);
+}
+
+TEST(CopyLethalCells, FollowsTheCostmapWhenItsSizeOrOriginChanges) {
+  std::vector<std::uint8_t> big(10 * 8, 0);
+  big[3 * 10 + 4] = 254;
+  ObstacleField f;
+  copyLethalCells({big.data(), 10, 8, 0.05, 0.0, 0.0}, 254, f);
+  copyLethalCells({big.data(), 10, 8, 0.05, 1.0, 1.0}, 254, f);  // rolled: same size, new origin
+  EXPECT_EQ(f.width(), 10);
+  EXPECT_DOUBLE_EQ(f.originX(), 1.0);
+  std::vector<std::uint8_t> small(5 * 4, 254);
+  copyLethalCells({small.data(), 5, 4, 0.1, 0.0, 0.0}, 254, f);
+  EXPECT_EQ(f.width(), 5);
+  EXPECT_EQ(f.height(), 4);
+  EXPECT_DOUBLE_EQ(f.resolution(), 0.1);
+  EXPECT_EQ(cv::countNonZero(f.lethal()), 20);
+  EXPECT_THROW(copyLethalCells({nullptr, 0, 0, 0.05, 0, 0}, 254, f), InvalidInput);
+}
+
+// A planner on an open 8 x 8 m floor, the view the plugin would build from a costmap.
+struct OpenFloor : CostmapView {
+  ObstacleField f;
+  OpenFloor() {
+    f.resize(160, 160, 0.05);
+    f.recompute();
+  }
+  void update(double, double) override {}
+  const ObstacleField& field() const override { return f; }
+};
+
+TEST(PlannerDebug, LocalPlanAndCandidatesColouredByCostAndEnergy) {
+  const SgvConfig& sgv = test::shippedConfig();
+  PlannerParams p = loadPlannerParams(test::sourcePath("config/planner.yaml"));
+  p.energy_predictor = EnergyPredictor::kPhysics;
+  p.energy_scale = 1.0;
+  const VehicleSpec& vehicle = sgv.vehicle("table4_sgv");
+  DwaPlanner planner(p, vehicle, sgv, makeTorquePredictor(p, vehicle, sgv));
+  std::string why;
+  ASSERT_TRUE(planner.setPlan({{2.0, 4.0, 0.0}, {6.0, 4.0, 0.0}}, &why)) << why;
+  OpenFloor floor;
+  const PlanningResult r = planner.computeVelocity({2.0, 4.0, 0.0}, {0.3, 0.0}, floor);
+  ASSERT_EQ(r.status, PlannerStatus::kFollowing);
+
+  const nav_msgs::Path path = chosenTrajectory(planner.rollouts(), r.chosen, "odom", ros::Time(5.0));
+  EXPECT_EQ(path.header.frame_id, "odom");
+  ASSERT_EQ(static_cast<int>(path.poses.size()), planner.rollouts().steps + 1);
+  EXPECT_NEAR(path.poses.front().pose.position.x, 2.0, 1e-6);
+  EXPECT_GT(path.poses.back().pose.position.x, 2.0);
+  EXPECT_TRUE(chosenTrajectory(planner.rollouts(), -1, "odom", ros::Time(5.0)).poses.empty());
+  EXPECT_EQ(toPath(planner.localPlan(), "odom", ros::Time(5.0)).poses.size(), planner.localPlan().size());
+
+  const visualization_msgs::MarkerArray m = candidateMarkers(planner, "odom", ros::Time(5.0));
+  ASSERT_EQ(m.markers.size(), 2u);
+  EXPECT_EQ(m.markers[0].ns, "cost");
+  EXPECT_EQ(m.markers[1].ns, "energy");
+  for (const auto& marker : m.markers) {
+    EXPECT_EQ(marker.header.frame_id, "odom");
+    EXPECT_EQ(marker.type, visualization_msgs::Marker::LINE_LIST);
+    // Every 4th candidate, one segment (two points) per step, one colour per point.
+    const int shown = (planner.rollouts().batch + 3) / 4;
+    EXPECT_EQ(static_cast<int>(marker.points.size()), shown * 2 * planner.rollouts().steps);
+    EXPECT_EQ(marker.colors.size(), marker.points.size());
+  }
+}
+
+}  // namespace
+}  // namespace edwa::ros_conv
