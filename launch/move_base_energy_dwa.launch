@@ -1,0 +1,33 @@
+<?xml version="1.0"?>
+<!-- move_base with the energy-aware DWA plugin (energy_dwa_local_planner/EnergyDWAPlannerROS).
+     Needs a ROS Noetic install with move_base, nav_core, costmap_2d and navfn, and this package
+     built there; Debian 12 has none of them (use navigation.launch, planner_node, there).
+     Parameters: config/move_base_energy_dwa.yaml. The load comes from /load_estimate.
+       roslaunch energy_dwa_local_planner move_base_energy_dwa.launch                 # your robot
+       roslaunch energy_dwa_local_planner move_base_energy_dwa.launch sim:=true world:=obstacle
+     With sim:=true it also starts this package's simulator (robot, /map, /scan, /odom, tf) and the
+     load estimator; otherwise your robot, map_server and localisation provide those. -->
+<launch>
+  <arg name="config" default="$(find energy_dwa_local_planner)/config/move_base_energy_dwa.yaml"/>
+  <arg name="odom_topic" default="odom"/>
+  <arg name="energy_scale" default="1.0" doc="delta of eq. 9; 0 = the general DWA (E0)"/>
+  <arg name="sim" default="false" doc="also start sim_node and estimator_node"/>
+  <arg name="world" default="obstacle" doc="with sim: obstacle | corridor | warehouse"/>
+  <arg name="estimator" default="least_squares" doc="with sim: least_squares | mlp"/>
+
+  <group if="$(arg sim)">
+    <include file="$(find energy_dwa_local_planner)/launch/sim.launch">
+      <arg name="world" value="$(arg world)"/>
+    </include>
+    <include file="$(find energy_dwa_local_planner)/launch/estimator.launch">
+      <arg name="method" value="$(arg estimator)"/>
+      <arg name="world" value="$(arg world)"/>
+    </include>
+  </group>
+
+  <node pkg="move_base" type="move_base" name="move_base" output="screen">
+    <rosparam file="$(arg config)" command="load"/>
+    <param name="EnergyDWAPlannerROS/odom_topic" value="$(arg odom_topic)"/>
+    <param name="EnergyDWAPlannerROS/energy_scale" value="$(arg energy_scale)"/>
+  </node>
+</launch>
