@@ -86,8 +86,12 @@ void EnergyDWAPlannerROS::initialize(std::string name, tf2_ros::Buffer* tf, cost
   markers_pub_ = pnh.advertise<visualization_msgs::MarkerArray>("candidates", 1);
   odom_.subscribe(nh, odom_topic);
   load_sub_ = nh.subscribe(load_topic, 2, &EnergyDWAPlannerROS::onLoadEstimate, this);
-  reconfigure_ = std::make_unique<dynamic_reconfigure::Server<energy_dwa_local_planner::EnergyDWAPlannerConfig>>(pnh);
-  reconfigure_->updateConfig(ros_conv::toConfig(params_));
+  reconfigure_ = std::make_unique<dynamic_reconfigure::Server<energy_dwa_local_planner::EnergyDWAPlannerConfig>>(
+      reconfigure_mutex_, pnh);
+  {
+    boost::recursive_mutex::scoped_lock lock(reconfigure_mutex_);
+    reconfigure_->updateConfig(ros_conv::toConfig(params_));
+  }
   reconfigure_->setCallback([this](auto& config, uint32_t level) { onReconfigure(config, level); });
   reconfigure_ready_ = true;
   initialized_ = true;

@@ -1,6 +1,5 @@
 #include "energy_dwa_local_planner/ros/plan_transform.hpp"
 
-#include <algorithm>
 #include <cmath>
 
 #include <tf2/exceptions.h>
@@ -44,8 +43,10 @@ bool planFromMsg(const std::vector<geometry_msgs::PoseStamped>& plan, std::vecto
 bool lookupPlanar(const tf2_ros::Buffer& tf, const std::string& target, const std::string& source, double timeout_s,
                   Pose2D& out, std::string& error) {
   try {
+    // Without a timeout tf2_ros does not wait (nor complain when no thread fills the buffer).
     const geometry_msgs::TransformStamped t =
-        tf.lookupTransform(target, source, ros::Time(0), ros::Duration(std::max(0.0, timeout_s)));
+        timeout_s > 0.0 ? tf.lookupTransform(target, source, ros::Time(0), ros::Duration(timeout_s))
+                        : tf.lookupTransform(target, source, ros::Time(0));
     out = {t.transform.translation.x, t.transform.translation.y, tf2::getYaw(t.transform.rotation)};
   } catch (const tf2::TransformException& err) {
     error = "no transform " + source + " -> " + target + ": " + err.what();

@@ -27,6 +27,7 @@
 #include <string>
 #include <vector>
 
+#include <boost/thread/recursive_mutex.hpp>
 #include <costmap_2d/costmap_2d_ros.h>
 #include <dynamic_reconfigure/server.h>
 #include <geometry_msgs/PoseStamped.h>
@@ -97,6 +98,7 @@ class EnergyDWAPlannerROS : public nav_core::BaseLocalPlanner {
   ros_conv::OdometryVelocity odom_;
   ros::Subscriber load_sub_;
   ros::Publisher local_plan_pub_, global_plan_pub_, markers_pub_;
+  boost::recursive_mutex reconfigure_mutex_;  // the server's, so updateConfig() cannot deadlock
   std::unique_ptr<dynamic_reconfigure::Server<energy_dwa_local_planner::EnergyDWAPlannerConfig>> reconfigure_;
   bool reconfigure_ready_ = false;
 };
