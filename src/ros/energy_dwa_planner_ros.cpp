@@ -81,6 +81,14 @@ void EnergyDWAPlannerROS::initialize(std::string name, tf2_ros::Buffer* tf, cost
                x1 - x0, y1 - y0, vehicle_.name.c_str(), vehicle_.body_length_m, vehicle_.body_width_m);
   }
 
+  ROS_INFO("EnergyDWAPlannerROS: %d x %d samples over %.2f s at %.0f Hz, energy_scale %g (%s, %s), vehicle %s, "
+           "costmap frame %s, odometry %s",
+           params_.vx_samples, params_.vth_samples, params_.sim_time, params_.controller_frequency, params_.energy_scale,
+           toString(params_.energy_predictor), toString(params_.energy_normalization), vehicle_.name.c_str(),
+           global_frame_.c_str(), nh.resolveName(odom_topic).c_str());
+  ROS_INFO("EnergyDWAPlannerROS: no load estimate yet on %s: the energy critic assumes the unloaded SGV (%.0f kg)",
+           nh.resolveName(load_topic).c_str(), vehicle_.own.mass_kg);
+
   local_plan_pub_ = pnh.advertise<nav_msgs::Path>("local_plan", 1);
   global_plan_pub_ = pnh.advertise<nav_msgs::Path>("global_plan", 1);
   markers_pub_ = pnh.advertise<visualization_msgs::MarkerArray>("candidates", 1);
@@ -95,13 +103,6 @@ void EnergyDWAPlannerROS::initialize(std::string name, tf2_ros::Buffer* tf, cost
   reconfigure_->setCallback([this](auto& config, uint32_t level) { onReconfigure(config, level); });
   reconfigure_ready_ = true;
   initialized_ = true;
-  ROS_INFO("EnergyDWAPlannerROS: %d x %d samples over %.2f s at %.0f Hz, energy_scale %g (%s, %s), vehicle %s, "
-           "costmap frame %s, odometry %s",
-           params_.vx_samples, params_.vth_samples, params_.sim_time, params_.controller_frequency, params_.energy_scale,
-           toString(params_.energy_predictor), toString(params_.energy_normalization), vehicle_.name.c_str(),
-           global_frame_.c_str(), odom_.topic().c_str());
-  ROS_INFO("EnergyDWAPlannerROS: no load estimate yet on %s: the energy critic assumes the unloaded SGV (%.0f kg)",
-           load_sub_.getTopic().c_str(), vehicle_.own.mass_kg);
 }
 
 bool EnergyDWAPlannerROS::rejectPlan(const std::string& why) {
