@@ -32,7 +32,7 @@ find_package(octomap REQUIRED)
 find_package(PkgConfig REQUIRED)
 pkg_check_modules(ODE REQUIRED IMPORTED_TARGET ode)
 
-add_message_files(DIRECTORY msg FILES BoxLoad.msg LoadChanged.msg LoadEstimate.msg SgvPower.msg)
+add_message_files(DIRECTORY msg FILES BoxLoad.msg LoadChanged.msg LoadEstimate.msg MissionSection.msg SgvPower.msg)
 add_service_files(DIRECTORY srv FILES GetGroundTruth.srv SetLoads.srv)
 generate_messages(DEPENDENCIES std_msgs geometry_msgs)
 generate_dynamic_reconfigure_options(cfg/EnergyDWAPlanner.cfg)
@@ -131,7 +131,7 @@ target_compile_definitions(edwa_planning PRIVATE EDWA_SOURCE_DIR="${PROJECT_SOUR
 set_target_properties(edwa_planning PROPERTIES POSITION_INDEPENDENT_CODE ON)
 
 # Mission: the warehouse and lab missions on the simulator with the planner and estimator.
-add_library(edwa_mission src/mission/mission_runner.cpp)
+add_library(edwa_mission src/mission/mission_report.cpp src/mission/mission_runner.cpp)
 target_include_directories(edwa_mission PUBLIC
   $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}/include>)
 target_link_libraries(edwa_mission PUBLIC edwa_planning edwa_estimation edwa_sim)
@@ -148,6 +148,9 @@ target_compile_definitions(estimator_bench PRIVATE EDWA_SOURCE_DIR="${PROJECT_SO
 add_executable(mission_bench src/tools/mission_bench.cpp)
 target_link_libraries(mission_bench edwa_mission)
 target_compile_definitions(mission_bench PRIVATE EDWA_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+add_executable(planner_bench src/tools/planner_bench.cpp)
+target_link_libraries(planner_bench edwa_mission)
+target_compile_definitions(planner_bench PRIVATE EDWA_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 add_executable(sim_bench src/tools/sim_bench.cpp)
 target_link_libraries(sim_bench edwa_sim)
 target_compile_definitions(sim_bench PRIVATE EDWA_SOURCE_DIR="${PROJECT_SOURCE_DIR}")

@@ -228,8 +228,11 @@ MissionResult MissionRunner::run(const MissionVariant& variant, std::uint64_t se
     }
   }
   if (!cycle_ms.empty()) {
-    std::nth_element(cycle_ms.begin(), cycle_ms.begin() + cycle_ms.size() / 2, cycle_ms.end());
+    std::sort(cycle_ms.begin(), cycle_ms.end());
+    out.planner_cycles = cycle_ms.size();
     out.planner_cycle_median_ms = cycle_ms[cycle_ms.size() / 2];
+    out.planner_cycle_p99_ms = cycle_ms[std::min(cycle_ms.size() - 1, cycle_ms.size() * 99 / 100)];
+    out.planner_cycle_max_ms = cycle_ms.back();
   }
   out.wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - wall_start).count();
   return out;

@@ -12,16 +12,11 @@
 #include <sstream>
 
 #include "energy_dwa_local_planner/common/invalid_input.hpp"
+#include "energy_dwa_local_planner/mission/mission_report.hpp"
 #include "energy_dwa_local_planner/mission/mission_runner.hpp"
 
 namespace edwa {
 namespace {
-
-std::string quoted(const std::string& s) {
-  std::string out = "\"";
-  for (char c : s) out += (c == '"' || c == '\\') ? std::string("\\") + c : std::string(1, c);
-  return out + "\"";
-}
 
 void usage() {
   std::cout << "usage: mission_bench [--world warehouse|lab|PATH] [--repeat N] [--variants LIST] [--energy-scale D]\n"
@@ -84,49 +79,20 @@ int run(int argc, char** argv) {
 
   const MissionRunner runner(sgv, sim, planner, sc, MissionOptions{});
   const std::string stem = out_dir + "/mission" + (sc.name == "warehouse" ? "" : "_" + sc.name);
-  std::ofstream trace(stem + "_trace.csv");
-  if (!trace) throw InvalidInput("--out-dir", "'" + out_dir + "'", "a writable folder");
-  trace << "variant,section,t_s,x_m,y_m,v_mps,omega_rps,power_right_w,power_left_w\n";
-  std::ostringstream js;
-  js << "{\n  \"world\": " << quoted(sc.name) << ",\n  \"energy_scale\": " << delta << ",\n  \"repeat\": " << repeat
-     << ",\n  \"power_model\": " << quoted(toString(sgv.power_model)) << ",\n  \"runs\": [\n";
+  MissionReportWriter report(stem, sc, delta, repeat, toString(sgv.power_model));
   const auto start = std::chrono::steady_clock::now();
-  bool first_run = true;
   for (const MissionVariant& v : variants) {
     for (int rep = 0; rep < repeat; ++rep) {
       std::fprintf(stderr, "%s, repetition %d/%d\n", v.name.c_str(), rep + 1, repeat);
       const MissionResult m = runner.run(v, seed + rep, [](const std::string& line) { std::fprintf(stderr, "%s\n", line.c_str()); });
-      if (rep == 0)
-        for (const TraceSample& t : m.trace)
-          trace << v.name << ',' << sc.sections[static_cast<std::size_t>(t.section)].name << ',' << t.t << ',' << t.x << ','
-                << t.y << ',' << t.v << ',' << t.w << ',' << t.p_right << ',' << t.p_left << '\n';
-      js << (first_run ? "" : ",\n") << "    {\"variant\": " << quoted(v.name) << ", \"energy_scale\": " << v.energy_scale
-         << ", \"predictor\": " << quoted(toString(v.predictor)) << ", \"load\": " << quoted(toString(v.load))
-         << ", \"seed\": " << m.seed << ", \"wall_s\": " << m.wall_s << ", \"planner_cycle_median_ms\": "
-         << m.planner_cycle_median_ms << ",\n     \"sections\": [";
-      first_run = false;
-      for (std::size_t k = 0; k < m.sections.size(); ++k) {
-        const SectionResult& r = m.sections[k];
-        js << (k ? ",\n" : "\n") << "       {\"section\": " << quoted(r.name) << ", \"from\": " << quoted(r.from) << ", \"to\": "
-           << quoted(r.to) << ", \"total_mass_kg\": " << r.total_mass_kg << ", \"load_com_x_m\": " << r.load_com_x_m
-           << ", \"load_com_y_m\": " << r.load_com_y_m << ", \"real_com_x_m\": " << r.real_com_x_m << ", \"real_com_y_m\": "
-           << r.real_com_y_m << ", \"est_mass_kg\": " << r.est_mass_kg << ", \"est_com_x_m\": " << r.est_com_x_m
-           << ", \"est_com_y_m\": " << r.est_com_y_m << ", \"est_quality\": " << quoted(r.est_quality)
-           << ", \"est_time_s\": " << r.est_time_s << ", \"time_s\": " << r.time_s << ", \"distance_m\": " << r.distance_m
-           << ", \"route_length_m\": " << r.route_length_m << ", \"energy_j\": " << r.energy_j << ", \"energy_right_j\": "
-           << r.energy_right_j << ", \"energy_left_j\": " << r.energy_left_j << ", \"dod_end\": " << r.dod_end
-           << ", \"collisions\": " << r.collisions << ", \"success\": " << (r.success ? "true" : "false")
-           << ", \"reason\": " << quoted(r.reason) << "}";
-      }
-      js << "]}";
+      report.add(m, rep == 0);
       std::printf("%-14s rep %d: %7.1f s %7.1f m %8.0f J, %d collision(s), %d failed section(s), %.1f s wall, planner %.2f ms median\n",
                   v.name.c_str(), rep + 1, m.totalTimeS(), m.totalDistanceM(), m.totalEnergyJ(), m.totalCollisions(),
                   m.failedSections(), m.wall_s, m.planner_cycle_median_ms);
     }
   }
   const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-  js << "\n  ],\n  \"wall_s\": " << wall << "\n}\n";
-  std::ofstream(stem + ".json") << js.str();
+  report.close(wall);
   std::printf("all variants in %.1f s wall; wrote %s.json and %s_trace.csv\n", wall, stem.c_str(), stem.c_str());
   return 0;
 }

@@ -59,7 +59,10 @@ struct MissionResult {
   std::vector<SectionResult> sections;
   std::vector<TraceSample> trace;  // 10 Hz
   double wall_s = 0;
+  std::size_t planner_cycles = 0;        // planning cycles timed (computeVelocity only)
   double planner_cycle_median_ms = 0;
+  double planner_cycle_p99_ms = 0;
+  double planner_cycle_max_ms = 0;
   double totalEnergyJ() const;
   double totalTimeS() const;
   double totalDistanceM() const;

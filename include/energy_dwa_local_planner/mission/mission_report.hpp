@@ -1,0 +1,37 @@
+// MissionReportWriter: the one writer of mission results, shared by mission_bench (headless) and
+// mission_node (through ROS), so scripts/mission_report.py reads both. It writes
+//   <stem>.json        {world, energy_scale, repeat, power_model, runs: [{variant, ..., sections: [...]}], wall_s}
+//   <stem>_trace.csv   variant,section,t_s,x_m,y_m,v_mps,omega_rps,power_right_w,power_left_w (10 Hz)
+// The JSON is written by close(); the trace as runs are added.
+#pragma once
+
+#include <fstream>
+#include <sstream>
+#include <string>
+
+#include "energy_dwa_local_planner/mission/mission_runner.hpp"
+
+namespace edwa {
+
+// A string as a JSON string literal (quotes and backslashes escaped).
+std::string jsonQuoted(const std::string& s);
+
+class MissionReportWriter {
+ public:
+  // Throws InvalidInput naming `stem` when <stem>_trace.csv cannot be opened for writing.
+  MissionReportWriter(const std::string& stem, const Scenario& scenario, double energy_scale, int repeat,
+                      const std::string& power_model);
+  // Appends one run; its trace goes to the CSV when `with_trace` (mission_bench: the first repetition).
+  void add(const MissionResult& run, bool with_trace);
+  // Writes <stem>.json; throws InvalidInput when it cannot.
+  void close(double wall_s);
+
+ private:
+  std::string stem_;
+  Scenario scenario_;
+  std::ofstream trace_;
+  std::ostringstream js_;
+  bool first_run_ = true;
+};
+
+}  // namespace edwa

@@ -1,0 +1,98 @@
+// planner_bench: how long one planning cycle takes (issue 6 item 8), measured where it matters —
+// on the simulator through the whole warehouse mission, with the lidar marking the unexpected
+// obstacles into the LocalGrid. It times DwaPlanner::computeVelocity alone (one thread), for the
+// general DWA (energy critic off) and the energy critic with each torque predictor, and prints
+// median, 99th percentile and maximum. Writes <out>/planner_bench.{json,md}. Not a timed test: the
+// figures depend on the machine and its load, which the output states.
+#include <chrono>
+#include <cstdio>
+#include <fstream>
+#include <iostream>
+#include <thread>
+
+#include "energy_dwa_local_planner/common/invalid_input.hpp"
+#include "energy_dwa_local_planner/mission/mission_report.hpp"
+#include "energy_dwa_local_planner/mission/mission_runner.hpp"
+
+namespace edwa {
+namespace {
+
+int run(int argc, char** argv) {
+  std::string out_dir = std::string(EDWA_SOURCE_DIR) + "/report", world = "warehouse";
+  for (int i = 1; i < argc; ++i) {
+    const std::string a = argv[i];
+    if (a == "--out-dir" && i + 1 < argc) out_dir = argv[++i];
+    else if (a == "--world" && i + 1 < argc) world = argv[++i];
+    else if (a == "-h" || a == "--help") {
+      std::cout << "usage: planner_bench [--world warehouse] [--out-dir DIR]\n";
+      return 0;
+    } else {
+      throw InvalidInput("argument", "'" + a + "'", "--world NAME or --out-dir DIR");
+    }
+  }
+  const SgvConfig sgv = loadSgvConfig(defaultSgvConfigPath());
+  const SimParams sim = loadSimParams(defaultSimConfigPath());
+  const PlannerParams planner = loadPlannerParams(defaultPlannerConfigPath());
+  const Scenario sc = loadScenario(scenarioPath(world), sgv);
+  const double delta = planner.energy_scale > 0 ? planner.energy_scale : 1.0;
+  const MissionRunner runner(sgv, sim, planner, sc, MissionOptions{});
+  struct Case {
+    std::string name;
+    MissionVariant variant;
+  };
+  const std::vector<Case> cases = {
+      {"energy critic off (E0)", {"E0", 0.0, EnergyPredictor::kPhysics, LoadKnowledge::kNominal}},
+      {"energy critic, physics", {"E", delta, EnergyPredictor::kPhysics, LoadKnowledge::kEstimated}},
+      {"energy critic, mlp", {"E-mlp", delta, EnergyPredictor::kMlp, LoadKnowledge::kEstimated}}};
+  std::printf("planner_bench: %s, %d x %d samples, sim_time %.2f s, sim_dt %.3f s, %s, %u hardware threads\n",
+              sc.name.c_str(), planner.vx_samples, planner.vth_samples, planner.sim_time, planner.sim_dt,
+              planner.use_dwa ? "dynamic window" : "reachable window", std::thread::hardware_concurrency());
+  std::printf("%-26s %8s %10s %10s %10s %8s\n", "case", "cycles", "median ms", "p99 ms", "max ms", "mission");
+  std::ostringstream js, md;
+  js << "{\n  \"world\": " << jsonQuoted(sc.name) << ", \"vx_samples\": " << planner.vx_samples
+     << ", \"vth_samples\": " << planner.vth_samples << ", \"sim_time\": " << planner.sim_time
+     << ", \"sim_dt\": " << planner.sim_dt << ", \"energy_scale\": " << delta << ",\n  \"cases\": [";
+  md << "# planner_bench\n\nOne planning cycle (DwaPlanner::computeVelocity, one thread) over the " << sc.name
+     << " mission on the simulator, lidar obstacles in the LocalGrid; " << planner.vx_samples << " x "
+     << planner.vth_samples << " samples, sim_time " << planner.sim_time << " s, sim_dt " << planner.sim_dt
+     << " s. Target: median <= 2 ms with the MLP energy critic.\n\n"
+     << "| case | cycles | median [ms] | p99 [ms] | max [ms] | mission |\n|---|---:|---:|---:|---:|---|\n";
+  bool first = true;
+  for (const Case& c : cases) {
+    MissionResult m;
+    std::string status;
+    try {
+      m = runner.run(c.variant, 1);
+      status = m.failedSections() == 0 ? "all sections ok" : std::to_string(m.failedSections()) + " failed section(s)";
+    } catch (const InvalidInput& err) {
+      status = std::string("not available: ") + err.what();
+    }
+    std::printf("%-26s %8zu %10.3f %10.3f %10.3f  %s\n", c.name.c_str(), m.planner_cycles, m.planner_cycle_median_ms,
+                m.planner_cycle_p99_ms, m.planner_cycle_max_ms, status.c_str());
+    js << (first ? "\n" : ",\n") << "    {\"case\": " << jsonQuoted(c.name) << ", \"cycles\": " << m.planner_cycles
+       << ", \"median_ms\": " << m.planner_cycle_median_ms << ", \"p99_ms\": " << m.planner_cycle_p99_ms
+       << ", \"max_ms\": " << m.planner_cycle_max_ms << ", \"status\": " << jsonQuoted(status) << "}";
+    md << "| " << c.name << " | " << m.planner_cycles << " | " << m.planner_cycle_median_ms << " | "
+       << m.planner_cycle_p99_ms << " | " << m.planner_cycle_max_ms << " | " << status << " |\n";
+    first = false;
+  }
+  js << "\n  ]\n}\n";
+  md << "\nFor scale (issue 6): ROS's dwa_local_planner critic set needs about 18 ms per cycle for the same "
+        "sample count and horizon on this kind of machine.\n";
+  std::ofstream(out_dir + "/planner_bench.json") << js.str();
+  std::ofstream(out_dir + "/planner_bench.md") << md.str();
+  std::printf("wrote %s/planner_bench.{json,md}\n", out_dir.c_str());
+  return 0;
+}
+
+}  // namespace
+}  // namespace edwa
+
+int main(int argc, char** argv) {
+  try {
+    return edwa::run(argc, argv);
+  } catch (const edwa::InvalidInput& err) {
+    std::cerr << "planner_bench: " << err.what() << "\n";
+    return 2;
+  }
+}
