@@ -4,6 +4,7 @@ add_library(edwa_ros
   src/ros/cost_grid.cpp
   src/ros/estimator_node.cpp
   src/ros/load_estimate_input.cpp
+  src/ros/mission_node.cpp
   src/ros/odometry_velocity.cpp
   src/ros/plan_transform.cpp
   src/ros/planner_debug.cpp
@@ -14,7 +15,7 @@ add_library(edwa_ros
 target_include_directories(edwa_ros PUBLIC
   $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}/include>)
 target_include_directories(edwa_ros SYSTEM PUBLIC ${catkin_INCLUDE_DIRS})
-target_link_libraries(edwa_ros PUBLIC edwa_sim edwa_estimation edwa_planning ${catkin_LIBRARIES})
+target_link_libraries(edwa_ros PUBLIC edwa_sim edwa_estimation edwa_planning edwa_mission ${catkin_LIBRARIES})
 add_dependencies(edwa_ros ${PROJECT_NAME}_generate_messages_cpp ${PROJECT_NAME}_gencfg)
 
 add_executable(sim_node src/nodes/sim_node_main.cpp)
@@ -23,6 +24,8 @@ add_executable(estimator_node src/nodes/estimator_node_main.cpp)
 target_link_libraries(estimator_node edwa_ros)
 add_executable(planner_node src/nodes/planner_node_main.cpp)
 target_link_libraries(planner_node edwa_ros)
+add_executable(mission_node src/nodes/mission_node_main.cpp)
+target_link_libraries(mission_node edwa_ros)
 
 if(CATKIN_ENABLE_TESTING)
   find_package(rostest REQUIRED)
@@ -38,4 +41,8 @@ if(CATKIN_ENABLE_TESTING)
   add_dependencies(tests test_navigation)
   add_rostest(test/ros/navigation_corridor.test DEPENDENCIES test_navigation)
   add_rostest(test/ros/navigation_obstacle.test DEPENDENCIES test_navigation)
+  add_executable(test_demo_section EXCLUDE_FROM_ALL test/ros/test_demo_section.cpp)
+  target_link_libraries(test_demo_section edwa_ros GTest::gtest)
+  add_dependencies(tests test_demo_section)
+  add_rostest(test/ros/demo_section_a.test DEPENDENCIES test_demo_section mission_node)
 endif()

@@ -1,0 +1,24 @@
+# One route section of a mission driven through the ROS stack (mission_node): what the SGV carried,
+# what the estimator made of it, and what the section cost. Energies from the simulator's meter.
+Header header
+string world
+string variant              # E0 | E | ... (the label given to mission_node)
+string section
+string from_station
+string to_station
+float64 total_mass_kg       # vehicle plus loads (ground truth)
+float64 real_com_x_m        # CoM_g in base_link (ground truth)
+float64 real_com_y_m
+float64 est_mass_kg         # the first /load_estimate of the section (0 if none)
+float64 est_com_x_m
+float64 est_com_y_m
+float64 time_s              # sim time from the goal to the result
+float64 distance_m          # ground-truth path length
+float64 route_length_m      # the scenario's waypoint polyline
+float64 energy_j            # both motors
+float64 energy_right_j
+float64 energy_left_j
+float64 dod_end             # battery depth of discharge at the section's end
+int32 collisions
+bool success
+string reason               # why it failed ('' on success)
