@@ -11,13 +11,14 @@ export EDWA_ROOT := $(CURDIR)
 JOBS ?= $(shell nproc)
 export JOBS
 
-.PHONY: all deps build test demo clean help
+.PHONY: all deps build test demo bench clean help
 
 all: build
 
 help:
 	@echo "make demo   install what is missing, build, run the main demonstration"
 	@echo "make test   install what is missing, build, run every test (gtest and rostest)"
+	@echo "make bench  install what is missing, build, run every benchmark and refresh report/"
 	@echo "make build  install what is missing and build the catkin workspace in .build/"
 	@echo "make clean  remove .build/"
 
@@ -32,6 +33,9 @@ test: build
 
 demo: build
 	@scripts/run_demo.sh
+
+bench: build
+	@scripts/run_bench.sh
 
 clean:
 	rm -rf .build

@@ -1,7 +1,12 @@
 #!/usr/bin/env bash
-# The main demonstration. Until the warehouse mission benchmark exists: the paper's Fig. 4
-# open-loop check, printing the three end poses.
+# The main demonstration (make demo): the warehouse mission of the paper's Table 2, headless on the
+# simulator, for the general DWA (E0) and the energy-aware DWA with the estimated (E), the nominal
+# unloaded (E-nominal) and the true (E-oracle) load. Writes report/mission.{json,md}, the trace and
+# the figures (paths, velocities, motor power) and prints the table beside the paper's.
+# MISSION_VARIANTS overrides the variant list (mission_bench --help).
 set -euo pipefail
 source "$(dirname "$0")/env.sh"
-mkdir -p "$EDWA_ROOT/.build/demo"
-"$WS/devel/lib/$PKG/fig4_demo" --csv "$EDWA_ROOT/.build/demo/fig4_paths.csv"
+variants="${MISSION_VARIANTS:-E0,E,E-nominal,E-oracle}"
+mkdir -p "$EDWA_ROOT/report"
+"$WS/devel/lib/$PKG/mission_bench" --variants "$variants" --out-dir "$EDWA_ROOT/report" 2>"$EDWA_ROOT/report/mission_progress.log"
+"$PYTHON" "$EDWA_ROOT/scripts/mission_report.py" --stem "$EDWA_ROOT/report/mission"

@@ -1,0 +1,19 @@
+#!/usr/bin/env bash
+# Every benchmark of the project (make bench), each printing its figures and refreshing report/:
+#   sim_bench        simulator speed and route energy            report/sim_bench.{json,md}
+#   estimator_bench  load estimation accuracy (LS and MLP)       report/estimator.{json,md}
+#   planner_bench    planning cycle time over the mission        report/planner_bench.{json,md}
+#   mission_bench    the warehouse mission, all variants         report/mission.{json,md} + figures
+# Table 1 (training) is not a benchmark run here: scripts/run_table1.py retrains (README, "Learning").
+set -euo pipefail
+source "$(dirname "$0")/env.sh"
+bin="$WS/devel/lib/$PKG"
+out="$EDWA_ROOT/report"
+mkdir -p "$out"
+run() { echo; echo "== $*"; local t0; t0=$(date +%s); "$@"; echo "   ($(( $(date +%s) - t0 )) s wall)"; }
+run "$bin/sim_bench" --out-dir "$out"
+run "$bin/estimator_bench" --out-dir "$out"
+[[ -x "$bin/mlp_bench" ]] && run "$bin/mlp_bench" --out-dir "$out"
+run "$bin/planner_bench" --out-dir "$out"
+run "$bin/mission_bench" --variants "${MISSION_VARIANTS:-E0,E,E-nominal,E-oracle}" --out-dir "$out" 2>"$out/mission_progress.log"
+run "$PYTHON" "$EDWA_ROOT/scripts/mission_report.py" --stem "$out/mission"
