@@ -5,7 +5,7 @@
 <launch>
   <arg name="world" default="obstacle"/>
   <arg name="realtime_factor" default="1.0"/>
-  <arg name="energy_scale" default="1.0"/>
+  <arg name="energy_scale" default="3.0" doc="delta of eq. 9 (config/planner.yaml's); 0 = the general DWA (E0)"/>
   <arg name="energy_predictor" default="physics"/>
   <arg name="estimator" default="least_squares"/>
   <arg name="noise" default="1"/>

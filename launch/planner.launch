@@ -5,7 +5,7 @@
 <launch>
   <arg name="world" default="" doc="scenario whose section waypoints serve as plans ('' = none)"/>
   <arg name="vehicle" default="" doc="unloaded SGV preset ('' = the world's, else config/sgv.yaml's default)"/>
-  <arg name="energy_scale" default="1.0" doc="delta of eq. 9; 0 = the general DWA (E0)"/>
+  <arg name="energy_scale" default="3.0" doc="delta of eq. 9 (config/planner.yaml's); 0 = the general DWA (E0)"/>
   <arg name="energy_predictor" default="physics" doc="mlp (model 2) | physics (inverse dynamics)"/>
   <arg name="config_dir" default="$(find energy_dwa_local_planner)/config"/>
   <node pkg="energy_dwa_local_planner" type="planner_node" name="planner_node" output="screen">
