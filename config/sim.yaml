@@ -3,7 +3,9 @@
 
 physics:
   step_s: 0.001                    # fixed 1 kHz physics step
-  solver_iterations: 20            # dWorldQuickStep iterations (12 already matches 40 to 0.3 %)
+  solver: step                     # dWorldStep (exact LCP); quickstep = dWorldQuickStep, whose rolling
+                                   # friction once spun a braked wheel up (sim_params.hpp)
+  solver_iterations: 20            # dWorldQuickStep iterations (used with solver: quickstep)
   contact_stiffness_n_per_m: 2.0e5 # per contact, equal for every wheel and caster (rigid chassis on
   contact_damping_n_s_per_m: 2.0e3 # equal supports: the static split of support_loads.hpp)
   wheel_friction_mu: 0.8           # polyurethane tread on painted concrete

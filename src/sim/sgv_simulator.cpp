@@ -503,7 +503,10 @@ void SgvSimulator::step() {
   o.feedback_used = 0;
   dSpaceCollide2(reinterpret_cast<dGeomID>(o.vehicle_space), reinterpret_cast<dGeomID>(o.world_space), &o, &nearCallback);
   dRandSetSeed(ode_seed_);  // ODE's row shuffling uses its global generator: keep ours per simulator
-  dWorldQuickStep(o.world, h);
+  if (params_.physics.solver == "step")
+    dWorldStep(o.world, h);
+  else
+    dWorldQuickStep(o.world, h);
   ode_seed_ = dRandGetSeed();
   wheel_normal_n_ = {};
   std::fill(o.caster_normal_n.begin(), o.caster_normal_n.end(), 0.0);

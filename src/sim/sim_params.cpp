@@ -14,6 +14,7 @@ namespace edwa {
 
 void PhysicsParams::validate(const std::string& p) const {
   requireInRange(step_s, 1e-5, 0.01, p + ".step_s");
+  if (solver != "step" && solver != "quickstep") throw InvalidInput(p + ".solver", "'" + solver + "'", "step or quickstep");
   if (solver_iterations < 1 || solver_iterations > 1000)
     throw InvalidInput(p + ".solver_iterations", std::to_string(solver_iterations), "1..1000");
   requirePositive(contact_stiffness_n_per_m, p + ".contact_stiffness_n_per_m");
@@ -47,11 +48,12 @@ SimParams loadSimParams(const std::string& path) {
   root.allowOnly({"physics", "controller", "sensors", "lidar", "seed"});
   SimParams s;
   const YamlReader ph = root.child("physics");
-  ph.allowOnly({"step_s", "solver_iterations", "contact_stiffness_n_per_m", "contact_damping_n_s_per_m",
+  ph.allowOnly({"step_s", "solver", "solver_iterations", "contact_stiffness_n_per_m", "contact_damping_n_s_per_m",
                 "wheel_friction_mu", "obstacle_friction_mu", "wheel_mass_kg", "wheel_width_m", "caster_radius_m",
                 "wall_height_m"});
   PhysicsParams& p = s.physics;
   p.step_s = ph.number("step_s", p.step_s);
+  p.solver = ph.text("solver", p.solver);
   p.solver_iterations = static_cast<int>(ph.number("solver_iterations", p.solver_iterations));
   p.contact_stiffness_n_per_m = ph.number("contact_stiffness_n_per_m", p.contact_stiffness_n_per_m);
   p.contact_damping_n_s_per_m = ph.number("contact_damping_n_s_per_m", p.contact_damping_n_s_per_m);

@@ -12,6 +12,11 @@ namespace edwa {
 
 struct PhysicsParams {
   double step_s = 0.001;                     // fixed ODE step (1 kHz)
+  // ODE's solver: "step" (dWorldStep, the exact LCP solver; the default) or "quickstep"
+  // (dWorldQuickStep, iterative, with solver_iterations). QuickStep's rolling-friction rows can
+  // inject energy: a braked wheel spun up against its torque (a 3.9 rad/s jump in 20 ms) once in
+  // a warehouse run; dWorldStep never did, and for these few bodies it is no slower.
+  std::string solver = "step";
   int solver_iterations = 20;                // dWorldQuickStep iterations
   double contact_stiffness_n_per_m = 2.0e5;  // per contact, equal for every support (see support_loads.hpp)
   double contact_damping_n_s_per_m = 2.0e3;
