@@ -1,0 +1,129 @@
+// The mission runner and the simulator under the planner, headless (issue 7): failures are
+// reported per section with their reason and the run goes on; and the replay that once spun a
+// braked wheel up under ODE's QuickStep solver stays physical.
+#include <cmath>
+#include <cstdio>
+#include <fstream>
+
+#include <gtest/gtest.h>
+
+#include "../support/test_config.hpp"
+#include "energy_dwa_local_planner/mission/mission_runner.hpp"
+#include "energy_dwa_local_planner/planning/dwa_planner.hpp"
+#include "energy_dwa_local_planner/planning/torque_predictor_factory.hpp"
+#include "energy_dwa_local_planner/sim/sgv_simulator.hpp"
+
+namespace edwa {
+namespace {
+
+using test::shippedConfig;
+using test::sourcePath;
+
+// The obstacle world's hall with three sections: a wall across the hall blocks the first, the
+// second's goal stands in a pen too small for the SGV, the third is an ordinary 5 m drive. The
+// wall and the pen exist only on their sections.
+std::string writeFailingScenario() {
+  const std::string path = "/tmp/edwa_test_failing_scenario.yaml";
+  std::ofstream(path) << "name: failing\n"
+                         "description: a blocked corridor, an unreachable goal, then a normal section\n"
+                         "map: " << sourcePath("worlds/obstacle/map.yaml") << "\n"
+                         "vehicle: table4_sgv\n"
+                         "start: {x_m: 2.0, y_m: 2.7, yaw_rad: 0.0}\n"
+                         "sections:\n"
+                         "  - name: blocked\n    from: start\n    to: s1\n"
+                         "    goal: {x_m: 9.0, y_m: 2.7, yaw_rad: 0.0}\n"
+                         "    waypoints: [[5.0, 2.7], [9.0, 2.7]]\n"
+                         "    loads: [{preset: table5_container, x_m: 0.3, y_m: 0.15, z_m: 0.09}]\n"
+                         "  - name: unreachable\n    from: s1\n    to: s2\n"
+                         "    goal: {x_m: 12.0, y_m: 2.7, yaw_rad: 0.0}\n"
+                         "    waypoints: [[12.0, 2.7]]\n"
+                         "    loads: []\n"
+                         "  - name: normal\n    from: s2\n    to: end\n"
+                         "    goal: {x_m: 17.0, y_m: 2.7, yaw_rad: 0.0}\n"
+                         "    waypoints: [[14.5, 2.7], [17.0, 2.7]]\n"
+                         "    loads: []\n"
+                         "obstacles:\n"
+                         "  - {shape: box, x_m: 6.0, y_m: 2.5, yaw_rad: 0.0, length_m: 0.3, width_m: 5.0, height_m: 1.0, sections: [blocked]}\n"
+                         "  - {shape: box, x_m: 11.3, y_m: 2.7, yaw_rad: 0.0, length_m: 0.1, width_m: 1.5, height_m: 1.0, sections: [unreachable]}\n"
+                         "  - {shape: box, x_m: 12.7, y_m: 2.7, yaw_rad: 0.0, length_m: 0.1, width_m: 1.5, height_m: 1.0, sections: [unreachable]}\n"
+                         "  - {shape: box, x_m: 12.0, y_m: 2.0, yaw_rad: 0.0, length_m: 1.5, width_m: 0.1, height_m: 1.0, sections: [unreachable]}\n"
+                         "  - {shape: box, x_m: 12.0, y_m: 3.4, yaw_rad: 0.0, length_m: 1.5, width_m: 0.1, height_m: 1.0, sections: [unreachable]}\n";
+  return path;
+}
+
+TEST(MissionRunner, FailedSectionsAreReportedWithTheirReasonAndTheRunGoesOn) {
+  const SgvConfig& sgv = shippedConfig();
+  const Scenario sc = loadScenario(writeFailingScenario(), sgv);
+  const PlannerParams pp = loadPlannerParams(sourcePath("config/planner.yaml"));
+  MissionOptions opt;
+  opt.section_timeout_factor = 1.0;
+  const MissionRunner runner(sgv, loadSimParams(sourcePath("config/sim.yaml")), pp, sc, opt);
+  const MissionResult m = runner.run({"E", pp.energy_scale, EnergyPredictor::kPhysics, LoadKnowledge::kEstimated}, 1);
+  ASSERT_EQ(m.sections.size(), 3u);
+  EXPECT_FALSE(m.sections[0].success);
+  EXPECT_FALSE(m.sections[0].reason.empty());
+  EXPECT_EQ(m.sections[0].collisions, 0) << "the planner must stop before the wall, not hit it";
+  EXPECT_FALSE(m.sections[1].success);
+  EXPECT_FALSE(m.sections[1].reason.empty());
+  EXPECT_EQ(m.sections[1].collisions, 0) << "the planner must not drive into the pen";
+  EXPECT_TRUE(m.sections[2].success) << m.sections[2].reason;
+  EXPECT_GT(m.sections[2].energy_j, 0.0);
+  EXPECT_EQ(m.failedSections(), 2);
+  for (const SectionResult& r : m.sections) std::printf("%s: %s\n", r.name.c_str(), r.success ? "ok" : r.reason.c_str());
+}
+
+// The general DWA with the window reachable within sim_time in the warehouse's section d: under
+// dWorldQuickStep the right wheel, braking, jumped from 0.97 to 3.91 rad/s at t = 22.4 s and then
+// slipped by up to 24 rad/s (ODE's iterative solver and rolling friction). The wheels must roll.
+TEST(MissionRunner, WheelsRollWithoutSlipThroughTheSectionDReplay) {
+  const SgvConfig& sgv = shippedConfig();
+  SimParams sp = loadSimParams(sourcePath("config/sim.yaml"));
+  sp.sensors.noise = NoiseType::kType1;
+  PlannerParams pp = loadPlannerParams(sourcePath("config/planner.yaml"));
+  pp.energy_scale = 0.0;
+  pp.use_dwa = false;
+  const Scenario sc = loadScenario(scenarioPath("warehouse"), sgv);
+  auto map = std::make_shared<const OccupancyMap>(OccupancyMap::load(sc.map_path));
+  const VehicleSpec& veh = sgv.vehicle(sc.vehicle);
+  SgvSimulator sim(sgv, sp, veh, map, sc.obstacles);
+  const std::size_t k = 3;
+  const Section& s = sc.sections[k];
+  sim.reset(sc.sectionStart(k));
+  sim.setSection(s.name);
+  sim.setLoads(s.loads);
+  DwaPlanner planner(pp, veh, sgv, makeTorquePredictor(pp, veh, sgv));
+  planner.setLoad(sim.loadedVehicle().inertial, true);
+  LocalGrid grid(map, LocalGridParams{});
+  std::vector<Pose2D> plan{sim.groundTruth().pose};
+  for (const PlanarWaypoint& w : s.waypoints) plan.push_back({w.x_m, w.y_m, 0.0});
+  plan.back() = s.goal;
+  ASSERT_TRUE(planner.setPlan(plan, nullptr));
+  std::uint64_t last = sim.scanSequence();
+  const double b = veh.drive.half_track_m, r = veh.drive.wheel_radius_m;
+  double worst = 0.0, worst_t = 0.0;
+  for (int c = 0; c < 460; ++c) {  // 23 s at 20 Hz: past the moment it went wrong
+    const GroundTruth g = sim.groundTruth();
+    if (sim.scanSequence() != last) {
+      last = sim.scanSequence();
+      const double co = std::cos(g.pose.yaw_rad), si = std::sin(g.pose.yaw_rad);
+      grid.addScan({g.pose.x_m + co * sp.lidar.x_m - si * sp.lidar.y_m, g.pose.y_m + si * sp.lidar.x_m + co * sp.lidar.y_m,
+                    g.pose.yaw_rad + sp.lidar.yaw_rad},
+                   sim.scan());
+    }
+    grid.update(g.pose.x_m, g.pose.y_m);
+    const PlanningResult res = planner.computeVelocity(g.pose, sim.odometry().velocity, grid);
+    sim.commandVelocity(res.ok() ? res.command : BodyVelocity{});
+    for (int i = 0; i < 5; ++i) {
+      sim.run(0.01);
+      const GroundTruth h = sim.groundTruth();
+      const double slip = std::max(std::abs(h.wheel_speed_rps.right - (h.velocity.v_mps + h.velocity.omega_rps * b) / r),
+                                   std::abs(h.wheel_speed_rps.left - (h.velocity.v_mps - h.velocity.omega_rps * b) / r));
+      if (slip > worst) worst = slip, worst_t = sim.time();
+    }
+  }
+  EXPECT_LT(worst, 0.5) << "a wheel slipped by " << worst << " rad/s at t = " << worst_t << " s";
+  EXPECT_EQ(sim.collisions().events, 0);
+}
+
+}  // namespace
+}  // namespace edwa
