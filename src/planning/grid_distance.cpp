@@ -11,7 +11,7 @@ constexpr int kCoarsen = 2;
 
 bool GridDistance::free(double x_m, double y_m) const {
   int i, j;
-  return index(x_m, y_m, i, j) && passable_[static_cast<std::size_t>(j) * width_ + i];
+  return index(x_m, y_m, i, j) && passable_[static_cast<std::size_t>(j) * width_ + i] == 2;
 }
 
 int GridDistance::compute(const ObstacleField& field, const std::vector<Pose2D>& points, double wall_clearance_m) {
@@ -34,11 +34,14 @@ int GridDistance::compute(const ObstacleField& field, const std::vector<Pose2D>&
   constexpr int kInf = 1 << 30;
   const float wall = static_cast<float>(wall_clearance_m);
   const cv::Mat& clearance = field.distance();
-  std::fill(passable_.begin(), passable_.end(), std::uint8_t{1});
+  std::fill(passable_.begin(), passable_.end(), std::uint8_t{2});
   for (int fj = 0; fj < fh; ++fj) {
     const float* row = clearance.ptr<float>(fj);
     std::uint8_t* out = &passable_[static_cast<std::size_t>(fj / kCoarsen) * w];
-    for (int fi = 0; fi < fw; ++fi) out[fi / kCoarsen] &= row[fi] >= wall;
+    for (int fi = 0; fi < fw; ++fi) {
+      std::uint8_t& o = out[fi / kCoarsen];
+      o = std::min<std::uint8_t>(o, row[fi] >= wall ? 2 : (row[fi] > 0.0f ? 1 : 0));
+    }
   }
   std::fill(steps_.begin(), steps_.end(), kInf);
   for (auto& b : buckets_) b.clear();
@@ -47,18 +50,19 @@ int GridDistance::compute(const ObstacleField& field, const std::vector<Pose2D>&
     int i, j;
     if (!index(p.x_m, p.y_m, i, j)) continue;
     const int c = j * w + i;
-    if (!passable_[static_cast<std::size_t>(c)] || steps_[static_cast<std::size_t>(c)] == 0) continue;
+    if (passable_[static_cast<std::size_t>(c)] != 2 || steps_[static_cast<std::size_t>(c)] == 0) continue;
     steps_[static_cast<std::size_t>(c)] = 0;
     buckets_[0].push_back(c);
     ++seeds;
   }
-  // Dial: process distances in increasing order; weights 5 and 7 land in later buckets only.
+  // Dial: process distances in increasing order; weights 5 and 7 (times kSoftWallFactor into a
+  // soft wall) land in later buckets only, fewer than kBuckets ahead.
   static constexpr int kDi[8] = {1, -1, 0, 0, 1, 1, -1, -1};
   static constexpr int kDj[8] = {0, 0, 1, -1, 1, -1, 1, -1};
   static constexpr int kW[8] = {5, 5, 5, 5, 7, 7, 7, 7};
   std::size_t pending = static_cast<std::size_t>(seeds);
   for (int d = 0; pending > 0; ++d) {
-    std::vector<int>& bucket = buckets_[d & 7];
+    std::vector<int>& bucket = buckets_[d % kBuckets];
     for (std::size_t k = 0; k < bucket.size(); ++k) {
       const int c = bucket[k];
       if (steps_[static_cast<std::size_t>(c)] != d) continue;  // reached sooner since
@@ -67,10 +71,11 @@ int GridDistance::compute(const ObstacleField& field, const std::vector<Pose2D>&
         const int ni = ci + kDi[e], nj = cj + kDj[e];
         if (ni < 0 || nj < 0 || ni >= w || nj >= h) continue;
         const std::size_t nc = static_cast<std::size_t>(nj) * w + ni;
-        const int nd = d + kW[e];
-        if (passable_[nc] && nd < steps_[nc]) {
+        if (passable_[nc] == 0) continue;
+        const int nd = d + kW[e] * (passable_[nc] == 2 ? 1 : kSoftWallFactor);
+        if (nd < steps_[nc]) {
           steps_[nc] = nd;
-          buckets_[nd & 7].push_back(static_cast<int>(nc));
+          buckets_[nd % kBuckets].push_back(static_cast<int>(nc));
           ++pending;
         }
       }

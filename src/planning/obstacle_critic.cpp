@@ -17,22 +17,34 @@ void ObstacleCritic::score(const Rollouts& r, Eigen::Ref<Eigen::ArrayXf> cost) {
   float reach = 0.0f;
   for (const FootprintCircle& fc : footprint_.circles) reach = std::max(reach, std::hypot(fc.x_m, fc.y_m) + radius);
   const float far = reach + static_cast<float>(params_.inflation_radius);
+  // The footprint's clearance at pose k of rollout b (−1 when a circle's centre is in an obstacle).
+  const auto clearanceAt = [&](int b, int k) {
+    const float c = r.cos_yaw(b, k), s = r.sin_yaw(b, k);
+    const float px = r.x(b, k), py = r.y(b, k);
+    if (field_->clearance(px, py) >= far) return inf;
+    float worst = inf;
+    for (const FootprintCircle& fc : footprint_.circles) {
+      const float d = field_->clearance(px + c * fc.x_m - s * fc.y_m, py + s * fc.x_m + c * fc.y_m);
+      worst = std::min(worst, d < 0.0f ? -1.0f : d - radius);
+    }
+    return worst;
+  };
+  // Where the SGV stands now. Normally clear; but braking, noise or a late lidar mark can leave
+  // the padded footprint touching an obstacle. Rejecting every rollout then would stop the SGV
+  // for good, so from such a pose a rollout is rejected only if it gets closer than it is now.
+  const float start = r.batch > 0 ? clearanceAt(0, 0) : inf;
+  const float limit = start > 0.0f ? 0.0f : std::max(start, -0.5f) - 1e-4f;
   for (int b = 0; b < r.batch; ++b) {
     float worst = inf;
     for (int k = 1; k <= r.steps; ++k) {
-      const float c = r.cos_yaw(b, k), s = r.sin_yaw(b, k);
-      const float px = r.x(b, k), py = r.y(b, k);
-      if (field_->clearance(px, py) >= far) continue;
-      for (const FootprintCircle& fc : footprint_.circles) {
-        const float d = field_->clearance(px + c * fc.x_m - s * fc.y_m, py + s * fc.x_m + c * fc.y_m);
-        worst = std::min(worst, d < 0.0f ? -1.0f : d - radius);
-      }
-      if (worst <= 0.0f) break;  // collides (or leaves the window) at step k
+      worst = std::min(worst, clearanceAt(b, k));
+      if (worst < limit || (worst <= 0.0f && start > 0.0f)) break;  // collides (or leaves the window) at step k
     }
     clearance_[b] = worst;
     const float v = r.v_sample[b];
     const bool can_stop = v * v <= 2.0f * static_cast<float>(params_.acc_lim_x) * r.arc_length[b] + 1e-6f;  // V_a
-    if (worst <= 0.0f || !can_stop) {
+    const bool collides = start > 0.0f ? worst <= 0.0f : worst < limit;
+    if (collides || !can_stop) {
       cost[b] = inf;
     } else if (worst < params_.inflation_radius) {
       cost[b] += static_cast<float>(params_.occdist_scale * 252.0 * std::exp(-params_.cost_scaling_factor * worst));

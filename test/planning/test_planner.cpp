@@ -279,6 +279,24 @@ TEST(DwaPlanner, AHeavyEnergyWeightStillStartsCruisesAndArrives) {
   }
 }
 
+// Braking, noise or a late lidar mark can leave the SGV standing with its padded footprint
+// touching an obstacle (here a shelf 1 cm from its side, inside the 2 cm padding). It must not
+// freeze: rollouts that get no closer stay admissible, and the path and goal grids still show the
+// way out, so it drives off along the shelf to the goal.
+TEST(DwaPlanner, StandingTooCloseToAnObstacleDrivesOffInsteadOfFreezing) {
+  Floor floor(14, 6);
+  const double y = 2.0, half_width = 0.38;
+  floor.box(2.0, y + half_width + 0.01, 6.0, y + half_width + 0.31);  // a shelf along the left side
+  PlannerParams p = params();
+  DwaPlanner planner(p, cfg().vehicle("table2_sgv"), cfg(), physics());
+  ASSERT_TRUE(planner.setPlan(straightPlan(3.0, 10.0, y), nullptr));
+  const PlanningResult first = planner.computeVelocity({3.0, y, 0.0}, {0.0, 0.0}, floor);
+  ASSERT_TRUE(first.ok()) << toString(first.status);
+  EXPECT_GT(first.admissible, 0);
+  passOffset(planner, floor, {3.0, y, 0.0}, 8.0, y, 600);
+  EXPECT_TRUE(planner.goalReached());
+}
+
 TEST(DwaPlanner, PicksACollisionFreeCommandInTheObstacleWorld) {
   const Scenario sc = loadScenario(scenarioPath("obstacle"), cfg());
   auto map = std::make_shared<const OccupancyMap>(OccupancyMap::load(sc.map_path));

@@ -1,8 +1,11 @@
 // GridDistance: distances through free space from seed cells over the obstacle field's window —
 // dwa_local_planner's path and goal grids. Cells where the footprint's inscribed circle would hit
-// an obstacle are walls, so the distance to a plan blocked by an unexpected obstacle runs around
-// it, and a rollout ending in front of the obstacle is not "closer to the goal". Dial's bucket
-// Dijkstra on the 8-connected grid with the 5-7 chamfer weights (7/5 ≈ √2 to 1 %): linear time.
+// an obstacle cost kSoftWallFactor times as much to cross, so the distance to a plan blocked by
+// an unexpected obstacle runs around it, and a rollout ending in front of the obstacle is not
+// "closer to the goal"; but they are not impassable: an SGV that stands among such cells (braked
+// next to an obstacle) still sees which way leads out, where hard walls made every rollout
+// "unreachable" and equal, and it stood still. Obstacle cells themselves are impassable. Dial's
+// bucket Dijkstra on the 8-connected grid with the 5-7 chamfer weights (7/5 ≈ √2 to 1 %).
 // Buffers are sized with the window; no allocation after.
 #pragma once
 
@@ -20,7 +23,7 @@ namespace edwa {
 class GridDistance {
  public:
   // Seeds: the cells of `points` (in the field's window) that are free. wall_clearance_m: cells
-  // closer than this to a lethal cell are impassable. Returns the number of seeds used.
+  // closer than this to a lethal cell are soft walls (see above). Returns the number of seeds used.
   int compute(const ObstacleField& field, const std::vector<Pose2D>& points, double wall_clearance_m);
   // Distance (m) at a point, interpolated bilinearly between cell centres so that moves smaller
   // than a cell still count; `unreachable` outside the window or where no path leads.
@@ -61,8 +64,10 @@ class GridDistance {
   float unreachable_ = 1e3f;
   std::vector<float> dist_;
   std::vector<int> steps_;  // chamfer distance in fifths of a cell
-  std::vector<std::uint8_t> passable_;
-  std::vector<int> buckets_[8];
+  std::vector<std::uint8_t> passable_;  // 0 obstacle, 1 closer than the wall clearance, 2 free
+  static constexpr int kSoftWallFactor = 10;
+  static constexpr int kBuckets = 128;  // > the largest edge weight, 7 × kSoftWallFactor
+  std::vector<int> buckets_[kBuckets];
 };
 
 }  // namespace edwa
