@@ -1,6 +1,6 @@
 #!/usr/bin/env python3
-"""Generate the simulation worlds of worlds/: obstacle (paper Fig. 2), corridor (Fig. 3) and
-warehouse (Fig. 10, Table 2).
+"""Generate the simulation worlds of worlds/: obstacle (paper Fig. 2), corridor (Fig. 3),
+warehouse (Fig. 10, Table 2) and lab (§V-D, Figs 13, 20, 21, Table 3).
 
 Each world gets map.yaml + map.png (map_server format, 0.05 m/pixel, white 254 free, black 0
 occupied), scenario.yaml (the format of worlds/README.md) and preview.png (a picture for humans).
@@ -16,7 +16,8 @@ section and point) when a check fails:
     leaving enough free width beside it on at least one side of that route;
   * section lengths close to their targets (Table 2's general-DWA distances for the warehouse);
   * every load on the deck, resting on it or on another load, no two overlapping;
-  * the warehouse load set gives Table 2's real CoM_g.
+  * the warehouse load set gives Table 2's real CoM_g;
+  * the lab's six load sets (stacked table5_container) give Table 3's total mass and real CoM_g.
 Clearances come from a Euclidean distance map of the static occupancy grid, computed here in numpy
 (exact separable transform: column pass, then a brute-force row pass).
 
@@ -50,6 +51,7 @@ STOP_BODY_MARGIN = 0.10      # free margin around the vehicle body at every stop
 OBSTACLE_STOP_GAP = 2.0      # obstacle footprint to the stops of sections where it is present
 LENGTH_TOL = 0.15            # relative tolerance on section lengths
 COM_TOL = 0.01               # m, warehouse CoM_g vs Table 2's real CoM_g
+COM_TOL_TABLE3 = 0.005       # m, lab CoM_g vs Table 3's real CoM_g
 MIN_WALL = 0.15              # outer wall thickness at least this
 
 Point = Tuple[float, float]
@@ -82,6 +84,8 @@ class Obstacle:
     radius: float = 0.0              # cylinder only
     sections: Optional[List[str]] = None   # present on these sections; None: all
     on_routes: List[str] = field(default_factory=list)  # must also sit on these sections' routes
+    leg: Optional[Tuple[str, str]] = None  # loop worlds: between these marks ("station": the
+    #                                        section's start or end) on the route
     note: str = ""                   # YAML comment
 
 
@@ -115,6 +119,10 @@ class WorldSpec:
     obstacles: List[Obstacle]
     side_width_both: Optional[float] = None   # if set, both sides of each obstacle need this
     need_turns: Tuple[bool, bool] = (False, False)  # (left, right) turns required somewhere
+    loop: bool = False               # every section drives the same closed loop (stop to stop)
+    marks: List[Tuple[str, Point]] = field(default_factory=list)  # named route points (snapped
+    #                                  to the nearest waypoint): the preview and YAML show them
+    table_notes: List[str] = field(default_factory=list)  # preview only: lines under the legend
 
 
 @dataclass
@@ -212,6 +220,13 @@ def build_sections(spec: WorldSpec) -> List[Section]:
         built.append(Section(s, prev, wps, goal))
         prev = goal
     return built
+
+
+def mark_indices(spec: WorldSpec, built: List[Section]) -> List[Tuple[str, int]]:
+    """The marks as indices of the first section's waypoints (the nearest waypoint to each)."""
+    wps = built[0].waypoints
+    return [(label, int(np.argmin(np.linalg.norm(wps - np.asarray(p), axis=1))))
+            for label, p in spec.marks]
 
 
 def turns_of(sec: Section) -> List[float]:
@@ -542,6 +557,65 @@ def check_table2_com(spec: WorldSpec, table2: Dict[str, dict], vehicle_mass: flo
                  f"({row['rx_g_real'] / 100}, {row['ry_g_real'] / 100}) m")
 
 
+def check_loop(spec: WorldSpec, built: List[Section]) -> None:
+    """A loop world: every section drives the same waypoints and ends on the pose it left from
+    (the start), so the sections can be driven one after another without turning round."""
+    if not spec.loop:
+        return
+    for sec in built:
+        if not np.array_equal(sec.waypoints, built[0].waypoints):
+            fail(spec.name, f"section {sec.spec.name}", "waypoints differ from the first section's")
+        if sec.goal != built[0].prev or sec.prev != built[0].prev:
+            fail(spec.name, f"section {sec.spec.name}", f"does not run from the start pose "
+                 f"{built[0].prev} back to it (goal {sec.goal})")
+
+
+def check_legs(spec: WorldSpec, built: List[Section]) -> None:
+    """Loop worlds: each obstacle with a leg stands on the route between those two marks."""
+    marks = {label: i + 1 for label, i in mark_indices(spec, built)}   # polyline indices
+    for sec in built:
+        poly = sec.polyline
+        for o in spec.obstacles:
+            if o.leg is None:
+                continue
+            lo, hi = (0 if m == "station" and k == 0 else len(poly) - 1 if m == "station"
+                      else marks[m] for k, m in enumerate(o.leg))
+            seg = [float(np.linalg.norm(np.array([o.x, o.y]) - closest_on_polyline(
+                poly[i:i + 2], np.array([o.x, o.y]))[1])) for i in range(len(poly) - 1)]
+            i = int(np.argmin(seg))
+            if not (lo <= i < hi and seg[i] <= ON_ROUTE_TOL):
+                fail(spec.name, f"obstacle {o.ident}, section {sec.spec.name}", f"is not on the "
+                     f"route between {o.leg[0]} and {o.leg[1]}")
+
+
+def check_table3_com(spec: WorldSpec, table3: Dict[int, dict], sgv: dict,
+                     vp: dict) -> List[dict]:
+    """Lab: each attempt's loads + the SGV (its own CoM_i) give Table 3's total mass, number of
+    loads and real CoM_g (eqs 1-2). Returns report rows."""
+    m_v, cx, cy = float(vp["mass_kg"]), float(vp["com_x_m"]), float(vp["com_y_m"])
+    rows = []
+    for s in spec.sections:
+        row = table3[int(s.name.replace("attempt", ""))]
+        loads = [resolved_load(l, sgv) for l in s.loads]
+        total = m_v + sum(l["mass_kg"] for l in loads)
+        rx = (m_v * cx + sum(l["mass_kg"] * l["x_m"] for l in loads)) / total
+        ry = (m_v * cy + sum(l["mass_kg"] * l["y_m"] for l in loads)) / total
+        want = (row["rx_g_real"] / 100, row["ry_g_real"] / 100)
+        if len(loads) != row["n_loads"]:
+            fail(spec.name, f"section {s.name}", f"{len(loads)} loads, Table 3 has "
+                 f"{row['n_loads']}")
+        if abs(total - row["total_mass_kg"]) > 1e-6:
+            fail(spec.name, f"section {s.name}", f"total mass {total} != Table 3's "
+                 f"{row['total_mass_kg']}")
+        if abs(rx - want[0]) > COM_TOL_TABLE3 or abs(ry - want[1]) > COM_TOL_TABLE3:
+            fail(spec.name, f"section {s.name}", f"CoM_g ({rx:.4f}, {ry:.4f}) m is not within "
+                 f"{COM_TOL_TABLE3} m of Table 3's ({want[0]}, {want[1]}) m")
+        rows.append({"section": s.name, "n": len(loads), "total": total,
+                     "table_total": row["total_mass_kg"], "rx": rx, "ry": ry,
+                     "table_rx": want[0], "table_ry": want[1]})
+    return rows
+
+
 # ----------------------------------------------------------------------------------------------
 # Config and paper tables
 # ----------------------------------------------------------------------------------------------
@@ -569,8 +643,14 @@ def load_table2(path: Path) -> Dict[str, dict]:
     return {row[0]: dict(zip(t["columns"], row)) for row in t["rows"]}
 
 
+def load_table3(path: Path) -> Dict[int, dict]:
+    with path.open() as f:
+        t = json.load(f)["table3_experiments"]
+    return {row[0]: dict(zip(t["columns"], row)) for row in t["rows"]}
+
+
 # ----------------------------------------------------------------------------------------------
-# The three worlds
+# The four worlds
 # ----------------------------------------------------------------------------------------------
 
 def stacked_containers() -> List[dict]:
@@ -711,6 +791,111 @@ def warehouse_world(table2: Dict[str, dict], vehicle_mass: float) -> WorldSpec:
         sections=sections, obstacles=obstacles, need_turns=(True, True))
 
 
+# Lab layout (m), paper Sec. V-D / Figs 13, 20, 21: a 14 m x 10 m hall, outer wall 0.25 m, with two
+# 8.7 m x 0.4 m bench rows in the middle (the central bench block, split by a 2.4 m middle aisle)
+# and cabinets in the corners. The loop is a figure of eight round the two rows: out along the
+# bottom, west through the middle aisle, round the upper row (top aisle east), west through the
+# middle aisle again and home along the bottom; the middle aisle is driven twice, both times west.
+# Every loop the route makes round a row is longer than twice what the planner's 8 m window shows
+# of it (a plan whose later stretch reappears in the window invites short cuts: check_window).
+LAB_SIZE = (14.0, 10.0)
+LAB_WALL = 0.25
+LAB_X = (1.45, 12.55)                            # side aisles' centre lines (2.4 m aisles)
+LAB_Y = (1.4, 5.0, 8.6)                          # bottom, middle, top aisles' routes
+LAB_ROWS = [Rect(2.65, 3.4, 11.35, 3.8),         # lower bench row: 3.15 m bottom aisle below
+            Rect(2.65, 6.2, 11.35, 6.6)]         # upper bench row: 3.15 m top aisle above
+LAB_STATION = (4.0, LAB_Y[0])                    # on the bottom aisle, facing +x
+# Table 3's load sets: stacks of table5_container, (n, x cm, y cm) relative to P.
+TABLE3_STACKS = {
+    1: [(2, 5.5, 12.0), (3, 34.5, 12.0)],
+    2: [(4, 30.5, -11.5)],
+    3: [(4, -27.0, 11.5)],
+    4: [(5, -15.0, -10.0)],
+    5: [(5, 5.0, 4.0)],
+    6: [(2, 12.0, -11.0), (2, 50.0, -11.0)],
+}
+TABLE3_TURNED = {1}          # stacks 29 cm apart: containers turned 90 deg (0.21 m along x)
+CONTAINER_Z0, CONTAINER_DZ = 0.09, 0.18   # container k of a stack: z_m = 0.09 + 0.18 k
+
+
+def table3_loads(attempt: int, sgv: dict) -> Tuple[List[dict], List[str]]:
+    """Table 3's load set of an attempt: its stacks of table5_container, bottom first."""
+    preset = sgv["load_presets"]["table5_container"]
+    loads, notes = [], []
+    for n, x_cm, y_cm in TABLE3_STACKS[attempt]:
+        for k in range(n):
+            load: dict = {"preset": "table5_container"}
+            if attempt in TABLE3_TURNED:
+                load.update(length_m=preset["width_m"], width_m=preset["length_m"])
+            load.update(x_m=round(x_cm / 100, 6), y_m=round(y_cm / 100, 6),
+                        z_m=round(CONTAINER_Z0 + CONTAINER_DZ * k, 6))
+            loads.append(load)
+            note = ""
+            if k == 0:
+                note = (f"stack of {n} x table5_container ({n * preset['mass_kg']:g} kg) at "
+                        f"({x_cm:g}, {y_cm:g}) cm from P (Table 3, attempt {attempt})")
+                if attempt in TABLE3_TURNED:
+                    note += ("; turned 90 deg (0.21 m along x, 0.30 m along y) so it clears "
+                             "the other stack, 29 cm away")
+            notes.append(note)
+    return loads, notes
+
+
+def lab_world(table3: Dict[int, dict], sgv: dict) -> WorldSpec:
+    """Paper Sec. V-D / Table 3: station -> waypoint 1 -> waypoint 2 -> station, six attempts."""
+    (xl, xr), (yb, ym, yt) = LAB_X, LAB_Y
+    loop = [(xr, yb), (xr, ym), (xl, ym),             # bottom aisle east, up, middle aisle west
+            (xl, yt), (xr, yt), (xr, ym),             # up, top aisle east, down
+            (xl, ym), (xl, yb), LAB_STATION]          # middle aisle west again, down, home
+    dt = float(np.mean([table3[a]["DT_E0"] for a in TABLE3_STACKS])) / 28.0
+    sections = []
+    for a in TABLE3_STACKS:
+        loads, notes = table3_loads(a, sgv)
+        row = table3[a]
+        sections.append(SectionSpec(
+            f"attempt{a}", "station", "station", list(loop), loads, notes, target_length=dt,
+            target_note=f"Table 3, general DWA: {row['DT_E0']} m / 28 repetitions = "
+                        f"{row['DT_E0'] / 28:.1f} m per loop"))
+    obstacles = [
+        Obstacle("O1", "box", 8.5, yb, yaw=0.0, length=0.6, width=0.4, leg=("station", "1"),
+                 note="the first obstacle: bottom aisle, 4.5 m ahead of the station on the way "
+                      "to waypoint 1"),
+        Obstacle("O2", "box", 6.5, yt, yaw=0.0, length=0.5, width=0.5, leg=("2", "station"),
+                 note="the second obstacle: top aisle, on the way from waypoint 2 back to the "
+                      "station"),
+    ]
+    inner = Rect(LAB_WALL, LAB_WALL, LAB_SIZE[0] - LAB_WALL, LAB_SIZE[1] - LAB_WALL)
+    w, h, c = LAB_SIZE[0], LAB_SIZE[1], 0.85
+    cabinets = [Rect(LAB_WALL, LAB_WALL, c, c), Rect(w - c, LAB_WALL, w - LAB_WALL, c),
+                Rect(LAB_WALL, h - c, c, h - LAB_WALL), Rect(w - c, h - c, w - LAB_WALL, h - LAB_WALL)]
+    notes = []
+    for a in TABLE3_STACKS:
+        stacks = ", ".join(f"{n} at ({x:g}, {y:g})" for n, x, y in TABLE3_STACKS[a])
+        notes.append(f"attempt{a}: {table3[a]['total_mass_kg']:g} kg, {stacks} cm; "
+                     f"real CoM_g ({table3[a]['rx_g_real']:g}, {table3[a]['ry_g_real']:g}) cm")
+    return WorldSpec(
+        name="lab", paper="§V-D, Figs 13, 20, 21, Table 3",
+        description="paper Sec. V-D and Table 3, a 14 m x 10 m lab: six attempts, each a loop "
+                    "station -> waypoint 1 -> waypoint 2 -> station past two unexpected obstacles",
+        header=["Paper Sec. V-D / Figs 13, 20, 21 / Table 3: a 14 m x 10 m lab hall with two",
+                "8.7 m x 0.4 m bench rows in the middle (a 2.4 m middle aisle between them, 3.15 m",
+                "aisles above and below, 2.4 m side aisles) and cabinets in the corners. Each",
+                "attempt is one loop from the station back to it, a figure of eight round the",
+                "rows: east along the bottom aisle to waypoint 1 (right side), west through the",
+                "middle aisle to waypoint 2 (left side), east along the top aisle, west through",
+                "the middle aisle again and home. Its length is about Table 3's distance per",
+                "repetition (DT / 28). O1 stands on the way to waypoint 1, O2 on the way from",
+                "waypoint 2 to the station (both present on every attempt). Each attempt carries",
+                "Table 3's load set, stacks of table5_container (container k of a stack at",
+                "z_m = 0.09 + 0.18 k); the SGV is table4_sgv (CoM_i (-0.04, -0.02) m), so the",
+                "real CoM_g of Table 3 follows."],
+        size=LAB_SIZE, free=[inner], solid=LAB_ROWS + cabinets,
+        vehicle="table4_sgv", start=LAB_STATION, turn_radius=1.0, max_step=2.5,
+        sections=sections, obstacles=obstacles, need_turns=(True, True), loop=True,
+        marks=[("1", (xr, 2.45)), ("2", (xl, 6.0))],
+        table_notes=notes)
+
+
 # ----------------------------------------------------------------------------------------------
 # Writing
 # ----------------------------------------------------------------------------------------------
@@ -784,7 +969,15 @@ def scenario_text(spec: WorldSpec, built: List[Section]) -> str:
         out += [f"  - name: {s.name}                      # {note}",
                 f"    from: {scalar(s.origin)}", f"    to: {scalar(s.to)}",
                 f"    goal: {pose(sec.goal)}", "    waypoints:"]
-        out += [f"      - [{num(x)}, {num(y)}]" for x, y in sec.waypoints]
+        marks = dict((i, label) for label, i in mark_indices(spec, built))
+        out += [f"      - [{num(x)}, {num(y)}]".ljust(32) + f"  # waypoint {marks[i]}"
+                if i in marks else f"      - [{num(x)}, {num(y)}]"
+                for i, (x, y) in enumerate(sec.waypoints)]
+        if spec.loop and marks:
+            via = ", ".join(f"[{num(sec.waypoints[i][0])}, {num(sec.waypoints[i][1])}]"
+                            for i in sorted(marks))
+            out.append(f"    via: [{via}]".ljust(32) + "  # waypoints " +
+                       ", ".join(marks[i] for i in sorted(marks)) + ": passed without stopping")
         if not s.loads:
             out.append("    loads: []")
             continue
@@ -817,7 +1010,7 @@ free_thresh: 0.196
 
 SCENARIO_KEYS = {"name", "description", "map", "vehicle", "start", "sections", "obstacles"}
 POSE_KEYS = {"x_m", "y_m", "yaw_rad"}
-SECTION_KEYS = {"name", "from", "to", "goal", "waypoints", "loads"}
+SECTION_KEYS = {"name", "from", "to", "goal", "waypoints", "via", "loads"}
 LOAD_KEYS = {"preset", "mass_kg", "length_m", "width_m", "height_m", "x_m", "y_m", "z_m"}
 BOX_KEYS = {"shape", "x_m", "y_m", "yaw_rad", "length_m", "width_m", "height_m", "sections"}
 CYL_KEYS = {"shape", "x_m", "y_m", "radius_m", "height_m", "sections"}
@@ -843,6 +1036,9 @@ def validate_scenario(spec: WorldSpec, text: str, built: List[Section], sgv: dic
         keys(got["goal"], POSE_KEYS, where + " goal")
         if not np.array_equal(np.array(got["waypoints"], float), sec.waypoints):
             fail(w, f"scenario.yaml {where}", "waypoints do not read back")
+        for p in got.get("via", []):
+            if not any(np.array_equal(np.array(p, float), q) for q in sec.waypoints[:-1]):
+                fail(w, f"scenario.yaml {where}", f"via point {p} is not a waypoint before the goal")
         for load in got["loads"]:
             keys(load, LOAD_KEYS, where + " load")
             if "preset" in load and load["preset"] not in sgv["load_presets"]:
@@ -917,8 +1113,73 @@ def draw_body(ax, p: Sequence[float], body: Point, colour: str, label: str) -> N
                          label=label))
 
 
+def draw_loop_preview(spec: WorldSpec, grid: np.ndarray, built: List[Section], path: Path,
+                      body: Point) -> None:
+    """A loop world: the one loop every section drives, the station, the marked waypoints."""
+    import matplotlib
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+    from matplotlib.lines import Line2D
+    from matplotlib.patches import Patch
+
+    fig, ax = plt.subplots(figsize=(14.0, 8.0))
+    ax.imshow(np.where(grid, 0.42, 1.0), cmap="gray", vmin=0.0, vmax=1.0, origin="lower",
+              extent=(0, grid.shape[1] * RES, 0, grid.shape[0] * RES), interpolation="nearest")
+    sec = built[0]
+    colour = SECTION_COLOURS[0]
+    poly = sec.polyline
+    ax.plot(poly[:, 0], poly[:, 1], color=colour, lw=2.2, zorder=3, solid_capstyle="round")
+    ax.plot(poly[1:-1, 0], poly[1:-1, 1], "o", color=colour, ms=2.5, zorder=3)
+    for p, t in arrow_points(poly, 3.0):
+        ax.annotate("", xy=p + 0.4 * t, xytext=p - 0.4 * t, zorder=4,
+                    arrowprops=dict(arrowstyle="-|>", color=colour, lw=1.6, mutation_scale=13))
+    names = f"{built[0].spec.name}-{built[-1].spec.name[-1]}" if len(built) > 1 else sec.spec.name
+    handles = [Line2D([], [], color=colour, lw=2.2, marker=">", ms=6,
+                      label=f"{names}: the same loop, {sec.spec.origin} \u2192 "
+                            f"{sec.spec.to}, {sec.length:.1f} m, {len(sec.waypoints)} wp")]
+    for label, i in mark_indices(spec, built):
+        x, y = sec.waypoints[i]
+        ax.scatter([x], [y], s=260, c="#ffd700", edgecolors="black", linewidths=0.8, zorder=7)
+        ax.text(x, y, label, ha="center", va="center", fontsize=8, fontweight="bold", zorder=8)
+    if spec.marks:
+        handles.append(Line2D([], [], ls="", marker="o", ms=11, mfc="#ffd700", mec="black",
+                              label="waypoints " + ", ".join(m[0] for m in spec.marks)))
+    draw_body(ax, sec.prev, body, "#2ca02c", "station")
+    handles.append(Patch(facecolor="#2ca02c", edgecolor="black",
+                         label="station: start and end of every loop (SGV body)"))
+    ax.annotate("station", (sec.prev[0], sec.prev[1] - body[1] / 2), xytext=(0, -4),
+                textcoords="offset points", ha="center", va="top", fontsize=8, zorder=8)
+    for o in spec.obstacles:
+        ax.add_patch(obstacle_patch(o, "black"))
+        leg = f" ({o.leg[0]} \u2192 {o.leg[1]})" if o.leg else ""
+        ax.annotate(o.ident + leg, (o.x, o.y + support(o, np.array([0.0, 1.0]))),
+                    xytext=(0, 4), textcoords="offset points", ha="center", va="bottom",
+                    fontsize=8, zorder=8)
+    if spec.obstacles:
+        handles.append(Patch(facecolor="black", label="unexpected obstacle (all sections)"))
+    handles.append(Patch(facecolor=str(0.42), label="static map (walls, benches, cabinets)"))
+    ax.set_title(f"{spec.name} (paper {spec.paper}): {len(built)} sections, each the "
+                 f"{sec.length:.1f} m loop", fontsize=11)
+    ax.set_xlabel("x [m]")
+    ax.set_ylabel("y [m]")
+    ax.set_xlim(0, spec.size[0])
+    ax.set_ylim(0, spec.size[1])
+    ax.set_aspect("equal")
+    ax.legend(handles=handles, loc="upper left", bbox_to_anchor=(1.01, 1.0), fontsize=8,
+              frameon=False)
+    if spec.table_notes:
+        ax.text(1.02, 0.55, "\n".join(["load sets (table5_container stacks, x, y from P):"]
+                                      + spec.table_notes),
+                transform=ax.transAxes, fontsize=7, va="top", family="monospace")
+    fig.savefig(path, dpi=90, bbox_inches="tight", metadata={"Software": None})
+    plt.close(fig)
+
+
 def draw_preview(spec: WorldSpec, grid: np.ndarray, built: List[Section], path: Path,
                  body: Point) -> None:
+    if spec.loop:
+        draw_loop_preview(spec, grid, built, path, body)
+        return
     import matplotlib
     matplotlib.use("Agg")
     import matplotlib.pyplot as plt
@@ -1005,7 +1266,9 @@ def summarise(rows: List[List[str]]) -> str:
 
 
 def make_world(spec: WorldSpec, sgv: dict, out: Path, preview: bool,
-               table2: Optional[Dict[str, dict]] = None) -> Tuple[List[List[str]], List[dict]]:
+               table2: Optional[Dict[str, dict]] = None,
+               table3: Optional[Dict[int, dict]] = None
+               ) -> Tuple[List[List[str]], List[dict], List[dict]]:
     vp = vehicle_params(sgv, spec.vehicle)
     body = (float(vp["body_length_m"]), float(vp["body_width_m"]))
     check_loads(spec, sgv, body)
@@ -1017,9 +1280,12 @@ def make_world(spec: WorldSpec, sgv: dict, out: Path, preview: bool,
     check_headings(spec, built)
     check_lengths(spec, built)
     check_stops(spec, grid, built, body)
+    check_loop(spec, built)
+    check_legs(spec, built)
     obstacle_rows = check_obstacles(spec, grid, built, body)
     if table2 is not None:
         check_table2_com(spec, table2, float(vp["mass_kg"]))
+    com_rows = check_table3_com(spec, table3, sgv, vp) if table3 is not None else []
     write_world(spec, grid, built, out / spec.name, sgv, body, preview)
     rows = []
     for sec in built:
@@ -1029,18 +1295,19 @@ def make_world(spec: WorldSpec, sgv: dict, out: Path, preview: bool,
                      f"{sec.length:.2f}", f"{t:.1f}" if t else "-",
                      f"{100 * (sec.length - t) / t:+.1f}" if t else "-",
                      str(len(sec.waypoints)), str(n_obst)])
-    return rows, obstacle_rows
+    return rows, obstacle_rows, com_rows
 
 
 def parse_args(argv: Optional[Sequence[str]] = None) -> argparse.Namespace:
     p = argparse.ArgumentParser(
-        description="Generate worlds/{obstacle,corridor,warehouse}/ (map.yaml, map.png, "
+        description="Generate worlds/{obstacle,corridor,warehouse,lab}/ (map.yaml, map.png, "
                     "scenario.yaml, preview.png), checking clearances, waypoint spacing, "
                     "obstacle passing room and section lengths first. Deterministic.")
     p.add_argument("--out", type=Path, default=REPO / "worlds",
                    help="folder to write the worlds into (default: %(default)s)")
-    p.add_argument("--worlds", nargs="+", choices=["obstacle", "corridor", "warehouse"],
-                   default=["obstacle", "corridor", "warehouse"], help="which worlds to make")
+    p.add_argument("--worlds", nargs="+", choices=["obstacle", "corridor", "warehouse", "lab"],
+                   default=["obstacle", "corridor", "warehouse", "lab"],
+                   help="which worlds to make")
     p.add_argument("--no-preview", action="store_true", help="skip preview.png (faster)")
     p.add_argument("--sgv", type=Path, default=REPO / "config" / "sgv.yaml",
                    help="vehicle and load presets (default: %(default)s)")
@@ -1053,17 +1320,24 @@ def main(argv: Optional[Sequence[str]] = None) -> int:
     args = parse_args(argv)
     sgv = load_sgv(args.sgv)
     table2 = load_table2(args.tables)
+    table3 = load_table3(args.tables)
     mass = float(vehicle_params(sgv, "table2_sgv")["mass_kg"])
-    makers = {"obstacle": lambda: (obstacle_world(), None),
-              "corridor": lambda: (corridor_world(), None),
-              "warehouse": lambda: (warehouse_world(table2, mass), table2)}
+    makers = {"obstacle": lambda: (obstacle_world(), None, None),
+              "corridor": lambda: (corridor_world(), None, None),
+              "warehouse": lambda: (warehouse_world(table2, mass), table2, None),
+              "lab": lambda: (lab_world(table3, sgv), None, table3)}
     table = [["world", "section", "from -> to", "length m", "target m", "dev %", "#waypoints",
               "#obstacles"]]
     obst = [["world", "obstacle", "shape", "x m", "y m", "present", "on section",
              "free left m", "free right m"]]
+    com = [["world", "section", "#loads", "total kg", "Table 3 kg", "rx_g cm", "Table 3 rx",
+            "ry_g cm", "Table 3 ry"]]
     for name in args.worlds:
-        spec, t2 = makers[name]()
-        rows, orows = make_world(spec, sgv, args.out, not args.no_preview, t2)
+        spec, t2, t3 = makers[name]()
+        rows, orows, crows = make_world(spec, sgv, args.out, not args.no_preview, t2, t3)
+        com += [[name, r["section"], str(r["n"]), f"{r['total']:.1f}", f"{r['table_total']:.1f}",
+                 f"{100 * r['rx']:.2f}", f"{100 * r['table_rx']:.1f}", f"{100 * r['ry']:.2f}",
+                 f"{100 * r['table_ry']:.1f}"] for r in crows]
         table += rows
         obst += [[name, r["obstacle"], r["shape"], f"{r['x']:.2f}", f"{r['y']:.2f}", r["only"],
                   r["section"], f"{r['left']:.2f}", f"{r['right']:.2f}"] for r in orows]
@@ -1073,6 +1347,10 @@ def main(argv: Optional[Sequence[str]] = None) -> int:
     print()
     print("unexpected obstacles on their routes (free width beside them, left/right of travel):")
     print(summarise(obst))
+    if len(com) > 1:
+        print(f"\nTable 3 load sets (SGV + stacked table5_container; real CoM_g within "
+              f"{100 * COM_TOL_TABLE3:g} cm):")
+        print(summarise(com))
     print(f"\nwrote {', '.join(args.worlds)} under {args.out}")
     return 0
 

@@ -132,7 +132,7 @@ Scenario loadScenario(const std::string& path, const SgvConfig& sgv) {
 
   std::set<std::string> names;
   for (const YamlReader& s : root.sequence("sections")) {
-    s.allowOnly({"name", "from", "to", "goal", "waypoints", "loads"});
+    s.allowOnly({"name", "from", "to", "goal", "waypoints", "via", "loads"});
     Section section;
     section.name = s.text("name");
     if (!names.insert(section.name).second) throw InvalidInput(s.where("name"), "'" + section.name + "'", "a unique section name");
@@ -144,6 +144,19 @@ Scenario loadScenario(const std::string& path, const SgvConfig& sgv) {
       section.waypoints.push_back({xy[0], xy[1]});
     }
     if (section.waypoints.empty()) throw InvalidInput(s.where("waypoints"), "[]", "at least the goal");
+    if (s.has("via"))
+      for (const YamlReader& v : s.sequence("via")) {
+        const std::vector<double> xy = v.asNumbers(2);
+        // The next waypoint at this point, after the previous via point; never the goal.
+        std::size_t i = section.via.empty() ? 0 : section.via.back() + 1;
+        while (i + 1 < section.waypoints.size() &&
+               std::hypot(section.waypoints[i].x_m - xy[0], section.waypoints[i].y_m - xy[1]) > 1e-6)
+          ++i;
+        if (i + 1 >= section.waypoints.size())
+          throw InvalidInput(v.where(), "[" + formatNumber(xy[0]) + ", " + formatNumber(xy[1]) + "]",
+                             "one of the section's waypoints, after the previous via point and before the goal");
+        section.via.push_back(i);
+      }
     if (s.has("loads"))
       for (const YamlReader& l : s.sequence("loads")) section.loads.push_back(readLoad(l, sgv));
     try {

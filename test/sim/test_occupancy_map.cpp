@@ -1,8 +1,11 @@
+#include <algorithm>
+#include <cmath>
 #include <cstdio>
 #include <cstdlib>
 #include <functional>
 #include <fstream>
 #include <string>
+#include <vector>
 
 #include <gtest/gtest.h>
 #include <opencv2/imgcodecs.hpp>
@@ -102,7 +105,7 @@ TEST(OccupancyMap, RectanglesCoverExactlyTheOccupiedCells) {
 
 TEST(Scenario, ShippedWorldsLoadWithValidLoadSets) {
   const SgvConfig& cfg = test::shippedConfig();
-  for (const char* world : {"obstacle", "corridor", "warehouse"}) {
+  for (const char* world : {"obstacle", "corridor", "warehouse", "lab"}) {
     const Scenario sc = loadScenario(scenarioPath(world), cfg);
     EXPECT_EQ(sc.name, world);
     const OccupancyMap map = OccupancyMap::load(sc.map_path);
@@ -122,6 +125,73 @@ TEST(Scenario, ShippedWorldsLoadWithValidLoadSets) {
   for (std::size_t k = 0; k < 6; ++k)
     EXPECT_NEAR(composeLoads(cfg.vehicle(wh.vehicle), wh.sections[k].loads).inertial.mass_kg, masses[k], 1e-9);
   EXPECT_GE(wh.obstacles.size(), 5u);
+}
+
+TEST(Scenario, LabCarriesTable3LoadSets) {
+  const SgvConfig& cfg = test::shippedConfig();
+  const Scenario lab = loadScenario(scenarioPath("lab"), cfg);
+  ASSERT_EQ(lab.sections.size(), 6u);
+  // Table 3's total mass and real CoM_g (cm) per attempt: table4_sgv + stacked containers.
+  const double masses[] = {174.5, 156, 156, 174.5, 174.5, 156};
+  const double rx[] = {10.3, 12.5, -15, -9.8, 0.8, 12.6}, ry[] = {5.5, -6.5, 4.5, -6.3, 1.2, -6.3};
+  for (std::size_t k = 0; k < 6; ++k) {
+    const Section& s = lab.sections[k];
+    EXPECT_EQ(s.name, "attempt" + std::to_string(k + 1));
+    const InertialParams g = composeLoads(cfg.vehicle(lab.vehicle), s.loads).inertial;
+    EXPECT_NEAR(g.mass_kg, masses[k], 1e-9) << s.name;
+    EXPECT_NEAR(g.com_x_m, rx[k] / 100, 0.005) << s.name;
+    EXPECT_NEAR(g.com_y_m, ry[k] / 100, 0.005) << s.name;
+    // Each attempt is the same loop from the station back to it.
+    EXPECT_NEAR(s.goal.x_m, lab.start.x_m, 1e-9) << s.name;
+    EXPECT_NEAR(s.goal.y_m, lab.start.y_m, 1e-9) << s.name;
+    EXPECT_NEAR(s.routeLengthM(lab.sectionStart(k)), 53.0, 53.0 * 0.15) << s.name;  // DT / 28
+  }
+  ASSERT_EQ(lab.obstacles.size(), 2u);
+  for (const Obstacle& o : lab.obstacles) EXPECT_TRUE(o.sections.empty());  // on every attempt
+  // Waypoints 1 (right side) and 2 (left side) are passed without stopping: via points.
+  for (const Section& s : lab.sections) {
+    ASSERT_EQ(s.via.size(), 2u) << s.name;
+    EXPECT_NEAR(s.waypoints[s.via[0]].x_m, 12.55, 1e-9);
+    EXPECT_NEAR(s.waypoints[s.via[0]].y_m, 2.4, 1e-9);
+    EXPECT_NEAR(s.waypoints[s.via[1]].x_m, 1.45, 1e-9);
+    EXPECT_NEAR(s.waypoints[s.via[1]].y_m, 6.0, 1e-9);
+  }
+}
+
+// Free map cells within r of (x, y): true when none is occupied.
+bool clearWithin(const OccupancyMap& map, double x, double y, double r) {
+  for (double dx = -r; dx <= r; dx += map.resolution() / 2)
+    for (double dy = -r; dy <= r; dy += map.resolution() / 2)
+      if (dx * dx + dy * dy <= r * r && map.occupiedAt(x + dx, y + dy)) return false;
+  return true;
+}
+
+TEST(Scenario, LabRouteIsFreeAndItsObstaclesAreUnexpected) {
+  const SgvConfig& cfg = test::shippedConfig();
+  const Scenario lab = loadScenario(scenarioPath("lab"), cfg);
+  const OccupancyMap map = OccupancyMap::load(lab.map_path);
+  EXPECT_NEAR(map.width() * map.resolution(), 14.0, 1e-9);  // a 14 m x 10 m hall
+  EXPECT_NEAR(map.height() * map.resolution(), 10.0, 1e-9);
+  // Every waypoint has 0.6 m of static free space round it (more than half the SGV's width).
+  for (const Section& s : lab.sections)
+    for (const PlanarWaypoint& w : s.waypoints) EXPECT_TRUE(clearWithin(map, w.x_m, w.y_m, 0.6)) << s.name << " " << w.x_m << ", " << w.y_m;
+  // The two obstacles are not in the static map (the planner meets them through the lidar) and
+  // stand on the route: within 0.3 m of the waypoint polyline.
+  const Section& s = lab.sections.front();
+  std::vector<PlanarWaypoint> poly{{lab.start.x_m, lab.start.y_m}};
+  poly.insert(poly.end(), s.waypoints.begin(), s.waypoints.end());
+  for (const Obstacle& o : lab.obstacles) {
+    EXPECT_FALSE(map.occupiedAt(o.x_m, o.y_m));
+    for (double dx : {-0.2, 0.0, 0.2})
+      for (double dy : {-0.15, 0.0, 0.15}) EXPECT_FALSE(map.occupiedAt(o.x_m + dx, o.y_m + dy)) << o.x_m << ", " << o.y_m;
+    double nearest = 1e9;
+    for (std::size_t i = 0; i + 1 < poly.size(); ++i) {
+      const double ax = poly[i].x_m, ay = poly[i].y_m, bx = poly[i + 1].x_m - ax, by = poly[i + 1].y_m - ay;
+      const double t = std::max(0.0, std::min(1.0, ((o.x_m - ax) * bx + (o.y_m - ay) * by) / (bx * bx + by * by)));
+      nearest = std::min(nearest, std::hypot(o.x_m - ax - t * bx, o.y_m - ay - t * by));
+    }
+    EXPECT_LT(nearest, 0.3) << o.x_m << ", " << o.y_m;
+  }
 }
 
 TEST(Scenario, BadScenariosNameTheProblem) {
@@ -150,6 +220,15 @@ TEST(Scenario, BadScenariosNameTheProblem) {
   EXPECT_NE(msg.find("shape = 'cone'"), std::string::npos) << msg;
   msg = load(replaced("name: obstacle", "name: obstacle\nspeed: 3"));
   EXPECT_NE(msg.find("speed = unknown field"), std::string::npos) << msg;
+  // A via point must be one of the section's waypoints, in order, before the goal.
+  msg = load(replaced("    waypoints:\n", "    via: [[5.0, 2.7]]\n    waypoints:\n"));
+  EXPECT_NE(msg.find("sections[0].via[0] = [5, 2.7]"), std::string::npos) << msg;
+  msg = load(replaced("    waypoints:\n", "    via: [[6.0, 2.7], [4.0, 2.7]]\n    waypoints:\n"));
+  EXPECT_NE(msg.find("via[1] = [4, 2.7]"), std::string::npos) << msg;
+  std::ofstream("/tmp/edwa_scenario_via.yaml") << replaced("    waypoints:\n", "    via: [[4.0, 2.7], [8.0, 2.7]]\n    waypoints:\n");
+  const Scenario ok = loadScenario("/tmp/edwa_scenario_via.yaml", cfg);
+  std::remove("/tmp/edwa_scenario_via.yaml");
+  EXPECT_EQ(ok.sections[0].via, (std::vector<std::size_t>{0, 2}));
 }
 
 }  // namespace

@@ -39,6 +39,10 @@ struct Section {
   std::string to;
   Pose2D goal;
   std::vector<PlanarWaypoint> waypoints;  // global path from the previous stop; the goal is last
+  // Waypoints passed without stopping (indices into `waypoints`, increasing, none the last): a
+  // section that loops back to where it started (the lab) is driven in legs ending at these, each
+  // leg handed over to the next before the planner would stop at its end.
+  std::vector<std::size_t> via;
   std::vector<BoxLoad> loads;
   double routeLengthM(const Pose2D& from) const;  // polyline length from `from` along the waypoints
 };
