@@ -57,6 +57,10 @@ MissionRunner::MissionRunner(const SgvConfig& sgv, const SimParams& sim, const P
   options_.session.validate();
   requirePositive(options_.controller_frequency_hz, "mission.controller_frequency_hz");
   requirePositive(options_.section_timeout_factor, "mission.section_timeout_factor");
+  requirePositive(options_.via_handover_m, "mission.via_handover_m");
+  if (options_.via_handover_m <= planner_.xy_goal_tolerance)
+    throw InvalidInput("mission.via_handover_m", formatNumber(options_.via_handover_m),
+                       "more than the planner's xy_goal_tolerance (" + formatNumber(planner_.xy_goal_tolerance) + ")");
   if (std::abs(1000.0 / options_.controller_frequency_hz - std::round(1000.0 / options_.controller_frequency_hz)) > 1e-9)
     throw InvalidInput("mission.controller_frequency_hz", formatNumber(options_.controller_frequency_hz),
                        "a rate whose period is a whole number of milliseconds");
@@ -123,11 +127,26 @@ MissionResult MissionRunner::run(const MissionVariant& variant, std::uint64_t se
     }
     session.start();
 
-    std::vector<Pose2D> plan{sim.groundTruth().pose};
-    for (const PlanarWaypoint& w : s.waypoints) plan.push_back({w.x_m, w.y_m, 0.0});
-    plan.back() = s.goal;
+    // Legs: the route to the first via point, from there to the next, ..., to the goal. Each via
+    // leg is handed over to the next one within via_handover_m of its end, before the planner
+    // would brake for it, so a loop back to the station is driven without stopping on the way.
+    std::vector<std::size_t> leg_end = s.via;
+    leg_end.push_back(s.waypoints.size() - 1);
+    std::size_t leg = 0;
+    const auto legPlan = [&](std::size_t l, const Pose2D& from) {
+      std::vector<Pose2D> plan{from};
+      for (std::size_t i = l == 0 ? 0 : leg_end[l - 1]; i <= leg_end[l]; ++i)
+        plan.push_back({s.waypoints[i].x_m, s.waypoints[i].y_m, 0.0});
+      if (l + 1 == leg_end.size()) {
+        plan.back() = s.goal;
+      } else {
+        const PlanarWaypoint &a = s.waypoints[leg_end[l]], &b = s.waypoints[leg_end[l] + 1];
+        plan.back().yaw_rad = std::atan2(b.y_m - a.y_m, b.x_m - a.x_m);  // the way on
+      }
+      return plan;
+    };
     std::string why;
-    if (!planner.setPlan(plan, &why)) {
+    if (!planner.setPlan(legPlan(0, sim.groundTruth().pose), &why)) {
       r.reason = "unusable plan: " + why;
       out.sections.push_back(r);
       continue;
@@ -152,6 +171,14 @@ MissionResult MissionRunner::run(const MissionVariant& variant, std::uint64_t se
                        sim.scan());
         }
         grid.update(g.pose.x_m, g.pose.y_m);
+        if (leg + 1 < leg_end.size()) {
+          const PlanarWaypoint& via = s.waypoints[leg_end[leg]];
+          if (std::hypot(g.pose.x_m - via.x_m, g.pose.y_m - via.y_m) < options_.via_handover_m &&
+              !planner.setPlan(legPlan(++leg, g.pose), &why)) {
+            r.reason = "unusable plan after via point " + std::to_string(leg) + ": " + why;
+            break;
+          }
+        }
         const auto t_plan = std::chrono::steady_clock::now();
         const PlanningResult res = planner.computeVelocity(g.pose, sim.odometry().velocity, grid);
         cycle_ms.push_back(std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t_plan).count());

@@ -26,12 +26,18 @@ std::string quoted(const std::string& s) {
 void usage() {
   std::cout << "usage: mission_bench [--world warehouse|lab|PATH] [--repeat N] [--variants LIST] [--energy-scale D]\n"
                "                     [--out-dir DIR] [--seed S]\n"
-               "  --world         scenario (default warehouse)\n"
-               "  --repeat        repetitions of each variant with different seeds (default 1)\n"
+               "  --world         scenario: warehouse (Table 2, sections a-f), lab (Table 3, attempts 1-6, each a loop\n"
+               "                  station -> waypoint 1 -> waypoint 2 -> station with its own load set) or a scenario.yaml\n"
+               "                  (default warehouse)\n"
+               "  --repeat        repetitions of each variant, noise seeds S, S+1, ..., S+N-1 (default 1); every variant\n"
+               "                  gets the same seeds, so the report pairs them\n"
                "  --variants      comma list of E0, E, E-nominal, E-oracle, E-mlp, E-mlp-nominal, E-mlp-oracle\n"
                "                  (default: all; the mlp ones use model 2, the others the inverse dynamics)\n"
                "  --energy-scale  delta of the energy-aware variants (default: config/planner.yaml's, else 1)\n"
-               "  --out-dir       where the JSON and trace go (default: the package's report/)\n";
+               "  --out-dir       where the JSON and trace go (default: the package's report/)\n"
+               "  --seed          the first noise seed S (default 1)\n"
+               "A failed section is reported with its reason and the run goes on. Then:\n"
+               "  scripts/mission_report.py --stem DIR/mission (warehouse) or --stem DIR/mission_lab (lab)\n";
 }
 
 int run(int argc, char** argv) {

@@ -71,6 +71,7 @@ struct MissionOptions {
   double controller_frequency_hz = 20.0;
   NoiseType noise = NoiseType::kType1;
   double section_timeout_factor = 4.0;   // timeout = factor × route length / 0.5 m/s + 20 s
+  double via_handover_m = 1.5;           // a leg ending on a via point gives way to the next this close
   LocalGridParams grid;
   LeastSquaresParams estimator;
   SessionParams session;
