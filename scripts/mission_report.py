@@ -1,9 +1,10 @@
 #!/usr/bin/python3
 """Tables and figures of a mission benchmark run (mission_bench's JSON and trace).
 
-Writes <stem>.md (our Table 2 or 3 beside the paper's), and PNGs: the paths over the map
+Writes <stem>.md (our Table 2 or 3 beside the paper's; for the lab also <stem>_table3.json, the
+Table 3 side by side per attempt), and PNGs: the paths over the map
 (Fig. 10 / 13), the velocities (Fig. 11 / 14) and the motor power (Fig. 12 / 15), and prints the
-table. Usage: mission_report.py [--stem report/mission] [--world warehouse] [--section a]
+table. Usage: mission_report.py [--stem report/mission] [--section a]   (lab: --stem report/mission_lab)
 """
 from __future__ import annotations
 
@@ -60,6 +61,49 @@ def totals(run: dict) -> dict[str, float]:
             "failed": sum(0 if s["success"] else 1 for s in secs)}
 
 
+def clean(r: dict) -> bool:
+    """A section (or a run's totals) that succeeded without collision."""
+    return r.get("success", r.get("failed", 1) == 0) and r["collisions"] == 0
+
+
+def paired_saving(base: list[dict], other: list[dict], key: str = "energy_j") -> tuple[float, float]:
+    """Energy saving of `other` against `base` in %, positive = less energy, paired by seed (the
+    runs of both variants with one seed share the noise), as mean ± std over the pairs where both
+    succeeded without collision (a failed run's energy is not a mission's)."""
+    b = {r["seed"]: r for r in base}
+    pairs = [(b[r["seed"]][key], r[key]) for r in other if r["seed"] in b and clean(r) and clean(b[r["seed"]])]
+    return mean_std([100.0 * (e0 - e1) / e0 for e0, e1 in pairs if e0 > 0])
+
+
+def saving_text(base: list[dict], other: list[dict], repeat: int) -> str:
+    """paired_saving as text, with the number of pairs when some seeds had no clean pair."""
+    b = {r["seed"]: r for r in base}
+    n = sum(1 for r in other if r["seed"] in b and clean(r) and clean(b[r["seed"]]))
+    m, sd = paired_saving(base, other)
+    if n == 0:
+        return "–"
+    return f"{m:.1f}" + (f" ± {sd:.1f}" if n > 1 else "") + (f" (n={n})" if n < len(other) else "")
+
+
+def cms(rows: list[dict], key: str, digits: int) -> str:
+    """Mean ± std over the clean rows only ('–' if none; no ± for one)."""
+    good = [r for r in rows if clean(r)]
+    return fmt(*mean_std([r[key] for r in good]), digits, len(good))
+
+
+def ok_count(rows: list[dict]) -> str:
+    return f"{sum(1 for r in rows if clean(r))}/{len(rows)}"
+
+
+def section_runs(runs: list[dict], k: int) -> list[dict]:
+    """Section k of every repetition, with the repetition's seed."""
+    return [dict(r["sections"][k], seed=r["seed"]) for r in runs]
+
+
+def ms(rows: list[dict], key: str, digits: int, repeat: int, scale: float = 1.0) -> str:
+    return fmt(*[x * scale for x in mean_std([r[key] for r in rows])], digits, repeat)
+
+
 def table(data: dict, paper: dict) -> str:
     runs = by_variant(data["runs"])
     repeat = data["repeat"]
@@ -67,69 +111,149 @@ def table(data: dict, paper: dict) -> str:
     variants = list(runs)
     base = "E0" if "E0" in runs else variants[0]
     lines = [f"# Mission benchmark: {world}", ""]
-    lines.append(f"{repeat} repetition(s) per variant (mean ± std over seeds), energy_scale δ = {data['energy_scale']}, "
+    lines.append(f"{repeat} repetition(s) per variant (mean ± std over noise seeds), energy_scale δ = {data['energy_scale']}, "
                  f"power model `{data['power_model']}`, headless, {data['wall_s']:.0f} s wall for all variants.")
     lines.append("")
     # Totals per variant.
-    lines.append("| variant | predictor | load | time s | distance m | energy J | vs E0 | collisions | failed sections | planner ms (median) |")
-    lines.append("|---|---|---|---|---|---|---|---|---|---|")
-    base_e = statistics.fmean(totals(r)["energy_j"] for r in runs[base])
+    lines.append(f"| variant | predictor | load | time s | distance m | energy J | saving vs {base} (%) | collisions | "
+                 "failed sections | clean runs | planner ms (median) |")
+    lines.append("|---|---|---|---|---|---|---|---|---|---|---|")
     for v in variants:
-        t = [totals(r) for r in runs[v]]
-        e = mean_std([x["energy_j"] for x in t])
-        saving = 100.0 * (base_e - e[0]) / base_e
-        lines.append(f"| {v} | {runs[v][0]['predictor']} | {runs[v][0]['load']} | {fmt(*mean_std([x['time_s'] for x in t]), 1, repeat)} | "
-                     f"{fmt(*mean_std([x['distance_m'] for x in t]), 1, repeat)} | {fmt(*e, 0, repeat)} | "
-                     f"{'–' if v == base else f'{saving:+.1f} %'} | {sum(x['collisions'] for x in t)} | "
-                     f"{sum(x['failed'] for x in t)} | {statistics.fmean(r['planner_cycle_median_ms'] for r in runs[v]):.2f} |")
+        t = [dict(totals(r), seed=r["seed"]) for r in runs[v]]
+        saving = saving_text([dict(totals(r), seed=r["seed"]) for r in runs[base]], t, repeat)
+        lines.append(f"| {v} | {runs[v][0]['predictor']} | {runs[v][0]['load']} | {ms(t, 'time_s', 1, repeat)} | "
+                     f"{ms(t, 'distance_m', 1, repeat)} | {ms(t, 'energy_j', 0, repeat)} | "
+                     f"{'–' if v == base else saving} | {sum(x['collisions'] for x in t)} | "
+                     f"{sum(x['failed'] for x in t)} | {ok_count(t)} | "
+                     f"{statistics.fmean(r['planner_cycle_median_ms'] for r in runs[v]):.2f} |")
     lines.append("")
-    # Per section, E0 vs E, beside the paper.
+    lines.append(f"Saving vs {base}: positive = less energy than {base}, paired by seed, over the seeds where both "
+                 "runs (or sections) succeeded without collision ('–': no such pair). Time, distance and energy "
+                 "average every run, failed ones included. Clean: succeeded without collision.")
+    lines.append("")
     if "E" in runs and "E0" in runs:
-        prows = {row[0]: row for row in paper.get("rows", [])} if paper else {}
-        lines.append("Per section, general DWA (E0) vs energy-aware DWA (E), ours beside the paper's "
-                     "(CoM in cm; paper columns in parentheses):")
-        lines.append("")
-        lines.append("| section | mass kg | CoM_l x, y | real CoM_g x, y | est. CoM_g x, y | time E0 / E s | distance E0 / E m | "
-                     "energy E0 / E J | saving % |")
-        lines.append("|---|---|---|---|---|---|---|---|---|")
-        names = [s["section"] for s in runs["E"][0]["sections"]]
-        for k, name in enumerate(names):
-            s0 = [r["sections"][k] for r in runs["E0"]]
-            s1 = [r["sections"][k] for r in runs["E"]]
-            first = s1[0]
-            e0 = statistics.fmean(x["energy_j"] for x in s0)
-            e1 = statistics.fmean(x["energy_j"] for x in s1)
-            est_x = statistics.fmean(x["est_com_x_m"] for x in s1) * 100
-            est_y = statistics.fmean(x["est_com_y_m"] for x in s1) * 100
-            p = prows.get(name)
-            pp = (lambda i: f" ({p[i]})") if p else (lambda i: "")
-            fails = "" if all(x["success"] for x in s0 + s1) else " ⚠"
-            lines.append(
-                f"| {name}{fails} | {first['total_mass_kg']:.0f}{pp(3)} | {first['load_com_x_m']*100:.1f}, {first['load_com_y_m']*100:.1f}"
-                f"{(' (' + str(p[4]) + ', ' + str(p[5]) + ')') if p else ''} | "
-                f"{first['real_com_x_m']*100:.1f}, {first['real_com_y_m']*100:.1f}{(' (' + str(p[6]) + ', ' + str(p[7]) + ')') if p else ''} | "
-                f"{est_x:.1f}, {est_y:.1f}{(' (' + str(p[8]) + ', ' + str(p[9]) + ')') if p else ''} | "
-                f"{statistics.fmean(x['time_s'] for x in s0):.1f} / {statistics.fmean(x['time_s'] for x in s1):.1f}"
-                f"{(' (' + str(p[10]) + ' / ' + str(p[11]) + ')') if p else ''} | "
-                f"{statistics.fmean(x['distance_m'] for x in s0):.1f} / {statistics.fmean(x['distance_m'] for x in s1):.1f}"
-                f"{(' (' + str(p[12]) + ' / ' + str(p[13]) + ')') if p else ''} | "
-                f"{e0:.0f} / {e1:.0f}{(' (' + str(p[14]) + ' / ' + str(p[15]) + ')') if p else ''} | "
-                f"{100*(e0-e1)/e0:+.1f}{(' (' + str(p[16]) + ')') if p else ''} |")
-        if paper and "total" in paper:
-            t = paper["total"]
-            lines.append("")
-            lines.append(f"Paper totals: time {t.get('time_E0', t.get('ET_E0'))} / {t.get('time_E', t.get('ET_E'))}, "
-                         f"distance {t.get('dist_E0', t.get('DT_E0'))} / {t.get('dist_E', t.get('DT_E'))}, energy "
-                         f"{t.get('energy_E0', t.get('EC_E0'))} / {t.get('energy_E', t.get('EC_E'))}, saving "
-                         f"{t.get('efficiency_pct', t.get('EE_pct'))} %.")
-    problems = [(r["variant"], s["section"], s["reason"]) for r in data["runs"] for s in r["sections"] if s["reason"]]
+        if world == "lab":
+            lines += lab_table(runs, repeat, paper)[0]
+        else:
+            lines += section_table(runs, repeat, paper)
+    problems = [(r["variant"], r["seed"], s["section"], s["reason"]) for r in data["runs"] for s in r["sections"] if s["reason"]]
     if problems:
         lines.append("")
         lines.append("Failures and collisions:")
         lines.append("")
-        for v, s, why in problems:
-            lines.append(f"- {v}, section {s}: {why}")
+        for v, seed, s, why in problems:
+            lines.append(f"- {v}, seed {seed}, section {s}: {why}")
     return "\n".join(lines) + "\n"
+
+
+def section_table(runs: dict, repeat: int, paper: dict) -> list[str]:
+    """Per section, E0 vs E (mean ± std), ours beside the paper's Table 2."""
+    cols = paper.get("columns", []) if paper else []
+    prows = {row[0]: dict(zip(cols, row)) for row in paper.get("rows", [])} if paper else {}
+    lines = ["Per section, general DWA (E0) vs energy-aware DWA (E), ours beside the paper's "
+             "(CoM in cm; paper values in parentheses; time, distance, energy: mean ± std over the clean runs):", "",
+             "| section | mass kg | CoM_l x, y | real CoM_g x, y | est. CoM_g x, y | time E0 / E s | distance E0 / E m | "
+             "energy E0 / E J | saving vs E0 (%) |",
+             "|---|---|---|---|---|---|---|---|---|"]
+    for k, first in enumerate(runs["E"][0]["sections"]):
+        name = first["section"]
+        s0, s1 = section_runs(runs["E0"], k), section_runs(runs["E"], k)
+        p = prows.get(name)
+        par = (lambda *keys: " (" + ", ".join(str(p[x]) for x in keys) + ")") if p else (lambda *keys: "")
+        par2 = (lambda a, b: f" ({p[a]} / {p[b]})") if p else (lambda a, b: "")
+        fails = "" if all(clean(x) for x in s0 + s1) else " ⚠"
+        est_x = statistics.fmean(x["est_com_x_m"] for x in s1) * 100
+        est_y = statistics.fmean(x["est_com_y_m"] for x in s1) * 100
+        lines.append(
+            f"| {name}{fails} | {first['total_mass_kg']:.0f}{par('total_mass_kg')} | "
+            f"{first['load_com_x_m']*100:.1f}, {first['load_com_y_m']*100:.1f}{par('rx_l', 'ry_l')} | "
+            f"{first['real_com_x_m']*100:.1f}, {first['real_com_y_m']*100:.1f}{par('rx_g_real', 'ry_g_real')} | "
+            f"{est_x:.1f}, {est_y:.1f}{par('rx_g_est', 'ry_g_est')} | "
+            f"{cms(s0, 'time_s', 1)} / {cms(s1, 'time_s', 1)}{par2('time_E0', 'time_E')} | "
+            f"{cms(s0, 'distance_m', 1)} / {cms(s1, 'distance_m', 1)}{par2('dist_E0', 'dist_E')} | "
+            f"{cms(s0, 'energy_j', 0)} / {cms(s1, 'energy_j', 0)}{par2('energy_E0', 'energy_E')} | "
+            f"{saving_text(s0, s1, repeat)}{par('efficiency_pct')} |")
+    if paper and "total" in paper:
+        t = paper["total"]
+        lines.append("")
+        lines.append(f"Paper totals: time {t['time_E0']} / {t['time_E']} s, distance {t['dist_E0']} / {t['dist_E']} m, "
+                     f"energy {t['energy_E0']} / {t['energy_E']} J, saving {t['efficiency_pct']} %.")
+    return lines
+
+
+def lab_table(runs: dict, repeat: int, paper: dict) -> tuple[list[str], dict]:
+    """Table 3 side by side: per attempt, ours (one loop, mean ± std over the repetitions) beside
+    the paper's (its sums over 28 repetitions, divided by 28 to give one loop)."""
+    cols = paper["columns"]
+    prows = {f"attempt{row[0]}": dict(zip(cols, row)) for row in paper["rows"]}
+    n_paper = 28
+    lines = ["Table 3 side by side, per attempt and per loop: ours (mean ± std over the clean runs of "
+             f"{repeat} repetition(s): succeeded without collision) beside the paper's (its sums over {n_paper} repetitions / {n_paper}; "
+             "ET min → s, EC kJ → J). Saving vs E0: positive = less energy than E0 (paper: EE), paired by seed; n: clean pairs when not all.", "",
+             "| attempt | mass kg | real CoM_g cm (paper) | est. CoM_g cm (paper) | clean E0 / E | time E0 / E s | paper s | "
+             "distance E0 / E m | paper m | energy E0 / E J | paper J | saving vs E0 (%) | paper (%) |",
+             "|---|---|---|---|---|---|---|---|---|---|---|---|---|"]
+    out: dict = {"repeat": repeat, "paper_repetitions": n_paper, "attempts": []}
+    all0, all1 = defaultdict(float), defaultdict(float)
+    for k, first in enumerate(runs["E"][0]["sections"]):
+        name = first["section"]
+        s0, s1 = section_runs(runs["E0"], k), section_runs(runs["E"], k)
+        p = prows[name]
+        sav = paired_saving(s0, s1)
+        fails = "" if all(x["success"] and x["collisions"] == 0 for x in s0 + s1) else " ⚠"
+        est = (100 * statistics.fmean(x["est_com_x_m"] for x in s1), 100 * statistics.fmean(x["est_com_y_m"] for x in s1))
+        per = lambda key, scale: p[key] * scale / n_paper  # noqa: E731
+        lines.append(
+            f"| {name[len('attempt'):]}{fails} | {first['total_mass_kg']:.1f} ({p['total_mass_kg']}) | "
+            f"{100*first['real_com_x_m']:.1f}, {100*first['real_com_y_m']:.1f} ({p['rx_g_real']}, {p['ry_g_real']}) | "
+            f"{est[0]:.1f}, {est[1]:.1f} ({p['rx_g_est']}, {p['ry_g_est']}) | {ok_count(s0)} / {ok_count(s1)} | "
+            f"{cms(s0, 'time_s', 1)} / {cms(s1, 'time_s', 1)} | {per('ET_E0', 60):.1f} / {per('ET_E', 60):.1f} | "
+            f"{cms(s0, 'distance_m', 1)} / {cms(s1, 'distance_m', 1)} | {per('DT_E0', 1):.1f} / {per('DT_E', 1):.1f} | "
+            f"{cms(s0, 'energy_j', 0)} / {cms(s1, 'energy_j', 0)} | {per('EC_E0', 1000):.0f} / {per('EC_E', 1000):.0f} | "
+            f"{saving_text(s0, s1, repeat)} | {p['EE_pct']} |")
+        row = {"attempt": int(name[len("attempt"):]), "section": name, "total_mass_kg": first["total_mass_kg"],
+               "real_com_cm": [100 * first["real_com_x_m"], 100 * first["real_com_y_m"]], "est_com_cm_E": list(est),
+               "ours": {}, "paper_per_loop": {"time_s_E0": per("ET_E0", 60), "time_s_E": per("ET_E", 60),
+                                              "distance_m_E0": per("DT_E0", 1), "distance_m_E": per("DT_E", 1),
+                                              "energy_j_E0": per("EC_E0", 1000), "energy_j_E": per("EC_E", 1000),
+                                              "saving_pct": p["EE_pct"]},
+               "paper_row": p}
+        for v, rows in (("E0", s0), ("E", s1)):
+            for key in ("time_s", "distance_m", "energy_j"):
+                m, sd = mean_std([r[key] for r in rows if clean(r)])
+                row["ours"][f"{key}_{v}"] = {"mean": m, "std": sd}
+                (all0 if v == "E0" else all1)[key] += m
+            row["ours"][f"failed_{v}"] = sum(0 if r["success"] else 1 for r in rows)
+            row["ours"][f"collisions_{v}"] = sum(r["collisions"] for r in rows)
+        row["ours"]["saving_pct"] = {"mean": sav[0], "std": sav[1], "clean_pairs": sum(
+            1 for a, b in zip(s0, s1) if clean(a) and clean(b))}
+        out["attempts"].append(row)
+    t = paper["total"]
+    complete = all(clean(x) for k in range(len(runs["E"][0]["sections"]))
+                   for x in section_runs(runs["E0"], k) + section_runs(runs["E"], k))
+    tot_sav = 100 * (all0["energy_j"] - all1["energy_j"]) / all0["energy_j"] if complete else math.nan
+    def pair(key: str, digits: int) -> str:
+        return " / ".join("–" if math.isnan(a[key]) else f"{a[key]:.{digits}f}" for a in (all0, all1))
+
+    lines.append(f"| all | | | | | {pair('time_s', 1)} | {t['ET_E0'] * 60 / n_paper:.1f} / "
+                 f"{t['ET_E'] * 60 / n_paper:.1f} | {pair('distance_m', 1)} | "
+                 f"{t['DT_E0'] / n_paper:.1f} / {t['DT_E'] / n_paper:.1f} | {pair('energy_j', 0)} | "
+                 f"{t['EC_E0'] * 1000 / n_paper:.0f} / {t['EC_E'] * 1000 / n_paper:.0f} | "
+                 f"{fmt(tot_sav, 0.0, 1, 1)} | {t['EE_pct']} |")
+    lines.append("")
+    lines.append("The last row sums the per-attempt means (one loop of each attempt); its saving is given only when every "
+                 "run of every attempt was clean. ⚠: some run of the attempt failed or collided (see below). The paper's "
+                 "rows are real-robot experiments, 28 repetitions nonstop; ours are the simulator, each repetition one "
+                 "loop from rest at the station with its own noise seed.")
+    nan_none = lambda x: None if math.isnan(x) else x  # noqa: E731
+    all0 = {k: nan_none(x) for k, x in all0.items()}
+    all1 = {k: nan_none(x) for k, x in all1.items()}
+    out["total"] = {"ours": {"time_s_E0": all0["time_s"], "time_s_E": all1["time_s"], "distance_m_E0": all0["distance_m"],
+                             "distance_m_E": all1["distance_m"], "energy_j_E0": all0["energy_j"],
+                             "energy_j_E": all1["energy_j"],
+                             "saving_pct": None if math.isnan(tot_sav) else tot_sav, "every_run_clean": complete},
+                    "paper": t}
+    return lines, out
 
 
 def read_trace(stem: pathlib.Path) -> dict[str, dict[str, np.ndarray]]:
@@ -143,7 +267,7 @@ def read_trace(stem: pathlib.Path) -> dict[str, dict[str, np.ndarray]]:
     return {v: {k: np.asarray(x) for k, x in c.items()} for v, c in cols.items()}
 
 
-def draw_map(ax, scenario_path: pathlib.Path) -> None:
+def draw_map(ax, scenario_path: pathlib.Path, marks: bool = True) -> None:
     sc = yaml.safe_load(open(scenario_path))
     mp = yaml.safe_load(open(scenario_path.parent / sc["map"]))
     img = np.asarray(Image.open(scenario_path.parent / mp["image"]).convert("L"))
@@ -162,26 +286,70 @@ def draw_map(ax, scenario_path: pathlib.Path) -> None:
         pts += [tuple(p) for p in s["waypoints"]]
     pts = np.asarray(pts)
     ax.plot(pts[:, 0], pts[:, 1], ":", color="gray", lw=1, label="global path (waypoints)")
-    for i, s in enumerate(sc["sections"]):
+    for i, s in enumerate(sc["sections"] if marks else []):
         ax.plot(s["goal"]["x_m"], s["goal"]["y_m"], "o", ms=10, mfc="gold", mec="k")
         ax.annotate(str(i + 1) if i + 1 < len(sc["sections"]) else "end", (s["goal"]["x_m"], s["goal"]["y_m"]),
                     ha="center", va="center", fontsize=6)
 
 
-def figures(stem: pathlib.Path, world: str, section: str | None) -> list[pathlib.Path]:
+def plot_sections(ax, t: dict[str, np.ndarray], colour, label: str, only: str | None = None,
+                  failed: set[str] | frozenset = frozenset()) -> None:
+    """One line per section (no line from one section's end to the next one's start); a cross
+    where a failed section stopped."""
+    names = list(dict.fromkeys(t["section"]))
+    first = True
+    for name in names:
+        if only is not None and name != only:
+            continue
+        keep = t["section"] == name
+        ax.plot(t["x_m"][keep], t["y_m"][keep], color=colour, lw=1.2, label=label if first else None)
+        if name in failed and keep.any():
+            ax.plot(t["x_m"][keep][-1], t["y_m"][keep][-1], "x", color=colour, ms=9, mew=2,
+                    label=f"{label} failed" if only is not None else None)
+        first = False
+
+
+def failed_sections(data: dict) -> dict[str, set[str]]:
+    """Per variant, the sections of its first repetition (the one in the trace) that failed or
+    collided."""
+    out: dict[str, set[str]] = {}
+    for v, runs in by_variant(data["runs"]).items():
+        out[v] = {s["section"] for s in runs[0]["sections"] if not clean(s)}
+    return out
+
+
+def figures(stem: pathlib.Path, world: str, section: str | None, data: dict) -> list[pathlib.Path]:
     trace = read_trace(stem)
+    failed = failed_sections(data)
     scenario = ROOT / "worlds" / world / "scenario.yaml"
     shown = [v for v in ("E0", "E", "E-mlp", "E-oracle") if v in trace] or list(trace)
     out = []
-    fig, ax = plt.subplots(figsize=(11, 7.5))
-    draw_map(ax, scenario)
-    for v in shown:
-        t = trace[v]
-        ax.plot(t["x_m"], t["y_m"], color=COLOURS.get(v, None), lw=1.2, label=v)
-    ax.set_xlabel("x [m]")
-    ax.set_ylabel("y [m]")
-    ax.set_title(f"{world}: SGV paths, general DWA (E0) and energy-aware DWA (paper Fig. {10 if world == 'warehouse' else 13})")
-    ax.legend(loc="upper right", fontsize=8)
+    if world == "lab":
+        # Every attempt drives the same loop: one panel per attempt.
+        names = list(dict.fromkeys(np.concatenate([trace[v]["section"] for v in shown])))
+        cols = 3
+        rows = (len(names) + cols - 1) // cols
+        fig, axes = plt.subplots(rows, cols, figsize=(16, 3.9 * rows), squeeze=False)
+        for ax, name in zip(axes.flat, names):
+            draw_map(ax, scenario, marks=False)
+            for v in shown:
+                plot_sections(ax, trace[v], COLOURS.get(v, None), v, only=name, failed=failed.get(v, set()))
+            ax.set_title(name, fontsize=10)
+            ax.set_aspect("equal")
+            ax.legend(loc="center", fontsize=7)
+        for ax in list(axes.flat)[len(names):]:
+            ax.axis("off")
+        fig.suptitle("lab: SGV paths per attempt, general DWA (E0) and energy-aware DWA (paper Figs 13, 20, 21), "
+                     "first repetition (x: where a failed attempt stopped)")
+    else:
+        fig, ax = plt.subplots(figsize=(11, 7.5))
+        draw_map(ax, scenario)
+        for v in shown:
+            plot_sections(ax, trace[v], COLOURS.get(v, None), v, failed=failed.get(v, set()))
+        ax.set_xlabel("x [m]")
+        ax.set_ylabel("y [m]")
+        ax.set_title(f"{world}: SGV paths, general DWA (E0) and energy-aware DWA (paper Fig. 10)")
+        ax.legend(loc="upper right", fontsize=8)
     path = pathlib.Path(str(stem) + "_paths.png")
     fig.savefig(path, dpi=110, bbox_inches="tight")
     plt.close(fig)
@@ -192,8 +360,13 @@ def figures(stem: pathlib.Path, world: str, section: str | None) -> list[pathlib
         for v in shown:
             t = trace[v]
             keep = np.ones(len(t["t_s"]), bool) if section is None else (t["section"] == section)
+            t0 = t["t_s"][keep][0] if section else 0
             for ax, q in zip(axes, quantity):
-                ax.plot(t["t_s"][keep] - (t["t_s"][keep][0] if section else 0), t[q][keep], color=COLOURS.get(v, None), lw=0.8, label=v)
+                first = True
+                for name in dict.fromkeys(t["section"][keep]):
+                    part = keep & (t["section"] == name)
+                    ax.plot(t["t_s"][part] - t0, t[q][part], color=COLOURS.get(v, None), lw=0.8, label=v if first else None)
+                    first = False
         for ax, yl in zip(axes, ylabels):
             ax.set_ylabel(yl)
             ax.grid(alpha=0.3)
@@ -210,7 +383,8 @@ def figures(stem: pathlib.Path, world: str, section: str | None) -> list[pathlib
 def main() -> int:
     ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
     ap.add_argument("--stem", type=pathlib.Path, default=ROOT / "report" / "mission", help="mission_bench's output stem")
-    ap.add_argument("--section", default=None, help="only this section in the velocity and power figures")
+    ap.add_argument("--section", default=None, help="only this section in the velocity and power figures "
+                    "(default: all; lab: attempt1, as the paper's Figs 14-15)")
     ap.add_argument("--no-figures", action="store_true")
     args = ap.parse_args()
     data = load_runs(args.stem)
@@ -218,8 +392,18 @@ def main() -> int:
     paper = paper_all["table2_simulation_mission"] if data["world"] == "warehouse" else (
         paper_all["table3_experiments"] if data["world"] == "lab" else {})
     md = table(data, paper)
+    if data["world"] == "lab" and "E" in by_variant(data["runs"]) and "E0" in by_variant(data["runs"]):
+        _, side = lab_table(by_variant(data["runs"]), data["repeat"], paper)
+        def finite(x):  # NaN (no clean run) as null: strict JSON
+            if isinstance(x, dict):
+                return {k: finite(v) for k, v in x.items()}
+            if isinstance(x, list):
+                return [finite(v) for v in x]
+            return None if isinstance(x, float) and math.isnan(x) else x
+        with open(str(args.stem) + "_table3.json", "w") as f:
+            json.dump(finite(side), f, indent=1, allow_nan=False)
     if not args.no_figures:
-        for p in figures(args.stem, data["world"], args.section):
+        for p in figures(args.stem, data["world"], args.section or ("attempt1" if data["world"] == "lab" else None), data):
             md += f"\n![{p.stem}]({p.name})\n"
     with open(args.stem.with_suffix(".md"), "w") as f:
         f.write(md)
