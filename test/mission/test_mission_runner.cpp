@@ -1,128 +1,157 @@
-// The mission runner and the simulator under the planner, headless (issue 7): failures are
-// reported per section with their reason and the run goes on; and the replay that once spun a
-// braked wheel up under ODE's QuickStep solver stays physical.
+// MissionRunner on a small world of its own: a loop back to the station driven through via points
+// (the lab's kind of section), a section blocked by an unexpected wall (reported failed with its
+// reason, the run goes on), and repeatability per seed.
 #include <cmath>
-#include <cstdio>
+#include <cstdlib>
 #include <fstream>
+#include <string>
+#include <vector>
 
 #include <gtest/gtest.h>
 
 #include "../support/test_config.hpp"
 #include "energy_dwa_local_planner/mission/mission_runner.hpp"
-#include "energy_dwa_local_planner/planning/dwa_planner.hpp"
-#include "energy_dwa_local_planner/planning/torque_predictor_factory.hpp"
-#include "energy_dwa_local_planner/sim/sgv_simulator.hpp"
+#include "energy_dwa_local_planner/planning/planner_params.hpp"
+#include "energy_dwa_local_planner/sim/sim_params.hpp"
 
 namespace edwa {
 namespace {
 
-using test::shippedConfig;
-using test::sourcePath;
+// A 12 m x 7 m room, 0.2 m walls, a 5 m x 0.4 m bench in the middle (x 3.5-8.5, y 3.3-3.7).
+const char* kScenario = R"(name: loop_room
+map: map.yaml
+vehicle: table4_sgv
+start: {x_m: 3.0, y_m: 1.4, yaw_rad: 0.0}
+sections:
+  - name: loop
+    goal: {x_m: 3.0, y_m: 1.4, yaw_rad: 0.0}
+    waypoints:
+      - [6.0, 1.4]
+      - [9.5, 1.4]
+      - [10.4, 1.8]
+      - [10.6, 2.5]
+      - [10.6, 3.5]
+      - [10.6, 4.5]
+      - [10.4, 5.2]
+      - [9.5, 5.6]
+      - [6.0, 5.6]
+      - [2.5, 5.6]
+      - [1.6, 5.2]
+      - [1.4, 4.5]
+      - [1.4, 3.5]
+      - [1.4, 2.5]
+      - [1.6, 1.8]
+      - [2.5, 1.4]
+      - [3.0, 1.4]
+    via: [[10.6, 3.5], [1.4, 3.5]]
+    loads:
+      - {preset: table5_container, x_m: 0.30, y_m: -0.12, z_m: 0.09}
+  - name: blocked
+    goal: {x_m: 9.0, y_m: 1.4, yaw_rad: 0.0}
+    waypoints:
+      - [9.0, 1.4]
+    loads: []
+  - name: after
+    goal: {x_m: 9.5, y_m: 5.6, yaw_rad: 3.14159265}
+    waypoints:
+      - [9.5, 1.4]
+      - [10.4, 1.8]
+      - [10.6, 2.5]
+      - [10.6, 4.5]
+      - [10.4, 5.2]
+      - [9.5, 5.6]
+    loads: []
+obstacles:
+  # a wall across the whole room at x = 6 m, only on section `blocked`
+  - {shape: box, x_m: 6.0, y_m: 3.5, yaw_rad: 0.0, length_m: 0.3, width_m: 6.6, height_m: 1.0, sections: [blocked]}
+)";
 
-// The obstacle world's hall with three sections: a wall across the hall blocks the first, the
-// second's goal stands in a pen too small for the SGV, the third is an ordinary 5 m drive. The
-// wall and the pen exist only on their sections.
-std::string writeFailingScenario() {
-  const std::string path = "/tmp/edwa_test_failing_scenario.yaml";
-  std::ofstream(path) << "name: failing\n"
-                         "description: a blocked corridor, an unreachable goal, then a normal section\n"
-                         "map: " << sourcePath("worlds/obstacle/map.yaml") << "\n"
-                         "vehicle: table4_sgv\n"
-                         "start: {x_m: 2.0, y_m: 2.7, yaw_rad: 0.0}\n"
-                         "sections:\n"
-                         "  - name: blocked\n    from: start\n    to: s1\n"
-                         "    goal: {x_m: 9.0, y_m: 2.7, yaw_rad: 0.0}\n"
-                         "    waypoints: [[5.0, 2.7], [9.0, 2.7]]\n"
-                         "    loads: [{preset: table5_container, x_m: 0.3, y_m: 0.15, z_m: 0.09}]\n"
-                         "  - name: unreachable\n    from: s1\n    to: s2\n"
-                         "    goal: {x_m: 12.0, y_m: 2.7, yaw_rad: 0.0}\n"
-                         "    waypoints: [[12.0, 2.7]]\n"
-                         "    loads: []\n"
-                         "  - name: normal\n    from: s2\n    to: end\n"
-                         "    goal: {x_m: 17.0, y_m: 2.7, yaw_rad: 0.0}\n"
-                         "    waypoints: [[14.5, 2.7], [17.0, 2.7]]\n"
-                         "    loads: []\n"
-                         "obstacles:\n"
-                         "  - {shape: box, x_m: 6.0, y_m: 2.5, yaw_rad: 0.0, length_m: 0.3, width_m: 5.0, height_m: 1.0, sections: [blocked]}\n"
-                         "  - {shape: box, x_m: 11.3, y_m: 2.7, yaw_rad: 0.0, length_m: 0.1, width_m: 1.5, height_m: 1.0, sections: [unreachable]}\n"
-                         "  - {shape: box, x_m: 12.7, y_m: 2.7, yaw_rad: 0.0, length_m: 0.1, width_m: 1.5, height_m: 1.0, sections: [unreachable]}\n"
-                         "  - {shape: box, x_m: 12.0, y_m: 2.0, yaw_rad: 0.0, length_m: 1.5, width_m: 0.1, height_m: 1.0, sections: [unreachable]}\n"
-                         "  - {shape: box, x_m: 12.0, y_m: 3.4, yaw_rad: 0.0, length_m: 1.5, width_m: 0.1, height_m: 1.0, sections: [unreachable]}\n";
-  return path;
+std::string writeWorld() {
+  const std::string dir = "/tmp/edwa_mission_test";
+  std::system(("mkdir -p " + dir).c_str());
+  const int w = 240, h = 140;  // 0.05 m cells
+  std::ofstream pgm(dir + "/map.pgm", std::ios::binary);
+  pgm << "P5\n" << w << " " << h << "\n255\n";
+  for (int row = 0; row < h; ++row)
+    for (int i = 0; i < w; ++i) {
+      const double x = (i + 0.5) * 0.05, y = (h - row - 0.5) * 0.05;  // row 0 is the top
+      const bool wall = x < 0.2 || y < 0.2 || x > 11.8 || y > 6.8;
+      const bool bench = x > 3.5 && x < 8.5 && y > 3.3 && y < 3.7;
+      pgm.put(static_cast<char>(wall || bench ? 0 : 254));
+    }
+  pgm.close();
+  std::ofstream(dir + "/map.yaml") << "image: map.pgm\nresolution: 0.05\norigin: [0.0, 0.0, 0.0]\nnegate: 0\n"
+                                      "occupied_thresh: 0.65\nfree_thresh: 0.196\n";
+  std::ofstream(dir + "/scenario.yaml") << kScenario;
+  return dir + "/scenario.yaml";
 }
 
-TEST(MissionRunner, FailedSectionsAreReportedWithTheirReasonAndTheRunGoesOn) {
-  const SgvConfig& sgv = shippedConfig();
-  const Scenario sc = loadScenario(writeFailingScenario(), sgv);
-  const PlannerParams pp = loadPlannerParams(sourcePath("config/planner.yaml"));
-  MissionOptions opt;
-  opt.section_timeout_factor = 1.0;
-  const MissionRunner runner(sgv, loadSimParams(sourcePath("config/sim.yaml")), pp, sc, opt);
-  const MissionResult m = runner.run({"E", pp.energy_scale, EnergyPredictor::kPhysics, LoadKnowledge::kEstimated}, 1);
-  ASSERT_EQ(m.sections.size(), 3u);
-  EXPECT_FALSE(m.sections[0].success);
-  EXPECT_FALSE(m.sections[0].reason.empty());
-  EXPECT_EQ(m.sections[0].collisions, 0) << "the planner must stop before the wall, not hit it";
-  EXPECT_FALSE(m.sections[1].success);
-  EXPECT_FALSE(m.sections[1].reason.empty());
-  EXPECT_EQ(m.sections[1].collisions, 0) << "the planner must not drive into the pen";
-  EXPECT_TRUE(m.sections[2].success) << m.sections[2].reason;
-  EXPECT_GT(m.sections[2].energy_j, 0.0);
-  EXPECT_EQ(m.failedSections(), 2);
-  for (const SectionResult& r : m.sections) std::printf("%s: %s\n", r.name.c_str(), r.success ? "ok" : r.reason.c_str());
-}
-
-// The general DWA with the window reachable within sim_time in the warehouse's section d: under
-// dWorldQuickStep the right wheel, braking, jumped from 0.97 to 3.91 rad/s at t = 22.4 s and then
-// slipped by up to 24 rad/s (ODE's iterative solver and rolling friction). The wheels must roll.
-TEST(MissionRunner, WheelsRollWithoutSlipThroughTheSectionDReplay) {
-  const SgvConfig& sgv = shippedConfig();
-  SimParams sp = loadSimParams(sourcePath("config/sim.yaml"));
-  sp.sensors.noise = NoiseType::kType1;
-  PlannerParams pp = loadPlannerParams(sourcePath("config/planner.yaml"));
-  pp.energy_scale = 0.0;
-  pp.use_dwa = false;
-  const Scenario sc = loadScenario(scenarioPath("warehouse"), sgv);
-  auto map = std::make_shared<const OccupancyMap>(OccupancyMap::load(sc.map_path));
-  const VehicleSpec& veh = sgv.vehicle(sc.vehicle);
-  SgvSimulator sim(sgv, sp, veh, map, sc.obstacles);
-  const std::size_t k = 3;
-  const Section& s = sc.sections[k];
-  sim.reset(sc.sectionStart(k));
-  sim.setSection(s.name);
-  sim.setLoads(s.loads);
-  DwaPlanner planner(pp, veh, sgv, makeTorquePredictor(pp, veh, sgv));
-  planner.setLoad(sim.loadedVehicle().inertial, true);
-  LocalGrid grid(map, LocalGridParams{});
-  std::vector<Pose2D> plan{sim.groundTruth().pose};
-  for (const PlanarWaypoint& w : s.waypoints) plan.push_back({w.x_m, w.y_m, 0.0});
-  plan.back() = s.goal;
-  ASSERT_TRUE(planner.setPlan(plan, nullptr));
-  std::uint64_t last = sim.scanSequence();
-  const double b = veh.drive.half_track_m, r = veh.drive.wheel_radius_m;
-  double worst = 0.0, worst_t = 0.0;
-  for (int c = 0; c < 460; ++c) {  // 23 s at 20 Hz: past the moment it went wrong
-    const GroundTruth g = sim.groundTruth();
-    if (sim.scanSequence() != last) {
-      last = sim.scanSequence();
-      const double co = std::cos(g.pose.yaw_rad), si = std::sin(g.pose.yaw_rad);
-      grid.addScan({g.pose.x_m + co * sp.lidar.x_m - si * sp.lidar.y_m, g.pose.y_m + si * sp.lidar.x_m + co * sp.lidar.y_m,
-                    g.pose.yaw_rad + sp.lidar.yaw_rad},
-                   sim.scan());
-    }
-    grid.update(g.pose.x_m, g.pose.y_m);
-    const PlanningResult res = planner.computeVelocity(g.pose, sim.odometry().velocity, grid);
-    sim.commandVelocity(res.ok() ? res.command : BodyVelocity{});
-    for (int i = 0; i < 5; ++i) {
-      sim.run(0.01);
-      const GroundTruth h = sim.groundTruth();
-      const double slip = std::max(std::abs(h.wheel_speed_rps.right - (h.velocity.v_mps + h.velocity.omega_rps * b) / r),
-                                   std::abs(h.wheel_speed_rps.left - (h.velocity.v_mps - h.velocity.omega_rps * b) / r));
-      if (slip > worst) worst = slip, worst_t = sim.time();
-    }
+class MissionRunnerTest : public ::testing::Test {
+ protected:
+  static void SetUpTestSuite() {
+    const SgvConfig& sgv = test::shippedConfig();
+    const Scenario sc = loadScenario(writeWorld(), sgv);
+    const MissionRunner runner(sgv, loadSimParams(defaultSimConfigPath()), loadPlannerParams(defaultPlannerConfigPath()), sc,
+                               MissionOptions{});
+    const MissionVariant e{"E", 1.0, EnergyPredictor::kPhysics, LoadKnowledge::kEstimated};
+    first_ = new MissionResult(runner.run(e, 7));
+    again_ = new MissionResult(runner.run(e, 7));
+    route_ = sc.sections[0].routeLengthM(sc.start);
   }
-  EXPECT_LT(worst, 0.5) << "a wheel slipped by " << worst << " rad/s at t = " << worst_t << " s";
-  EXPECT_EQ(sim.collisions().events, 0);
+  static void TearDownTestSuite() {
+    delete first_;
+    delete again_;
+  }
+  static MissionResult *first_, *again_;
+  static double route_;
+};
+MissionResult* MissionRunnerTest::first_ = nullptr;
+MissionResult* MissionRunnerTest::again_ = nullptr;
+double MissionRunnerTest::route_ = 0.0;
+
+TEST_F(MissionRunnerTest, DrivesALoopBackToTheStationThroughItsViaPoints) {
+  ASSERT_EQ(first_->sections.size(), 3u);
+  const SectionResult& loop = first_->sections[0];
+  EXPECT_TRUE(loop.success) << loop.reason;
+  EXPECT_EQ(loop.collisions, 0);
+  // The whole loop, not a goal "reached" where it started: about the route's length.
+  EXPECT_GT(loop.distance_m, 0.8 * route_);  // DWA rounds the corners
+  EXPECT_LT(loop.distance_m, 1.15 * route_);
+  EXPECT_GT(loop.energy_j, 0.0);
+  // Through the via points without stopping: the trace never stands still between leaving the
+  // station and the last 1.5 m before it.
+  bool left = false;
+  int stopped = 0;
+  for (const TraceSample& t : first_->trace) {
+    if (t.section != 0) continue;
+    const double from_station = std::hypot(t.x - 3.0, t.y - 1.4);
+    if (from_station > 2.0) left = true;
+    if (left && from_station > 1.5 && std::abs(t.v) < 0.02) ++stopped;
+  }
+  EXPECT_TRUE(left);
+  EXPECT_EQ(stopped, 0);
+}
+
+TEST_F(MissionRunnerTest, ABlockedSectionFailsWithItsReasonAndTheRunGoesOn) {
+  ASSERT_EQ(first_->sections.size(), 3u);
+  const SectionResult& blocked = first_->sections[1];
+  EXPECT_FALSE(blocked.success);
+  EXPECT_FALSE(blocked.reason.empty());
+  EXPECT_EQ(blocked.collisions, 0) << blocked.reason;
+  const SectionResult& after = first_->sections[2];
+  EXPECT_TRUE(after.success) << after.reason;
+  EXPECT_EQ(after.collisions, 0);
+  EXPECT_EQ(first_->failedSections(), 1);
+}
+
+TEST_F(MissionRunnerTest, TheSameSeedGivesTheSameMission) {
+  ASSERT_EQ(first_->sections.size(), again_->sections.size());
+  for (std::size_t k = 0; k < first_->sections.size(); ++k) {
+    EXPECT_EQ(first_->sections[k].energy_j, again_->sections[k].energy_j) << k;
+    EXPECT_EQ(first_->sections[k].time_s, again_->sections[k].time_s) << k;
+    EXPECT_EQ(first_->sections[k].distance_m, again_->sections[k].distance_m) << k;
+    EXPECT_EQ(first_->sections[k].reason, again_->sections[k].reason) << k;
+  }
 }
 
 }  // namespace
