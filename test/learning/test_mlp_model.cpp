@@ -1,0 +1,188 @@
+// MlpModel: loading and validating model files (models/README.md), with clear errors for bad ones.
+#include <chrono>
+#include <fstream>
+#include <iostream>
+#include <string>
+
+#include <gtest/gtest.h>
+
+#include "../support/test_config.hpp"
+#include "energy_dwa_local_planner/common/invalid_input.hpp"
+#include "energy_dwa_local_planner/learning/mlp_model.hpp"
+#include "mlp_test_models.hpp"
+
+namespace edwa {
+namespace {
+
+std::string validText() { return test::modelJson({}); }
+
+// The InvalidInput message of parsing `text`, or "" when it loads.
+std::string errorOf(const std::string& text) {
+  try {
+    MlpModel::parse(text, "bad.json");
+  } catch (const InvalidInput& err) {
+    return err.what();
+  }
+  return "";
+}
+
+std::string replaced(std::string text, const std::string& from, const std::string& to) {
+  const std::size_t at = text.find(from);
+  EXPECT_NE(at, std::string::npos) << from;
+  if (at != std::string::npos) text.replace(at, from.size(), to);
+  return text;
+}
+
+#define EXPECT_ERROR_MENTIONS(text, ...)                                   \
+  do {                                                                    \
+    const std::string message = errorOf(text);                            \
+    ASSERT_FALSE(message.empty()) << "loaded without error";              \
+    for (const char* part : {__VA_ARGS__}) EXPECT_NE(message.find(part), std::string::npos) << message; \
+  } while (0)
+
+TEST(MlpModel, LoadsAValidModelWithItsShapeNamesAndProvenance) {
+  const MlpModel m = MlpModel::parse(validText(), "valid.json");
+  EXPECT_EQ(m.name(), "test_model");
+  EXPECT_EQ(m.task(), MlpTask::kTorque);
+  EXPECT_EQ(m.inputCount(), 7);
+  EXPECT_EQ(m.outputCount(), 2);
+  ASSERT_EQ(m.layers().size(), 4u);
+  EXPECT_EQ(m.layers()[0].weights.rows(), 20);
+  EXPECT_EQ(m.layers()[0].weights.cols(), 7);
+  EXPECT_EQ(m.layers()[2].weights.rows(), 40);
+  EXPECT_EQ(m.layers()[3].weights.rows(), 2);
+  EXPECT_EQ(m.inputs()[2].name, "v_dot");
+  EXPECT_EQ(m.inputs()[2].unit, "m/s^2");
+  EXPECT_EQ(m.inputIndex("m"), 6);
+  EXPECT_EQ(m.inputIndex("tau_r"), -1);
+  EXPECT_EQ(m.outputIndex("tau_l"), 1);
+  EXPECT_EQ(m.training().data_hash, "sha256:test");
+  EXPECT_EQ(m.training().epochs, 7);
+  EXPECT_NO_THROW(m.requireInputs(extendedInputs(MlpTask::kTorque)));
+}
+
+TEST(MlpModel, ShippedDefaultModelsLoadWithThePapersAndTheExtendedFeatures) {
+  struct Case { const char* file; MlpTask task; bool extended; };
+  for (const Case c : {Case{"model1_paper", MlpTask::kCom, false}, Case{"model1_extended", MlpTask::kCom, true},
+                       Case{"model2_paper", MlpTask::kTorque, false}, Case{"model2_extended", MlpTask::kTorque, true}}) {
+    const auto t0 = std::chrono::steady_clock::now();
+    const MlpModel m = MlpModel::load(test::sourcePath(std::string("models/") + c.file + ".json"));
+    const double ms = 1e3 * std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    std::cout << c.file << ": loaded and validated in " << ms << " ms\n";
+    EXPECT_LT(ms, 500.0) << "yaml-cpp is too slow for the weight arrays";
+    EXPECT_EQ(m.task(), c.task);
+    EXPECT_NO_THROW(m.requireInputs(c.extended ? extendedInputs(c.task) : paperInputs(c.task))) << c.file;
+    EXPECT_EQ(m.outputNames(), taskOutputs(c.task));
+    ASSERT_EQ(m.layers().size(), 4u) << "paper Table 1: hidden layers [20, 40, 40]";
+    EXPECT_EQ(m.layers()[0].weights.rows(), 20);
+    EXPECT_EQ(m.layers()[1].weights.rows(), 40);
+    EXPECT_EQ(m.layers()[2].weights.rows(), 40);
+    EXPECT_EQ(m.training().source, "sim");
+    EXPECT_EQ(m.training().data_hash.rfind("sha256:", 0), 0u);
+  }
+}
+
+TEST(MlpModel, MissingFileNamesThePath) {
+  try {
+    MlpModel::load("/nonexistent/model.json");
+    FAIL() << "loaded a missing file";
+  } catch (const InvalidInput& err) {
+    EXPECT_NE(std::string(err.what()).find("/nonexistent/model.json"), std::string::npos) << err.what();
+  }
+}
+
+TEST(MlpModel, TruncatedFileIsACorruptOrTruncatedError) {
+  const std::string text = validText();
+  for (double keep : {0.0, 0.1, 0.5, 0.9, 0.999}) {
+    const std::string cut = text.substr(0, static_cast<std::size_t>(keep * text.size()));
+    const std::string message = errorOf(cut);
+    ASSERT_FALSE(message.empty()) << "kept " << keep;
+    EXPECT_NE(message.find("bad.json"), std::string::npos) << message;
+    EXPECT_NE(message.find("corrupt or truncated"), std::string::npos) << message;
+  }
+}
+
+TEST(MlpModel, CorruptBytesAreAnError) {
+  std::string text = validText();
+  // Overwrite a stretch in the middle of the weights with binary garbage.
+  const std::size_t at = text.find("\"layers\"") + 200;
+  for (std::size_t i = 0; i < 40; ++i) text[at + i] = static_cast<char>(0x80 + (i * 37) % 120);
+  EXPECT_FALSE(errorOf(text).empty());
+  EXPECT_ERROR_MENTIONS("\x89PNG\r\n\x1a\n binary", "bad.json");
+}
+
+TEST(MlpModel, WrongFormatVersionTaskOrActivationAreNamed) {
+  EXPECT_ERROR_MENTIONS(replaced(validText(), "\"edwa_mlp\"", "\"keras\""), "format", "'keras'", "edwa_mlp");
+  EXPECT_ERROR_MENTIONS(replaced(validText(), "\"version\": 1", "\"version\": 2"), "version", "2");
+  EXPECT_ERROR_MENTIONS(replaced(validText(), "\"task\": \"torque\"", "\"task\": \"energy\""), "task", "'energy'");
+  EXPECT_ERROR_MENTIONS(replaced(validText(), "\"tanh\"", "\"relu\""), "activation", "'relu'", "tanh");
+  EXPECT_ERROR_MENTIONS(replaced(validText(), "\"metrics\"", "\"metrix\""), "metrix", "unknown field");
+}
+
+TEST(MlpModel, LayerSizesMustChainFromInputsToOutputs) {
+  test::TestModelSpec spec;
+  std::string text = test::modelJson(spec);
+  // Drop the first number of the second layer's fourth row: 19 weights where 20 are needed.
+  const std::size_t layer1 = text.find("{\"weights\": [", text.find("{\"weights\": [") + 1);
+  std::size_t row = text.find('[', layer1 + 13);  // row 0
+  for (int r = 0; r < 3; ++r) row = text.find('[', row + 1);  // row 3
+  text.erase(row + 1, text.find(", ", row) + 2 - (row + 1));
+  EXPECT_ERROR_MENTIONS(text, "layers[1].weights[3]", "19 items", "20 numbers");
+
+  spec.outputs = {"tau_r", "tau_l"};
+  std::string three = test::modelJson(spec);
+  // An output layer of 2 rows declared against 3 outputs.
+  three = replaced(three, "{\"name\": \"tau_l\", \"unit\": \"N*m\"}]",
+                   "{\"name\": \"tau_l\", \"unit\": \"N*m\"}, {\"name\": \"i_z\", \"unit\": \"kg*m^2\"}]");
+  EXPECT_FALSE(errorOf(three).empty());
+}
+
+TEST(MlpModel, NonFiniteOrOutOfRangeNumbersAreRejected) {
+  const std::string text = validText();
+  const std::size_t at = text.find("\"biases\": [") + 11;
+  const std::size_t end = text.find(',', at);
+  for (const char* bad : {"NaN", ".nan", "Infinity", "1e39"}) {
+    std::string t = text;
+    t.replace(at, end - at, bad);
+    EXPECT_ERROR_MENTIONS(t, "layers[0].biases[0]");
+  }
+  EXPECT_ERROR_MENTIONS(replaced(validText(), "\"std\": [", "\"std\": [-1.0, "), "input_normalization.std");
+  std::string zero = validText();
+  const std::size_t s = zero.find("\"std\": [") + 8;
+  zero.replace(s, zero.find(',', s) - s, "0");
+  EXPECT_ERROR_MENTIONS(zero, "input_normalization.std[0]", "> 0");
+}
+
+TEST(MlpModel, FeaturesMustBeKnownWithTheirUnits) {
+  EXPECT_ERROR_MENTIONS(replaced(validText(), "\"name\": \"v_dot\"", "\"name\": \"accel\""), "inputs[2].name",
+                        "'accel'", "v_dot");
+  EXPECT_ERROR_MENTIONS(replaced(validText(), "\"unit\": \"m/s^2\"", "\"unit\": \"g\""), "inputs[2].unit", "'g'",
+                        "'m/s^2'");
+  EXPECT_ERROR_MENTIONS(replaced(validText(), "\"name\": \"omega\", \"unit\": \"rad/s\"", "\"name\": \"v\", \"unit\": \"m/s\""), "inputs[1].name",
+                        "each feature once");
+}
+
+TEST(MlpModel, RequireInputsNamesTheMismatchAndTheWrongCount) {
+  const MlpModel m = MlpModel::parse(validText(), "valid.json");
+  try {
+    m.requireInputs(paperInputs(MlpTask::kTorque));  // 4 features to a 7-feature model
+    FAIL() << "accepted 4 features for a 7-input model";
+  } catch (const InvalidInput& err) {
+    const std::string message = err.what();
+    EXPECT_NE(message.find("valid.json"), std::string::npos) << message;
+    EXPECT_NE(message.find("7 inputs"), std::string::npos) << message;
+    EXPECT_NE(message.find("4 inputs"), std::string::npos) << message;
+    EXPECT_NE(message.find("the caller lacks [v_dot, omega_dot, m]"), std::string::npos) << message;
+  }
+  std::vector<std::string> swapped = extendedInputs(MlpTask::kTorque);
+  std::swap(swapped[0], swapped[1]);
+  try {
+    m.requireInputs(swapped);
+    FAIL() << "accepted features in another order";
+  } catch (const InvalidInput& err) {
+    EXPECT_NE(std::string(err.what()).find("different order"), std::string::npos) << err.what();
+  }
+}
+
+}  // namespace
+}  // namespace edwa
