@@ -13,3 +13,27 @@ target_sources(edwa_core PRIVATE
 edwa_core_gtest(test_mlp_model test/learning/test_mlp_model.cpp)
 edwa_core_gtest(test_mlp_evaluator test/learning/test_mlp_evaluator.cpp)
 edwa_core_gtest(test_mlp_no_alloc test/learning/test_mlp_no_alloc.cpp)
+
+# Dataset generation: load and profile sampling, the `model` and `sim` sources, noise, files.
+add_library(edwa_learning
+  src/learning/dataset_builder.cpp
+  src/learning/dataset_file.cpp
+  src/learning/derivative_filter.cpp
+  src/learning/episode_generator.cpp
+  src/learning/json_writer.cpp
+  src/learning/load_sampler.cpp
+  src/learning/model_source.cpp
+  src/learning/reference_profile.cpp
+  src/learning/sim_source.cpp
+)
+target_include_directories(edwa_learning PUBLIC $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}/include>)
+target_link_libraries(edwa_learning PUBLIC edwa_core edwa_sim)
+set_target_properties(edwa_learning PROPERTIES POSITION_INDEPENDENT_CODE ON)
+
+add_executable(make_dataset src/tools/make_dataset.cpp)
+target_link_libraries(make_dataset edwa_learning)
+
+edwa_core_gtest(test_dataset test/learning/test_dataset.cpp)
+if(CATKIN_ENABLE_TESTING)
+  target_link_libraries(test_dataset edwa_learning)
+endif()
