@@ -20,7 +20,11 @@ if(EDWA_NATIVE_ARCH)
   add_compile_options(-march=native)
 endif()
 
-find_package(catkin REQUIRED COMPONENTS roscpp)
+set(EDWA_ROS_COMPONENTS
+  roscpp std_msgs std_srvs geometry_msgs nav_msgs sensor_msgs rosgraph_msgs diagnostic_msgs
+  visualization_msgs tf2 tf2_ros tf2_geometry_msgs actionlib actionlib_msgs move_base_msgs
+  dynamic_reconfigure)
+find_package(catkin REQUIRED COMPONENTS ${EDWA_ROS_COMPONENTS} message_generation)
 find_package(Eigen3 3.3 REQUIRED NO_MODULE)
 find_package(yaml-cpp REQUIRED)
 find_package(OpenCV REQUIRED COMPONENTS core imgproc imgcodecs)
@@ -28,10 +32,15 @@ find_package(octomap REQUIRED)
 find_package(PkgConfig REQUIRED)
 pkg_check_modules(ODE REQUIRED IMPORTED_TARGET ode)
 
+add_message_files(DIRECTORY msg FILES BoxLoad.msg LoadChanged.msg LoadEstimate.msg SgvPower.msg)
+add_service_files(DIRECTORY srv FILES GetGroundTruth.srv SetLoads.srv)
+generate_messages(DEPENDENCIES std_msgs geometry_msgs)
+generate_dynamic_reconfigure_options(cfg/EnergyDWAPlanner.cfg)
+
 catkin_package(
   INCLUDE_DIRS include
-  LIBRARIES edwa_core edwa_sim
-  CATKIN_DEPENDS roscpp
+  LIBRARIES edwa_core edwa_sim edwa_estimation edwa_planning edwa_mission
+  CATKIN_DEPENDS ${EDWA_ROS_COMPONENTS} message_runtime
 )
 
 # edwa_core_gtest(name sources...): a gtest of the core, run without a ROS master.
@@ -88,11 +97,60 @@ target_link_libraries(edwa_sim PUBLIC edwa_core PRIVATE PkgConfig::ODE ${OCTOMAP
 target_compile_definitions(edwa_sim PRIVATE EDWA_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 set_target_properties(edwa_sim PROPERTIES POSITION_INDEPENDENT_CODE ON)
 
+# Estimation: the load identifier (least squares) and the paper's MLP estimator.
+add_library(edwa_estimation
+  src/estimation/estimation_session.cpp
+  src/estimation/least_squares_estimator.cpp
+  src/estimation/savitzky_golay.cpp
+)
+target_include_directories(edwa_estimation PUBLIC
+  $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}/include>)
+target_link_libraries(edwa_estimation PUBLIC edwa_core)
+set_target_properties(edwa_estimation PROPERTIES POSITION_INDEPENDENT_CODE ON)
+
+# Planning: the energy-aware DWA core (rollouts, critics, costmap views).
+add_library(edwa_planning
+  src/planning/dwa_planner.cpp
+  src/planning/energy_critic.cpp
+  src/planning/footprint.cpp
+  src/planning/grid_distance.cpp
+  src/planning/local_grid.cpp
+  src/planning/obstacle_critic.cpp
+  src/planning/obstacle_field.cpp
+  src/planning/path_critics.cpp
+  src/planning/planner_params.cpp
+  src/planning/torque_predictor.cpp
+  src/planning/torque_predictor_factory.cpp
+  src/planning/trajectory_generator.cpp
+)
+target_include_directories(edwa_planning PUBLIC
+  $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}/include>)
+target_include_directories(edwa_planning SYSTEM PUBLIC ${OpenCV_INCLUDE_DIRS})
+target_link_libraries(edwa_planning PUBLIC edwa_core edwa_sim opencv_core opencv_imgproc)
+target_compile_definitions(edwa_planning PRIVATE EDWA_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+set_target_properties(edwa_planning PROPERTIES POSITION_INDEPENDENT_CODE ON)
+
+# Mission: the warehouse and lab missions on the simulator with the planner and estimator.
+add_library(edwa_mission src/mission/mission_runner.cpp)
+target_include_directories(edwa_mission PUBLIC
+  $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}/include>)
+target_link_libraries(edwa_mission PUBLIC edwa_planning edwa_estimation edwa_sim)
+set_target_properties(edwa_mission PROPERTIES POSITION_INDEPENDENT_CODE ON)
+
 # -----------------------------------------------------------------------------------------------
 # Tools
 # -----------------------------------------------------------------------------------------------
 add_executable(fig4_demo src/tools/fig4_demo.cpp)
 target_link_libraries(fig4_demo edwa_core)
+add_executable(estimator_bench src/tools/estimator_bench.cpp)
+target_link_libraries(estimator_bench edwa_sim edwa_estimation)
+target_compile_definitions(estimator_bench PRIVATE EDWA_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+add_executable(mission_bench src/tools/mission_bench.cpp)
+target_link_libraries(mission_bench edwa_mission)
+target_compile_definitions(mission_bench PRIVATE EDWA_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+add_executable(sim_bench src/tools/sim_bench.cpp)
+target_link_libraries(sim_bench edwa_sim)
+target_compile_definitions(sim_bench PRIVATE EDWA_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 
 # -----------------------------------------------------------------------------------------------
 # Tests of the core and simulator: gtest, no ROS master.
@@ -104,13 +162,20 @@ edwa_core_gtest(test_energy test/energy/test_energy.cpp)
 edwa_core_gtest(test_sgv_config test/common/test_sgv_config.cpp)
 edwa_core_gtest(test_occupancy_map test/sim/test_occupancy_map.cpp)
 edwa_core_gtest(test_simulator test/sim/test_simulator.cpp)
+edwa_core_gtest(test_least_squares_estimator test/estimation/test_least_squares_estimator.cpp)
+edwa_core_gtest(test_planner test/planning/test_planner.cpp)
 if(CATKIN_ENABLE_TESTING)
   target_link_libraries(test_occupancy_map edwa_sim opencv_imgcodecs)
   target_include_directories(test_occupancy_map SYSTEM PRIVATE ${OpenCV_INCLUDE_DIRS})
   target_link_libraries(test_simulator edwa_sim)
+  target_link_libraries(test_least_squares_estimator edwa_estimation)
+  target_link_libraries(test_planner edwa_planning)
 endif()
 
 # -----------------------------------------------------------------------------------------------
 # Further parts, one file each under cmake/ (keep one include line per part here).
 # -----------------------------------------------------------------------------------------------
 include(cmake/learning.cmake)
+include(cmake/ros_nodes.cmake)
+include(cmake/lcm_sim.cmake)
+include(cmake/nav_core_plugin.cmake)

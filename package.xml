@@ -23,6 +23,7 @@
   <depend>sensor_msgs</depend>
   <depend>visualization_msgs</depend>
   <depend>rosgraph_msgs</depend>
+  <depend>diagnostic_msgs</depend>
   <depend>tf2</depend>
   <depend>tf2_ros</depend>
   <depend>tf2_geometry_msgs</depend>
@@ -61,5 +62,6 @@
   <exec_depend>python3-pytorch-pip</exec_depend>
 
   <export>
+    <nav_core plugin="${prefix}/plugins/energy_dwa_local_planner.xml"/>
   </export>
 </package>

@@ -73,6 +73,10 @@ struct CollisionReadout {
   int events = 0;          // separate contact episodes with walls or obstacles
   bool in_contact = false;
   double first_time_s = -1.0;
+  // The latest episode: when, with what and where.
+  double last_time_s = -1.0;
+  std::string last_with;
+  double last_x_m = 0.0, last_y_m = 0.0;
 };
 
 class SgvSimulator {
@@ -90,12 +94,16 @@ class SgvSimulator {
   // Open-loop wheel torques (bypass the controller) until the next velocity command.
   void commandTorques(const WheelPair& torque_nm);
   // Replaces the load set at the current pose (a station). Validates first: on InvalidInput
-  // nothing changes. The vehicle keeps its pose and velocity; the controller restarts.
+  // nothing changes. The vehicle keeps its pose and velocity; the controller restarts from the
+  // unloaded vehicle's parameters (it is never told the load).
   void setLoads(const std::vector<BoxLoad>& loads);
   // Which unexpected obstacles are present (those listing `section`, and those listing none).
   void setSection(const std::string& section);
   // Vehicle at rest at `pose`; clock, energy, odometry, battery and collision counts restart.
   void reset(const Pose2D& pose);
+  // Vehicle at rest at `pose` (carried there), everything else kept: a mission that gave up on a
+  // section goes on from the next station.
+  void placeAt(const Pose2D& pose);
 
   // --- stepping
   void step();                  // one physics step; throws SimulationDiverged
@@ -156,6 +164,7 @@ class SgvSimulator {
   std::vector<BoxLoad> loads_;
   LoadedVehicle loaded_;
   std::string section_;
+  std::vector<bool> present_obstacles_;  // as the lidar's octree was last built
   double time_s_ = 0.0;
   std::uint64_t steps_ = 0;
   int control_period_steps_ = 20;

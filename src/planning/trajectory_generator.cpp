@@ -1,0 +1,97 @@
+#include "energy_dwa_local_planner/planning/trajectory_generator.hpp"
+
+#include <algorithm>
+#include <cmath>
+
+namespace edwa {
+
+TrajectoryGenerator::TrajectoryGenerator(const PlannerParams& params) { reconfigure(params); }
+
+void TrajectoryGenerator::reconfigure(const PlannerParams& params) {
+  params.validate();
+  params_ = params;
+}
+
+namespace {
+
+// n samples over [lo, hi]; the one nearest 0 becomes exactly 0 when 0 is inside.
+void linspace(double lo, double hi, int n, double* out) {
+  for (int i = 0; i < n; ++i) out[i] = n == 1 ? 0.5 * (lo + hi) : lo + (hi - lo) * i / (n - 1);
+  if (lo <= 0.0 && hi >= 0.0) {
+    int best = 0;
+    for (int i = 1; i < n; ++i)
+      if (std::abs(out[i]) < std::abs(out[best])) best = i;
+    out[best] = 0.0;
+  }
+}
+
+}  // namespace
+
+void TrajectoryGenerator::generate(const Pose2D& pose, const BodyVelocity& u0, Rollouts& out) const {
+  const PlannerParams& p = params_;
+  const int nb = p.batchSize(), ns = p.steps();
+  if (out.batch != nb || out.steps != ns) out.resize(nb, ns);  // only when reconfigured
+  const double period = 1.0 / p.controller_frequency;
+  const double dt = p.stepDt();
+  out.dt = static_cast<float>(dt);
+  out.period = static_cast<float>(period);
+  out.v0 = static_cast<float>(u0.v_mps);
+  out.w0 = static_cast<float>(u0.omega_rps);
+  // V_s ∩ V_d: what the acceleration limits reach within one period (use_dwa) or the horizon.
+  const double reach = p.use_dwa ? period : p.sim_time;
+  const double v_lo = std::max(p.min_vel_x, u0.v_mps - p.acc_lim_x * reach);
+  const double v_hi = std::max(v_lo, std::min(p.max_vel_x, u0.v_mps + p.acc_lim_x * reach));
+  const double w_lo = std::max(-p.max_vel_theta, u0.omega_rps - p.acc_lim_theta * reach);
+  const double w_hi = std::max(w_lo, std::min(p.max_vel_theta, u0.omega_rps + p.acc_lim_theta * reach));
+  double vs[200], ws[400];
+  linspace(v_lo, v_hi, p.vx_samples, vs);
+  linspace(w_lo, w_hi, p.vth_samples, ws);
+  for (int i = 0; i < p.vx_samples; ++i)
+    for (int j = 0; j < p.vth_samples; ++j) {
+      const int k = i * p.vth_samples + j;
+      double w = ws[j];
+      if (w != 0.0 && std::abs(w) < p.min_vel_theta) w = std::copysign(p.min_vel_theta, w);
+      out.v_sample[k] = static_cast<float>(vs[i]);
+      out.w_sample[k] = static_cast<float>(w);
+    }
+  // Ramp: v and ω reach the sample together at constant acceleration, within the limits and not
+  // sooner than one period; then the sample is held.
+  const float v0 = out.v0, w0 = out.w0;
+  const auto dv = out.v_sample - v0, dw = out.w_sample - w0;
+  out.ramp_s = (dv.abs() / static_cast<float>(p.acc_lim_x)).max(dw.abs() / static_cast<float>(p.acc_lim_theta)).max(out.period);
+  out.v_accel = dv / out.ramp_s;
+  out.w_accel = dw / out.ramp_s;
+
+  out.x.col(0).setConstant(static_cast<float>(pose.x_m));
+  out.y.col(0).setConstant(static_cast<float>(pose.y_m));
+  out.yaw.col(0).setConstant(static_cast<float>(pose.yaw_rad));
+  out.arc_length.setZero();
+  const float fdt = static_cast<float>(dt);
+  // Mean velocity over step k of u(t) = u0 + a min(t, T): with G(t) = ∫0^t min(s, T) ds
+  // (t²/2 before T, T t − T²/2 after), the mean is u0 + a (G(t1) − G(t0)) / dt.
+  const auto ramp = out.ramp_s;
+  for (int k = 0; k < ns; ++k) {
+    const float t0 = k * fdt, t1 = (k + 1) * fdt;
+    const auto g0 = (ramp >= t0).select(Eigen::ArrayXf::Constant(nb, 0.5f * t0 * t0), ramp * t0 - 0.5f * ramp * ramp);
+    const auto g1 = (ramp >= t1).select(Eigen::ArrayXf::Constant(nb, 0.5f * t1 * t1), ramp * t1 - 0.5f * ramp * ramp);
+    const auto reached = (g1 - g0) / fdt;  // mean of min(t, T) over the step
+    out.v.col(k) = v0 + out.v_accel * reached;
+    out.w.col(k) = w0 + out.w_accel * reached;
+    // Exact circular arc over the step: Δx = v/ω (sin(θ+ωdt) − sin θ), Δy = −v/ω (cos(θ+ωdt) − cos θ);
+    // written with the chord so that ω → 0 needs no special case: chord = v dt sinc(ω dt / 2).
+    const auto th = out.yaw.col(k);
+    const auto half = 0.5f * out.w.col(k) * fdt;
+    const auto sinc = (half.abs() < 1e-4f).select(1.0f - half * half / 6.0f, half.sin() / half);
+    const auto chord = out.v.col(k) * fdt * sinc;
+    const auto mid = th + half;
+    out.x.col(k + 1) = out.x.col(k) + chord * mid.cos();
+    out.y.col(k + 1) = out.y.col(k) + chord * mid.sin();
+    out.yaw.col(k + 1) = th + out.w.col(k) * fdt;
+    out.arc_length += out.v.col(k).abs() * fdt;
+  }
+  out.cos_yaw = out.yaw.cos();
+  out.sin_yaw = out.yaw.sin();
+  out.cost.setZero();
+}
+
+}  // namespace edwa
