@@ -9,11 +9,6 @@ target_sources(edwa_core PRIVATE
   src/learning/mlp_model.cpp
 )
 
-# Tests (gtest, no ROS master).
-edwa_core_gtest(test_mlp_model test/learning/test_mlp_model.cpp)
-edwa_core_gtest(test_mlp_evaluator test/learning/test_mlp_evaluator.cpp)
-edwa_core_gtest(test_mlp_no_alloc test/learning/test_mlp_no_alloc.cpp)
-
 # Dataset generation: load and profile sampling, the `model` and `sim` sources, noise, files.
 add_library(edwa_learning
   src/learning/dataset_builder.cpp
@@ -33,7 +28,23 @@ set_target_properties(edwa_learning PROPERTIES POSITION_INDEPENDENT_CODE ON)
 add_executable(make_dataset src/tools/make_dataset.cpp)
 target_link_libraries(make_dataset edwa_learning)
 
+add_executable(mlp_bench src/tools/mlp_bench.cpp)
+target_link_libraries(mlp_bench edwa_core)
+target_compile_definitions(mlp_bench PRIVATE EDWA_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+
+# Tests (gtest, no ROS master).
+edwa_core_gtest(test_mlp_model test/learning/test_mlp_model.cpp)
+edwa_core_gtest(test_mlp_evaluator test/learning/test_mlp_evaluator.cpp)
+edwa_core_gtest(test_mlp_golden test/learning/test_mlp_golden.cpp)
+edwa_core_gtest(test_mlp_no_alloc test/learning/test_mlp_no_alloc.cpp)
 edwa_core_gtest(test_dataset test/learning/test_dataset.cpp)
+edwa_core_gtest(test_learning_smoke test/learning/test_learning_smoke.cpp)
 if(CATKIN_ENABLE_TESTING)
   target_link_libraries(test_dataset edwa_learning)
+  # The smoke test runs the real tools: make_dataset, then scripts/train.py on /usr/bin/python3.
+  target_link_libraries(test_learning_smoke edwa_learning)
+  add_dependencies(test_learning_smoke make_dataset)
+  target_compile_definitions(test_learning_smoke PRIVATE
+    EDWA_MAKE_DATASET="$<TARGET_FILE:make_dataset>"
+    EDWA_SMOKE_DIR="${CMAKE_CURRENT_BINARY_DIR}/learning_smoke")
 endif()

@@ -1,0 +1,127 @@
+#!/usr/bin/python3
+"""Reproduce our Table 1: generate the `sim` datasets, train every model, install the defaults.
+
+Steps (each skipped when its output exists, unless --force):
+  1. make_dataset --source sim --samples N --noise 1,2,3,stress  ->  OUT/data/sim_noise<T>.{bin,json}
+     (one set of clean episodes, one noise realisation per type)
+  2. scripts/train.py for MLP and LSTM x model 1, 2 x paper, extended features x noise 1, 2, 3
+     (MLP also at the stress level, and model 2 with extended features + i_z as an extra row)
+     ->  OUT/runs/<method>_model<k>_<features>_noise<T>.json (+ _model.json for MLPs)
+  3. --install: copy the MLP noise-1 models into models/ (model{1,2}_{paper,extended}.json with
+     their metrics) and their golden vectors into test/data/
+  4. scripts/table1_report.py  ->  report/table1.{json,md,png}
+
+Runs one job at a time under `nice`, torch on one thread (the machine is shared).
+"""
+from __future__ import annotations
+
+import argparse
+import json
+import pathlib
+import shutil
+import subprocess
+import sys
+import time
+
+ROOT = pathlib.Path(__file__).resolve().parent.parent
+PY = "/usr/bin/python3"
+
+
+def log(message: str) -> None:
+    print(f"run_table1.py: {message}", file=sys.stderr, flush=True)
+
+
+def run(cmd: list[str], log_file: pathlib.Path | None = None) -> None:
+    log("+ " + " ".join(cmd))
+    if log_file:
+        with open(log_file, "w") as f:
+            proc = subprocess.Popen(["nice", "-n", "10"] + cmd, stdout=f, stderr=subprocess.STDOUT)
+            proc.wait()
+        if proc.returncode:
+            sys.exit(f"failed ({proc.returncode}); see {log_file}")
+    else:
+        subprocess.run(["nice", "-n", "10"] + cmd, check=True)
+
+
+def main() -> int:
+    p = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
+    p.add_argument("--out", type=pathlib.Path, default=ROOT / ".build" / "table1")
+    p.add_argument("--samples", type=int, default=400000)
+    p.add_argument("--seed", type=int, default=1)
+    p.add_argument("--make-dataset", type=pathlib.Path,
+                   default=ROOT / ".build/ws/devel/lib/energy_dwa_local_planner/make_dataset")
+    p.add_argument("--methods", default="mlp,lstm")
+    p.add_argument("--noises", default="1,2,3,stress")
+    p.add_argument("--mlp-epochs", type=int, default=150)
+    p.add_argument("--lstm-epochs", type=int, default=25)
+    p.add_argument("--lstm-epoch-samples", type=int, default=50000)
+    p.add_argument("--force", action="store_true", help="redo steps whose outputs exist")
+    p.add_argument("--install", action="store_true", help="install the MLP noise-1 models as the defaults")
+    p.add_argument("--no-report", action="store_true")
+    args = p.parse_args()
+
+    data = args.out / "data"
+    runs = args.out / "runs"
+    data.mkdir(parents=True, exist_ok=True)
+    runs.mkdir(parents=True, exist_ok=True)
+    noises = args.noises.split(",")
+    t0 = time.time()
+
+    if args.force or not all((data / f"sim_noise{n}.json").exists() for n in noises):
+        run([str(args.make_dataset), "--source", "sim", "--samples", str(args.samples), "--noise", ",".join(noises),
+             "--seed", str(args.seed), "--out", str(data / "sim")], data / "make_dataset.log")
+
+    jobs = []
+    for method in args.methods.split(","):
+        for model in ("1", "2"):
+            for features in ("paper", "extended"):
+                for noise in noises:
+                    if noise == "stress" and method == "lstm":
+                        continue  # the stress level shows where the MLP breaks; LSTM time is spent on 1-3
+                    jobs.append((method, model, features, noise, None))
+        if method == "mlp":
+            for noise in noises:
+                jobs.append((method, "2", "extended_iz", noise, "v,omega,v_dot,omega_dot,r_x,r_y,m,i_z"))
+    for i, (method, model, features, noise, inputs) in enumerate(jobs, 1):
+        stem = f"{method}_model{model}_{features}_noise{noise}"
+        metrics = runs / f"{stem}.json"
+        if metrics.exists() and not args.force:
+            continue
+        cmd = [PY, str(ROOT / "scripts/train.py"), "--data", str(data / f"sim_noise{noise}.json"), "--model", model,
+               "--features", "extended" if features.startswith("extended") else features, "--method", method,
+               "--seed", str(args.seed), "--name", f"model{model}_{features}", "--out-metrics", str(metrics)]
+        if inputs:
+            cmd += ["--inputs", inputs]
+        if method == "mlp":
+            cmd += ["--epochs", str(args.mlp_epochs), "--patience", "15", "--out-model", str(runs / f"{stem}_model.json")]
+            if noise == "1" and not inputs:
+                cmd += ["--golden", str(runs / f"{stem}_golden.json")]
+        else:
+            cmd += ["--epochs", str(args.lstm_epochs), "--epoch-samples", str(args.lstm_epoch_samples)]
+        log(f"job {i}/{len(jobs)}: {stem} ({(time.time() - t0) / 60:.1f} min so far)")
+        run(cmd, runs / f"{stem}.log")
+
+    if args.install:
+        for model in ("1", "2"):
+            for features in ("paper", "extended"):
+                stem = f"mlp_model{model}_{features}_noise1"
+                name = f"model{model}_{features}"
+                doc = json.loads((runs / f"{stem}_model.json").read_text())
+                doc["metrics"]["metrics_file"] = f"{name}.metrics.json"
+                (ROOT / "models" / f"{name}.json").write_text(json.dumps(doc, separators=(", ", ": ")) + "\n")
+                metrics = json.loads((runs / f"{stem}.json").read_text())
+                metrics["data"] = f".build/table1/data/{pathlib.Path(metrics['data']).name}"
+                (ROOT / "models" / f"{name}.metrics.json").write_text(json.dumps(metrics, indent=1) + "\n")
+                golden = json.loads((runs / f"{stem}_golden.json").read_text())
+                golden["model"] = f"models/{name}.json"
+                (ROOT / "test" / "data" / f"golden_{name}.json").write_text(json.dumps(golden, separators=(",", ":")) + "\n")
+                log(f"installed models/{name}.json, its metrics and test/data/golden_{name}.json")
+
+    if not args.no_report:
+        run([PY, str(ROOT / "scripts/table1_report.py"), "--runs", str(runs), "--out", str(ROOT / "report")])
+    log(f"done in {(time.time() - t0) / 60:.1f} min")
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())
