@@ -45,6 +45,7 @@
   <!-- System libraries (Debian 12 package names in deps/debian-packages.txt) -->
   <depend>eigen</depend>
   <depend>yaml-cpp</depend>
+  <depend>openssl</depend>
   <depend>libode-dev</depend>
   <depend>libopencv-dev</depend>
   <depend>octomap</depend>

@@ -3,14 +3,16 @@
 
 # MLP model files and batched inference belong to the core: the planner's energy critic uses them.
 target_sources(edwa_core PRIVATE
-  src/common/sha256.cpp
   src/learning/feature_catalog.cpp
   src/learning/mlp_evaluator.cpp
   src/learning/mlp_model.cpp
 )
 
 # Dataset generation: load and profile sampling, the `model` and `sim` sources, noise, files.
+# Datasets are named by their SHA-256, computed with OpenSSL's libcrypto (libssl-dev).
+find_package(OpenSSL REQUIRED COMPONENTS Crypto)
 add_library(edwa_learning
+  src/common/sha256.cpp
   src/learning/dataset_builder.cpp
   src/learning/dataset_file.cpp
   src/learning/derivative_filter.cpp
@@ -22,7 +24,7 @@ add_library(edwa_learning
   src/learning/sim_source.cpp
 )
 target_include_directories(edwa_learning PUBLIC $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}/include>)
-target_link_libraries(edwa_learning PUBLIC edwa_core edwa_sim)
+target_link_libraries(edwa_learning PUBLIC edwa_core edwa_sim PRIVATE OpenSSL::Crypto)
 set_target_properties(edwa_learning PROPERTIES POSITION_INDEPENDENT_CODE ON)
 
 add_executable(make_dataset src/tools/make_dataset.cpp)
