@@ -202,8 +202,12 @@ TEST(SimSource, EndsTheEpisodeAtAWheelSlip) {
   EXPECT_GE(e.slip_time_s, 0.0);
   EXPECT_LT(e.ticks(), cmd.size());
   EXPECT_GT(e.ticks(), 5u);
-  for (std::size_t k = 1; k < e.ticks(); ++k)  // no ±20 N·m chatter in what was kept
-    EXPECT_LT(std::abs(e.tau_l_nm[k] - e.tau_l_nm[k - 1]), 5.0) << "tick " << k;
+  // No ±20 N·m chatter in what was kept. Tick 0 holds the torque the simulator's reset computes
+  // before the first command arrives (the controller at rest), so the step from rest to the
+  // commanded turn is between ticks 0 and 1; the chatter check starts after it.
+  EXPECT_LT(std::abs(e.tau_l_nm[0]), 1.0);
+  for (std::size_t k = 2; k < e.ticks(); ++k)
+    EXPECT_LT(std::abs(e.tau_l_nm[k] - e.tau_l_nm[k - 1]), 5.0) << "tick " << k << ": " << e.tau_l_nm[k - 1] << " -> " << e.tau_l_nm[k];
 }
 
 std::vector<EpisodeTrace> modelEpisodes(std::size_t samples, std::uint64_t seed) {
