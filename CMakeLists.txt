@@ -115,6 +115,7 @@ add_library(edwa_planning
   src/planning/footprint.cpp
   src/planning/grid_distance.cpp
   src/planning/local_grid.cpp
+  src/planning/mlp_torque_predictor.cpp
   src/planning/obstacle_critic.cpp
   src/planning/obstacle_field.cpp
   src/planning/path_critics.cpp

@@ -41,7 +41,10 @@ edwa_core_gtest(test_mlp_golden test/learning/test_mlp_golden.cpp)
 edwa_core_gtest(test_mlp_no_alloc test/learning/test_mlp_no_alloc.cpp)
 edwa_core_gtest(test_dataset test/learning/test_dataset.cpp)
 edwa_core_gtest(test_learning_smoke test/learning/test_learning_smoke.cpp)
+# Model 2 in the planner's energy critic.
+edwa_core_gtest(test_mlp_torque_predictor test/planning/test_mlp_torque_predictor.cpp)
 if(CATKIN_ENABLE_TESTING)
+  target_link_libraries(test_mlp_torque_predictor edwa_planning)
   target_link_libraries(test_dataset edwa_learning)
   # The smoke test runs the real tools: make_dataset, then scripts/train.py on /usr/bin/python3.
   target_link_libraries(test_learning_smoke edwa_learning)

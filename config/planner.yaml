@@ -46,9 +46,9 @@ latch_xy_goal_tolerance: true
 prune_plan: true
 
 # --- energy critic
-energy_predictor: physics    # mlp (model 2) | physics (the kinetic model's inverse dynamics)
+energy_predictor: physics    # physics (the kinetic model's inverse dynamics) | mlp (model 2; physics where it gives NaN)
 energy_normalization: to_goal     # to_goal (J to the local goal) | per_metre (J/m of progress) | per_horizon (J)
-energy_model_path: ''        # model 2 file; '' = models/model2_extended.json
+energy_model_path: ''        # model 2 file for mlp; '' = the package's models/model2_extended.json ($EDWA_MODEL_DIR if set)
 
 # --- stopping safely
 no_valid_patience_s: 2.0     # s without a valid trajectory before aborting

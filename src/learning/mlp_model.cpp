@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdlib>
 #include <fstream>
 #include <limits>
 #include <optional>
@@ -192,6 +193,11 @@ void MlpModel::requireInputs(const std::vector<std::string>& names) const {
   if (!extra.empty()) expected += "; the caller lacks " + joined(extra);
   if (missing.empty() && extra.empty()) expected += "; same features, different order";
   throw InvalidInput(origin_ + ": inputs", detail, expected + ")");
+}
+
+std::string defaultModelPath(const std::string& file_name) {
+  const char* dir = std::getenv("EDWA_MODEL_DIR");
+  return std::string(dir && *dir ? dir : EDWA_SOURCE_DIR "/models") + "/" + file_name;
 }
 
 }  // namespace edwa

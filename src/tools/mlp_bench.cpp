@@ -34,7 +34,7 @@ void usage() {
 }  // namespace
 
 int main(int argc, char** argv) {
-  std::string path = std::string(EDWA_SOURCE_DIR) + "/models/model2_extended.json";
+  std::string path = edwa::defaultModelPath("model2_extended.json");
   double seconds = 2.0;
   std::vector<long> batches = {1, 100, 10000, 27200};
   for (int i = 1; i < argc; ++i) {

@@ -10,6 +10,7 @@
 #include "energy_dwa_local_planner/planning/dwa_planner.hpp"
 #include "energy_dwa_local_planner/planning/local_grid.hpp"
 #include "energy_dwa_local_planner/planning/path_critics.hpp"
+#include "energy_dwa_local_planner/planning/torque_predictor_factory.hpp"
 #include "energy_dwa_local_planner/sim/sim_params.hpp"
 
 // Counts heap allocations of this test binary (the planning cycle must make none).
@@ -333,6 +334,25 @@ TEST(DwaPlanner, PlanningCycleAllocatesNothingAfterWarmUp) {
   const std::size_t before = g_allocations;
   for (int i = 0; i < 20; ++i) planner.computeVelocity({2.0 + 0.02 * i, 3.0, 0.0}, {0.5, 0.05}, floor);
   EXPECT_EQ(g_allocations - before, 0u);
+}
+
+// The same with model 2 in the energy critic (energy_predictor: mlp, the shipped model): its
+// batch of 4 points per candidate goes through the MLP with no allocation either.
+TEST(DwaPlanner, PlanningCycleWithTheMlpPredictorAllocatesNothing) {
+  Floor floor(12, 6);
+  floor.box(6.0, 2.7, 6.6, 3.3);
+  PlannerParams p = params();
+  p.energy_predictor = EnergyPredictor::kMlp;
+  DwaPlanner planner(p, cfg().vehicle("table2_sgv"), cfg(), makeTorquePredictor(p, cfg().vehicle("table2_sgv"), cfg()));
+  planner.setLoad(composeLoads(cfg().vehicle("table2_sgv"), {BoxLoad{68, 0.4, 0.3, 0.25, 0.1, 0.2, 0.125}}).inertial, true);
+  ASSERT_TRUE(planner.setPlan(straightPlan(0.5, 11.0, 3.0), nullptr));
+  PlanningResult first = planner.computeVelocity({2.0, 3.0, 0.0}, {0.5, 0.0}, floor);  // warm-up
+  ASSERT_TRUE(first.ok());
+  const std::size_t before = g_allocations;
+  int ok = 0;
+  for (int i = 0; i < 20; ++i) ok += planner.computeVelocity({2.0 + 0.02 * i, 3.0, 0.0}, {0.5, 0.05}, floor).ok();
+  EXPECT_EQ(g_allocations - before, 0u);
+  EXPECT_EQ(ok, 20);
 }
 
 TEST(DwaPlanner, StopsThenTurnsToTheGoalYaw) {

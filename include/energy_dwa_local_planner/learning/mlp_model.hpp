@@ -87,4 +87,8 @@ class MlpModel {
   MlpTrainingInfo training_;
 };
 
+// Path of a shipped model file: $EDWA_MODEL_DIR/<file_name> when that variable is set, else the
+// package's models/<file_name> (as defaultSgvConfigPath() does for config/).
+std::string defaultModelPath(const std::string& file_name);
+
 }  // namespace edwa

@@ -51,9 +51,14 @@ struct PlannerParams {
   bool latch_xy_goal_tolerance = true;
   bool prune_plan = true;
   // --- energy critic
-  EnergyPredictor energy_predictor = EnergyPredictor::kMlp;
+  // physics: the kinetic model's inverse dynamics; mlp: model 2 (MlpTorquePredictor, which falls
+  // back to physics for any point whose prediction is not finite).
+  EnergyPredictor energy_predictor = EnergyPredictor::kPhysics;
   EnergyNormalization energy_normalization = EnergyNormalization::kToGoal;
-  std::string energy_model_path;          // model 2 file ('' = models/model2_extended.json)
+  // Model 2 file for mlp (an edwa_mlp file of task torque); '' = defaultEnergyModelPath(): the
+  // package's models/model2_extended.json ($EDWA_MODEL_DIR/model2_extended.json when set). Read
+  // when the planner is built (not live-tunable).
+  std::string energy_model_path;
   // --- stopping safely (planner_node and the plugin)
   double no_valid_patience_s = 2.0;       // abort after this long without a valid trajectory
 
