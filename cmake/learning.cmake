@@ -32,7 +32,6 @@ target_link_libraries(make_dataset edwa_learning)
 
 add_executable(mlp_bench src/tools/mlp_bench.cpp)
 target_link_libraries(mlp_bench edwa_core)
-target_compile_definitions(mlp_bench PRIVATE EDWA_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 
 # Tests (gtest, no ROS master).
 edwa_core_gtest(test_mlp_model test/learning/test_mlp_model.cpp)
@@ -41,10 +40,12 @@ edwa_core_gtest(test_mlp_golden test/learning/test_mlp_golden.cpp)
 edwa_core_gtest(test_mlp_no_alloc test/learning/test_mlp_no_alloc.cpp)
 edwa_core_gtest(test_dataset test/learning/test_dataset.cpp)
 edwa_core_gtest(test_learning_smoke test/learning/test_learning_smoke.cpp)
-# Model 2 in the planner's energy critic.
+# Model 2 in the planner's energy critic, model 1 in the load estimator.
 edwa_core_gtest(test_mlp_torque_predictor test/planning/test_mlp_torque_predictor.cpp)
+edwa_core_gtest(test_mlp_load_estimator test/estimation/test_mlp_load_estimator.cpp)
 if(CATKIN_ENABLE_TESTING)
   target_link_libraries(test_mlp_torque_predictor edwa_planning)
+  target_link_libraries(test_mlp_load_estimator edwa_estimation)
   target_link_libraries(test_dataset edwa_learning)
   # The smoke test runs the real tools: make_dataset, then scripts/train.py on /usr/bin/python3.
   target_link_libraries(test_learning_smoke edwa_learning)

@@ -19,5 +19,9 @@
     <param name="timeout_s" value="6.0"/>               <!-- estimate with what there is after this -->
     <param name="sample_period_s" value="0.02"/>        <!-- odom/joint_states period, s (50 Hz) -->
     <param name="window_s" value="0.8"/>                <!-- impulse window of the least squares, s -->
+    <!-- mlp only: model 1 file ('' = the package's models/model1_paper.json) and the known total
+         mass, kg (0 = unknown: the estimate carries the unloaded vehicle's mass) -->
+    <param name="model_path" value=""/>
+    <param name="known_mass_kg" value="0.0"/>
   </node>
 </launch>

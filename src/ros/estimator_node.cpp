@@ -7,6 +7,7 @@
 #include "energy_dwa_local_planner/LoadEstimate.h"
 #include "energy_dwa_local_planner/common/invalid_input.hpp"
 #include "energy_dwa_local_planner/estimation/least_squares_estimator.hpp"
+#include "energy_dwa_local_planner/estimation/mlp_load_estimator.hpp"
 #include "energy_dwa_local_planner/sgv_config.hpp"
 #include "energy_dwa_local_planner/sim/scenario.hpp"
 
@@ -52,8 +53,15 @@ EstimatorNode::EstimatorNode(ros::NodeHandle& nh, ros::NodeHandle& pnh) : nh_(nh
     ls.rolling_model = param<bool>(pnh_, "rolling_model", ls.rolling_model);
     ls.validate("~");
     estimator = std::make_unique<LeastSquaresEstimator>(ls, vehicle, sgv.resistance);
+  } else if (method == "mlp") {
+    MlpEstimatorParams mp;
+    mp.model_path = param<std::string>(pnh_, "model_path", mp.model_path);
+    mp.sample_period_s = param<double>(pnh_, "sample_period_s", mp.sample_period_s);
+    mp.known_mass_kg = param<double>(pnh_, "known_mass_kg", mp.known_mass_kg);
+    mp.validate("~");
+    estimator = std::make_unique<MlpLoadEstimator>(mp, vehicle);
   } else {
-    throw InvalidInput("~method", "'" + method + "'", "least_squares");
+    throw InvalidInput("~method", "'" + method + "'", "least_squares or mlp");
   }
   session_ = std::make_unique<EstimationSession>(session, std::move(estimator));
 

@@ -16,6 +16,7 @@
 #include "energy_dwa_local_planner/common/invalid_input.hpp"
 #include "energy_dwa_local_planner/estimation/estimation_session.hpp"
 #include "energy_dwa_local_planner/estimation/least_squares_estimator.hpp"
+#include "energy_dwa_local_planner/estimation/mlp_load_estimator.hpp"
 #include "energy_dwa_local_planner/sim/sgv_simulator.hpp"
 
 namespace edwa {
@@ -106,8 +107,10 @@ BodyVelocity manoeuvre(double t) {
   return {0.6, t < 1.0 ? 0.0 : 0.35 * std::sin(2.0 * M_PI * (t - 1.0) / 2.5)};
 }
 
-Outcome runOne(const SgvConfig& sgv, const SimParams& base, const Config& c, NoiseType noise,
-               const SessionParams& session_params, const LeastSquaresParams& ls, std::uint64_t seed) {
+// One simulated run; every method in `methods` estimates from the same samples (a session each).
+std::vector<Outcome> runOne(const SgvConfig& sgv, const SimParams& base, const Config& c, NoiseType noise,
+                            const SessionParams& session_params, const std::vector<std::string>& methods,
+                            const LeastSquaresParams& ls, const MlpModel& model1, std::uint64_t seed) {
   SimParams p = base;
   p.lidar.enabled = false;
   p.sensors.noise = noise;
@@ -115,23 +118,39 @@ Outcome runOne(const SgvConfig& sgv, const SimParams& base, const Config& c, Noi
   const VehicleSpec& vehicle = sgv.vehicle(c.vehicle);
   SgvSimulator sim(sgv, p, vehicle, nullptr, {});
   sim.setLoads(c.loads);
-  EstimationSession session(session_params, std::make_unique<LeastSquaresEstimator>(ls, vehicle, sgv.resistance));
-  session.start();
+  std::vector<std::unique_ptr<EstimationSession>> sessions;
+  for (const std::string& m : methods) {
+    std::unique_ptr<LoadEstimator> est;
+    if (m == "least_squares") est = std::make_unique<LeastSquaresEstimator>(ls, vehicle, sgv.resistance);
+    else est = std::make_unique<MlpLoadEstimator>(MlpEstimatorParams{}, vehicle, model1);
+    sessions.push_back(std::make_unique<EstimationSession>(session_params, std::move(est)));
+    sessions.back()->start();
+  }
+  const auto done = [&] {
+    for (const auto& s : sessions)
+      if (s->state() != EstimationSession::State::kDone) return false;
+    return true;
+  };
   const double period = 1.0 / p.control.rate_hz;
   double t0 = -1.0;
-  while (session.state() != EstimationSession::State::kDone && sim.time() < 20.0) {
+  while (!done() && sim.time() < 20.0) {
     const double t = t0 < 0 ? 0.0 : sim.time() - t0;
     sim.commandVelocity(manoeuvre(t));
     sim.run(period);
     const MotionSample s{sim.time(), sim.odometry().velocity, sim.wheels().effort_nm};
-    session.add(s);
-    if (t0 < 0 && session.state() == EstimationSession::State::kCollecting) t0 = sim.time();
+    for (const auto& session : sessions)
+      if (session->state() != EstimationSession::State::kDone) session->add(s);
+    if (t0 < 0 && sessions.front()->state() == EstimationSession::State::kCollecting) t0 = sim.time();
   }
-  const LoadEstimate& e = session.result();
   const InertialParams& truth = sim.loadedVehicle().inertial;
-  return {c.name, e.method, toString(noise), truth.mass_kg, truth.com_x_m, truth.com_y_m, e.inertial.mass_kg,
-          e.inertial.com_x_m, e.inertial.com_y_m, e.comXStd(), e.comYStd(), e.com_x_identified, session.motionTime(),
-          toString(e.quality)};
+  std::vector<Outcome> out;
+  for (const auto& session : sessions) {
+    const LoadEstimate& e = session->result();
+    out.push_back({c.name, e.method, toString(noise), truth.mass_kg, truth.com_x_m, truth.com_y_m, e.inertial.mass_kg,
+                   e.inertial.com_x_m, e.inertial.com_y_m, e.comXStd(), e.comYStd(), e.com_x_identified,
+                   session->motionTime(), toString(e.quality)});
+  }
+  return out;
 }
 
 double quantile(std::vector<double> v, double q) {
@@ -195,18 +214,31 @@ int run(int argc, char** argv) {
   std::string out_dir = std::string(EDWA_SOURCE_DIR) + "/report";
   int configs = 200;
   double timeout = 3.0;
+  std::vector<std::string> methods = {"least_squares", "mlp"};
+  std::string model1_path = defaultModelPath("model1_paper.json");
   for (int i = 1; i < argc; ++i) {
     const std::string a = argv[i];
     if (a == "--out-dir" && i + 1 < argc) out_dir = argv[++i];
     else if (a == "--configs" && i + 1 < argc) configs = std::atoi(argv[++i]);
     else if (a == "--timeout" && i + 1 < argc) timeout = std::atof(argv[++i]);
+    else if (a == "--methods" && i + 1 < argc) {
+      methods.clear();
+      std::stringstream list(argv[++i]);
+      for (std::string m; std::getline(list, m, ',');) {
+        if (m != "least_squares" && m != "mlp") throw InvalidInput("--methods", "'" + m + "'", "least_squares and/or mlp");
+        methods.push_back(m);
+      }
+      if (methods.empty()) throw InvalidInput("--methods", "''", "least_squares and/or mlp");
+    } else if (a == "--model1" && i + 1 < argc) model1_path = argv[++i];
     else if (a == "-h" || a == "--help") {
-      std::cout << "usage: estimator_bench [--configs N] [--timeout S] [--out-dir DIR]\n"
+      std::cout << "usage: estimator_bench [--configs N] [--timeout S] [--methods LIST] [--model1 FILE] [--out-dir DIR]\n"
                    "  --configs  random load configurations (default 200), plus Tables 2 and 3\n"
                    "  --timeout  seconds of motion each estimate may use (default 3)\n"
+                   "  --methods  comma-separated: least_squares, mlp (default both, on the same runs)\n"
+                   "  --model1   model 1 file for mlp (default: the package's models/model1_paper.json)\n"
                    "  --out-dir  where estimator.json/.md go (default: the package's report/)\n";
       return 0;
-    } else throw InvalidInput("argument", "'" + a + "'", "--configs N, --timeout S, --out-dir DIR or --help");
+    } else throw InvalidInput("argument", "'" + a + "'", "--configs N, --timeout S, --methods LIST, --model1 FILE, --out-dir DIR or --help");
   }
   if (configs < 1) throw InvalidInput("--configs", std::to_string(configs), ">= 1");
   requirePositive(timeout, "--timeout");
@@ -218,13 +250,14 @@ int run(int argc, char** argv) {
   SessionParams session;
   session.timeout_s = timeout;
   const LeastSquaresParams ls;
+  const MlpModel model1 = MlpModel::load(model1_path);
 
   std::vector<Outcome> outcomes;
   const auto start = std::chrono::steady_clock::now();
   for (NoiseType noise : {NoiseType::kType1, NoiseType::kType2, NoiseType::kType3, NoiseType::kStress}) {
     std::fprintf(stderr, "noise %s: ", toString(noise).c_str());
     for (std::size_t i = 0; i < all.size(); ++i) {
-      outcomes.push_back(runOne(sgv, sim, all[i], noise, session, ls, 1000 + i));
+      for (Outcome& o : runOne(sgv, sim, all[i], noise, session, methods, ls, model1, 1000 + i)) outcomes.push_back(o);
       if (i % 20 == 0) std::fprintf(stderr, ".");
     }
     std::fprintf(stderr, "\n");
@@ -232,7 +265,7 @@ int run(int argc, char** argv) {
   const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
 
   std::vector<Summary> sums;
-  for (const char* method : {"least_squares"})
+  for (const std::string& method : methods)
     for (const char* noise : {"1", "2", "3", "stress"}) {
       sums.push_back(summarise(outcomes, method, noise, [](const Outcome&) { return true; }, "all"));
       sums.push_back(summarise(outcomes, method, noise, [](const Outcome& o) { return o.config.rfind("table", 0) == 0; }, "paper"));
@@ -257,10 +290,13 @@ int run(int argc, char** argv) {
   md << "\nPaper (MLP, model 1): SMAPE r_x / r_y 13 / 14.2 % in simulation (Table 2), 19.5-26 / 18.3-23.6 % in "
         "experiments (Table 3). Goals for `least_squares` at noise type 1: CoM error ≤ 1 cm median, ≤ 2 cm p95, "
         "mass within 2 %, from ≤ 3 s of motion, sign always right when |r| > 2 cm.\n\n"
-     << "Per paper configuration (noise type 1):\n\n| configuration | true m kg | r_x cm | r_y cm | est m kg | r_x cm | r_y cm |\n|---|---|---|---|---|---|---|\n";
+     << "`mlp` is model 1 (`" << model1.name() << "`, " << model1.inputCount() << " inputs)"
+     << " averaged over the moving samples of the window, as the paper does; model 1 does not estimate the mass, so "
+        "its mass column is the unloaded vehicle's mass against the truth (what the planner would get), not an estimate.\n\n"
+     << "Per paper configuration (noise type 1):\n\n| configuration | method | true m kg | r_x cm | r_y cm | est m kg | r_x cm | r_y cm |\n|---|---|---|---|---|---|---|---|\n";
   for (const Outcome& o : outcomes)
     if (o.noise == "1" && o.config.rfind("table", 0) == 0)
-      md << "| " << o.config << " | " << o.true_m << " | " << 100 * o.true_rx << " | " << 100 * o.true_ry << " | " << o.est_m
+      md << "| " << o.config << " | " << o.method << " | " << o.true_m << " | " << 100 * o.true_rx << " | " << 100 * o.true_ry << " | " << o.est_m
          << " | " << 100 * o.est_rx << " | " << 100 * o.est_ry << " |\n";
   js << "{\n  \"configs\": " << all.size() << ", \"timeout_s\": " << timeout << ", \"wall_s\": " << wall << ",\n  \"summary\": [\n";
   for (std::size_t i = 0; i < sums.size(); ++i) {
