@@ -137,6 +137,19 @@ TEST(MlpModel, LayerSizesMustChainFromInputsToOutputs) {
   EXPECT_FALSE(errorOf(three).empty());
 }
 
+// A wrong feature count: the feature lists and the normalisation or the layers disagree.
+TEST(MlpModel, AWrongFeatureCountIsNamedWithTheCounts) {
+  // The input list loses m (6 features) while the normalisation and first layer keep 7.
+  const std::string six = replaced(validText(), ", {\"name\": \"m\", \"unit\": \"kg\"}]", "]");
+  std::cout << "6 inputs, 7 columns: " << errorOf(six) << "\n";
+  EXPECT_ERROR_MENTIONS(six, "bad.json", "input_normalization.mean = 7 items", "a list of 6 numbers");
+  // An extra output declared against an output layer of 2 rows.
+  const std::string three = replaced(validText(), "{\"name\": \"tau_l\", \"unit\": \"N*m\"}]",
+                                     "{\"name\": \"tau_l\", \"unit\": \"N*m\"}, {\"name\": \"i_z\", \"unit\": \"kg*m^2\"}]");
+  std::cout << "3 outputs, 2 rows: " << errorOf(three) << "\n";
+  EXPECT_ERROR_MENTIONS(three, "bad.json", "output_normalization.mean = 2 items", "a list of 3 numbers");
+}
+
 TEST(MlpModel, NonFiniteOrOutOfRangeNumbersAreRejected) {
   const std::string text = validText();
   const std::size_t at = text.find("\"biases\": [") + 11;
