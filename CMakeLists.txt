@@ -101,6 +101,7 @@ set_target_properties(edwa_sim PROPERTIES POSITION_INDEPENDENT_CODE ON)
 add_library(edwa_estimation
   src/estimation/estimation_session.cpp
   src/estimation/least_squares_estimator.cpp
+  src/estimation/mlp_load_estimator.cpp
   src/estimation/savitzky_golay.cpp
 )
 target_include_directories(edwa_estimation PUBLIC
@@ -115,6 +116,7 @@ add_library(edwa_planning
   src/planning/footprint.cpp
   src/planning/grid_distance.cpp
   src/planning/local_grid.cpp
+  src/planning/mlp_torque_predictor.cpp
   src/planning/obstacle_critic.cpp
   src/planning/obstacle_field.cpp
   src/planning/path_critics.cpp
@@ -182,6 +184,7 @@ endif()
 # -----------------------------------------------------------------------------------------------
 # Further parts, one file each under cmake/ (keep one include line per part here).
 # -----------------------------------------------------------------------------------------------
+include(cmake/learning.cmake)
 include(cmake/ros_nodes.cmake)
 include(cmake/lcm_sim.cmake)
 include(cmake/nav_core_plugin.cmake)

@@ -1,0 +1,56 @@
+# Learning (DESIGN.md §6): MLP inference in the core, the dataset generator and benchmark tools,
+# their tests. Included from the end of CMakeLists.txt.
+
+# MLP model files and batched inference belong to the core: the planner's energy critic uses them.
+target_sources(edwa_core PRIVATE
+  src/learning/feature_catalog.cpp
+  src/learning/mlp_evaluator.cpp
+  src/learning/mlp_model.cpp
+)
+
+# Dataset generation: load and profile sampling, the `model` and `sim` sources, noise, files.
+# Datasets are named by their SHA-256, computed with OpenSSL's libcrypto (libssl-dev).
+find_package(OpenSSL REQUIRED COMPONENTS Crypto)
+add_library(edwa_learning
+  src/common/sha256.cpp
+  src/learning/dataset_builder.cpp
+  src/learning/dataset_file.cpp
+  src/learning/derivative_filter.cpp
+  src/learning/episode_generator.cpp
+  src/learning/json_writer.cpp
+  src/learning/load_sampler.cpp
+  src/learning/model_source.cpp
+  src/learning/reference_profile.cpp
+  src/learning/sim_source.cpp
+)
+target_include_directories(edwa_learning PUBLIC $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}/include>)
+target_link_libraries(edwa_learning PUBLIC edwa_core edwa_sim PRIVATE OpenSSL::Crypto)
+set_target_properties(edwa_learning PROPERTIES POSITION_INDEPENDENT_CODE ON)
+
+add_executable(make_dataset src/tools/make_dataset.cpp)
+target_link_libraries(make_dataset edwa_learning)
+
+add_executable(mlp_bench src/tools/mlp_bench.cpp)
+target_link_libraries(mlp_bench edwa_core)
+
+# Tests (gtest, no ROS master).
+edwa_core_gtest(test_mlp_model test/learning/test_mlp_model.cpp)
+edwa_core_gtest(test_mlp_evaluator test/learning/test_mlp_evaluator.cpp)
+edwa_core_gtest(test_mlp_golden test/learning/test_mlp_golden.cpp)
+edwa_core_gtest(test_mlp_no_alloc test/learning/test_mlp_no_alloc.cpp)
+edwa_core_gtest(test_dataset test/learning/test_dataset.cpp)
+edwa_core_gtest(test_learning_smoke test/learning/test_learning_smoke.cpp)
+# Model 2 in the planner's energy critic, model 1 in the load estimator.
+edwa_core_gtest(test_mlp_torque_predictor test/planning/test_mlp_torque_predictor.cpp)
+edwa_core_gtest(test_mlp_load_estimator test/estimation/test_mlp_load_estimator.cpp)
+if(CATKIN_ENABLE_TESTING)
+  target_link_libraries(test_mlp_torque_predictor edwa_planning)
+  target_link_libraries(test_mlp_load_estimator edwa_estimation)
+  target_link_libraries(test_dataset edwa_learning)
+  # The smoke test runs the real tools: make_dataset, then scripts/train.py on /usr/bin/python3.
+  target_link_libraries(test_learning_smoke edwa_learning)
+  add_dependencies(test_learning_smoke make_dataset)
+  target_compile_definitions(test_learning_smoke PRIVATE
+    EDWA_MAKE_DATASET="$<TARGET_FILE:make_dataset>"
+    EDWA_SMOKE_DIR="${CMAKE_CURRENT_BINARY_DIR}/learning_smoke")
+endif()
