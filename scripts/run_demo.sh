@@ -6,7 +6,7 @@
 # MISSION_VARIANTS overrides the variant list (mission_bench --help).
 set -euo pipefail
 source "$(dirname "$0")/env.sh"
-variants="${MISSION_VARIANTS:-E0,E,E-nominal,E-oracle}"
+variants="${MISSION_VARIANTS:-E0,E,E-nominal,E-oracle,E-mlp}"
 mkdir -p "$EDWA_ROOT/report"
 "$WS/devel/lib/$PKG/mission_bench" --variants "$variants" --out-dir "$EDWA_ROOT/report" 2>"$EDWA_ROOT/report/mission_progress.log"
 "$PYTHON" "$EDWA_ROOT/scripts/mission_report.py" --stem "$EDWA_ROOT/report/mission"
