@@ -15,6 +15,9 @@ fi
 root=$(mktemp -d /var/tmp/edwa-fresh-XXXXXX)
 cp -a "$base/." "$root/"
 cp /etc/resolv.conf "$root/etc/resolv.conf"
+# debootstrap writes no /etc/hosts; every installed Debian machine (installer, cloud image,
+# container runtime) has one, and roslaunch resolves "localhost" through it.
+[ -e "$root/etc/hosts" ] || printf '127.0.0.1\tlocalhost\n::1\t\tlocalhost ip6-localhost ip6-loopback\n' > "$root/etc/hosts"
 git clone -q "$repo" "$root/src/energy_dwa_local_planner"
 mount -t proc proc "$root/proc"
 mount --bind /dev "$root/dev"
