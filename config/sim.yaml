@@ -35,6 +35,8 @@ controller:
     gamma_moment: 20.0
     gamma_inertia: 20.0
     gamma_friction: 0.5            # and of the per-wheel viscous/Coulomb friction
+    traction_mu: 0.6               # traction control: |tau| <= mu N r per wheel, N from the estimated
+                                   # load (0 = off); below the tread's 0.8, for weight transfer
   pi:
     kp_nm_s_per_rad: 5.0           # per wheel, N·m per rad/s of wheel-speed error
     ki_nm_per_rad: 10.0

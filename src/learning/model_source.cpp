@@ -5,6 +5,7 @@
 
 #include "energy_dwa_local_planner/dynamics/kinetic_model.hpp"
 #include "energy_dwa_local_planner/dynamics/rk4_integrator.hpp"
+#include "energy_dwa_local_planner/dynamics/support_loads.hpp"
 #include "energy_dwa_local_planner/learning/reference_shaper.hpp"
 #include "energy_dwa_local_planner/sim/velocity_controller.hpp"
 
@@ -23,7 +24,9 @@ EpisodeTrace ModelSource::run(const SampledLoad& load, const std::vector<BodyVel
   AsmcGains gains = control_.asmc;
   gains.torque_limit_nm = sgv_.motor.torque_limit_nm;
   AdaptiveSlidingModeController controller(gains, vehicle_.own, vehicle_.drive,
-                                           sgv_.resistance.wheel_speed_smoothing_rps);
+                                           sgv_.resistance.wheel_speed_smoothing_rps,
+                                           sgv_.resistance.gravity_mps2 * supportLoadMap(vehicle_).topRows<2>());
+  controller.setWheelLoad(inertial);  // the same traction control as the simulator's drive
   ReferenceShaper shaper{control_.accel_limit_mps2, control_.angular_accel_limit_rps2, {}, {}};
   const double dt = 1.0 / control_.rate_hz;
   const int substeps = std::max(1, static_cast<int>(std::lround(dt / physics_step_s_)));

@@ -1,5 +1,7 @@
 #include "energy_dwa_local_planner/sim/sgv_simulator.hpp"
 
+#include "energy_dwa_local_planner/dynamics/support_loads.hpp"
+
 #include <algorithm>
 #include <array>
 #include <cmath>
@@ -351,9 +353,11 @@ void SgvSimulator::reset(const Pose2D& pose) {
     AsmcGains g = params_.control.asmc;
     g.torque_limit_nm = sgv_.motor.torque_limit_nm;
     // Seeded with the unloaded vehicle: the controller is not told the load, it adapts to it.
+    const Eigen::Matrix<double, 2, 3> wheel_loads = sgv_.resistance.gravity_mps2 * supportLoadMap(vehicle_).topRows<2>();
     controller_ = std::make_unique<AdaptiveSlidingModeController>(g, vehicle_.own, vehicle_.drive,
-                                                                  sgv_.resistance.wheel_speed_smoothing_rps);
+                                                                  sgv_.resistance.wheel_speed_smoothing_rps, wheel_loads);
   }
+  controller_->setWheelLoad(loaded_.inertial);
   controlTick(control_period_steps_ * params_.physics.step_s);  // readouts and torque for t = 0
 }
 
@@ -374,8 +378,10 @@ void SgvSimulator::setLoads(const std::vector<BoxLoad>& loads) {
   loads_ = loads;
   loaded_ = loaded;
   buildVehicle(pose, velocity);
-  // The controller starts from the unloaded vehicle's parameters: it does not know the new load.
+  // The controller starts from the unloaded vehicle's parameters: it does not know the new load
+  // (only the drive's traction control sees the wheels' static loads).
   controller_->reset();
+  controller_->setWheelLoad(loaded_.inertial);
 }
 
 void SgvSimulator::setSection(const std::string& section) {

@@ -76,7 +76,7 @@ SimParams loadSimParams(const std::string& path) {
   if (c.has("asmc")) {
     const YamlReader a = c.child("asmc");
     a.allowOnly({"lambda_v", "lambda_w", "k_v", "k_w", "eta_v", "eta_w", "boundary_v", "boundary_w", "gamma_mass",
-                 "gamma_moment", "gamma_inertia", "gamma_friction"});
+                 "gamma_moment", "gamma_inertia", "gamma_friction", "traction_mu"});
     AsmcGains& g = cp.asmc;
     g.lambda_v = a.number("lambda_v", g.lambda_v);
     g.lambda_w = a.number("lambda_w", g.lambda_w);
@@ -90,6 +90,7 @@ SimParams loadSimParams(const std::string& path) {
     g.gamma_moment = a.number("gamma_moment", g.gamma_moment);
     g.gamma_inertia = a.number("gamma_inertia", g.gamma_inertia);
     g.gamma_friction = a.number("gamma_friction", g.gamma_friction);
+    g.traction_mu = a.number("traction_mu", g.traction_mu);
   }
   if (c.has("pi")) {
     const YamlReader q = c.child("pi");

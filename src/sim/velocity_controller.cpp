@@ -26,17 +26,23 @@ void AsmcGains::validate(const std::string& p) const {
     requirePositive(v, p + "." + n);
   for (const auto& [v, n] : {std::pair{eta_v, "eta_v"}, {eta_w, "eta_w"}, {gamma_mass, "gamma_mass"},
                              {gamma_moment, "gamma_moment"}, {gamma_inertia, "gamma_inertia"},
-                             {gamma_friction, "gamma_friction"}})
+                             {gamma_friction, "gamma_friction"}, {traction_mu, "traction_mu"}})
     requireNonNegative(v, p + "." + n);
 }
 
 AdaptiveSlidingModeController::AdaptiveSlidingModeController(const AsmcGains& gains, const InertialParams& nominal,
-                                                             const DriveGeometry& drive, double wheel_speed_smoothing_rps)
-    : gains_(gains), nominal_(nominal), drive_(drive), eps_(wheel_speed_smoothing_rps) {
+                                                             const DriveGeometry& drive, double wheel_speed_smoothing_rps,
+                                                             const Eigen::Matrix<double, 2, 3>& wheel_loads)
+    : gains_(gains), nominal_(nominal), drive_(drive), eps_(wheel_speed_smoothing_rps), wheel_loads_(wheel_loads) {
+  setWheelLoad(nominal);
   gains_.validate();
   nominal_.validate("controller.nominal");
   drive_.validate();
   reset();
+}
+
+void AdaptiveSlidingModeController::setWheelLoad(const InertialParams& l) {
+  wheel_normal_n_ = wheel_loads_ * Eigen::Vector3d(l.mass_kg, l.mass_kg * l.com_x_m, l.mass_kg * l.com_y_m);
 }
 
 void AdaptiveSlidingModeController::reset() {
@@ -59,10 +65,15 @@ WheelPair AdaptiveSlidingModeController::torque(const BodyVelocity& u, const Bod
   f.x() += gains_.k_v * s.x() + gains_.eta_v * sat(s.x() / gains_.boundary_v);
   f.y() += gains_.k_w * s.y() + gains_.eta_w * sat(s.y() / gains_.boundary_w);
   WheelPair tau = toWheels(f, drive_);
-  const double limit = gains_.torque_limit_nm;
-  const bool saturated = std::abs(tau.right) > limit || std::abs(tau.left) > limit;
-  tau.right = std::clamp(tau.right, -limit, limit);
-  tau.left = std::clamp(tau.left, -limit, limit);
+  double limit_r = gains_.torque_limit_nm, limit_l = gains_.torque_limit_nm;
+  if (gains_.traction_mu > 0.0) {
+    const double grip = gains_.traction_mu * drive_.wheel_radius_m;
+    limit_r = std::clamp(grip * wheel_normal_n_.x(), 0.0, limit_r);
+    limit_l = std::clamp(grip * wheel_normal_n_.y(), 0.0, limit_l);
+  }
+  const bool saturated = std::abs(tau.right) > limit_r || std::abs(tau.left) > limit_l;
+  tau.right = std::clamp(tau.right, -limit_r, limit_r);
+  tau.left = std::clamp(tau.left, -limit_l, limit_l);
 
   // Integrate and adapt only when the motors can deliver what was asked (anti-windup).
   if (!saturated) {

@@ -184,8 +184,12 @@ TEST(SimSource, RecordsEncoderVelocitiesAndAppliedTorquesThatFollowTheCommands) 
 
 // 74 kg of containers that leave the left wheel 216 N: turning right hard from rest asks it for
 // more than μ·N·r ≈ 17 N·m, the wheel breaks loose, and the episode must end before that tick.
+// (With the drive's traction control on, config/sim.yaml's default, the wheel does not break
+// loose; it is switched off here to exercise the slip check.)
 TEST(SimSource, EndsTheEpisodeAtAWheelSlip) {
-  SimSource source(cfg(), simParams(), cfg().vehicle());
+  SimParams sp = simParams();
+  sp.control.asmc.traction_mu = 0.0;
+  SimSource source(cfg(), sp, cfg().vehicle());
   SampledLoad load;
   const BoxLoad c = cfg().load_presets.at("table5_container");
   for (const auto& [x, y, turned] : {std::tuple{0.27, -0.17, false}, std::tuple{-0.31, 0.03, true},

@@ -27,6 +27,8 @@ class VelocityController {
                            const BodyAcceleration& reference_rate, double dt_s) = 0;
   virtual void reset() = 0;
   virtual const char* name() const = 0;
+  // The loaded vehicle's static wheel loads, for controllers with traction control.
+  virtual void setWheelLoad(const InertialParams& /*loaded*/) {}
 };
 
 struct AsmcGains {
@@ -43,6 +45,10 @@ struct AsmcGains {
   double gamma_inertia = 20.0;
   double gamma_friction = 0.5;  // for θ_f
   double torque_limit_nm = 20.0;
+  // Traction control: each wheel's torque stays within traction_mu × its static normal load × r
+  // (the drive's load sensing: see setWheelLoad). Without it, hard braking broke a lightly loaded
+  // wheel loose, and the encoder-fed loop then drove it into a ±20 N·m limit cycle. 0 = off.
+  double traction_mu = 0.6;
   void validate(const std::string& prefix = "controller.asmc") const;
 };
 
@@ -50,8 +56,14 @@ class AdaptiveSlidingModeController final : public VelocityController {
  public:
   // `nominal` seeds θ̂ (usually the unloaded vehicle); θ̂ is kept within [0.5 m, 4 m] of the
   // nominal mass and |r| ≤ 0.5 m.
+  // `wheel_loads` maps (m, m r_x, m r_y) to the two wheels' static normal loads in N (rows right,
+  // left: supportLoadMap's first rows times g), for traction control.
   AdaptiveSlidingModeController(const AsmcGains& gains, const InertialParams& nominal, const DriveGeometry& drive,
-                                double wheel_speed_smoothing_rps);
+                                double wheel_speed_smoothing_rps, const Eigen::Matrix<double, 2, 3>& wheel_loads);
+  // The loaded vehicle as the drive's wheel-load sensing reports it (static loads; the simulator
+  // passes the true load set). Only traction control uses it: the control law still adapts θ̂.
+  // Until it is called, the traction limit uses the nominal vehicle.
+  void setWheelLoad(const InertialParams& loaded) override;
   WheelPair torque(const BodyVelocity& measured, const BodyVelocity& reference,
                    const BodyAcceleration& reference_rate, double dt_s) override;
   void reset() override;
@@ -63,6 +75,8 @@ class AdaptiveSlidingModeController final : public VelocityController {
   InertialParams nominal_;
   DriveGeometry drive_;
   double eps_;
+  Eigen::Matrix<double, 2, 3> wheel_loads_;
+  Eigen::Vector2d wheel_normal_n_;
   Eigen::Matrix<double, 8, 1> theta_;
   Eigen::Vector2d integral_;
 };
