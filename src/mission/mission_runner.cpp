@@ -182,6 +182,7 @@ MissionResult MissionRunner::run(const MissionVariant& variant, std::uint64_t se
         const auto t_plan = std::chrono::steady_clock::now();
         const PlanningResult res = planner.computeVelocity(g.pose, sim.odometry().velocity, grid);
         cycle_ms.push_back(std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t_plan).count());
+        if (options_.cycle_observer) options_.cycle_observer({s, sim.time() - t0, sim, planner, grid, res});
         if (res.status == PlannerStatus::kGoalReached) {
           r.success = true;
           done = true;

@@ -70,6 +70,22 @@ struct MissionResult {
   int failedSections() const;
 };
 
+class DwaPlanner;
+class LocalGrid;
+class SgvSimulator;
+struct PlanningResult;
+
+// What a cycle observer sees after each planning cycle (for debugging tools; not on the hot path
+// unless set).
+struct CycleView {
+  const Section& section;
+  double section_time_s;
+  const SgvSimulator& sim;
+  const DwaPlanner& planner;
+  const LocalGrid& grid;
+  const PlanningResult& result;
+};
+
 struct MissionOptions {
   double controller_frequency_hz = 20.0;
   NoiseType noise = NoiseType::kType1;
@@ -78,6 +94,7 @@ struct MissionOptions {
   LocalGridParams grid;
   LeastSquaresParams estimator;
   SessionParams session;
+  std::function<void(const CycleView&)> cycle_observer;  // called after every planning cycle when set
 };
 
 class MissionRunner {
