@@ -20,7 +20,9 @@ sim_dt: 0.05                 # s per rollout step
 vx_samples: 20
 vth_samples: 40
 controller_frequency: 20.0   # Hz: the planning rate
-use_dwa: true                # true: window of one control period; false: reachable within sim_time
+use_dwa: false               # false: all (v, w) reachable within sim_time, ramped to across the
+                             # horizon; true: dwa_local_planner's one-period window, held (from
+                             # rest that holds only crawls, and the energy term then prefers standing)
 
 # --- cost weights (dwa_local_planner's scaling)
 path_distance_bias: 32.0

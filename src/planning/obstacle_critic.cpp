@@ -34,15 +34,25 @@ void ObstacleCritic::score(const Rollouts& r, Eigen::Ref<Eigen::ArrayXf> cost) {
   // for good, so from such a pose a rollout is rejected only if it gets closer than it is now.
   const float start = r.batch > 0 ? clearanceAt(0, 0) : inf;
   const float limit = start > 0.0f ? 0.0f : std::max(start, -0.5f) - 1e-4f;
+  // V_a of eq. 7, with what the lidar has not seen yet in mind: at every pose of a rollout the SGV
+  // must be able to stop within the arc it has run plus the clearance it has there, so it passes
+  // close to an obstacle only as fast as it could stop if the obstacle reached a little further
+  // than seen so far (a box face revealed as the SGV comes round it; a gap that turns out closed).
+  // Far from obstacles (clearance beyond the inflation radius, or beyond what braking from
+  // max_vel_x needs) it changes nothing.
+  const float two_a = 2.0f * static_cast<float>(params_.acc_lim_x);
   for (int b = 0; b < r.batch; ++b) {
-    float worst = inf;
+    float worst = inf, arc = 0.0f, stop_room = inf;
     for (int k = 1; k <= r.steps; ++k) {
-      worst = std::min(worst, clearanceAt(b, k));
+      const float c = clearanceAt(b, k);
+      arc += std::hypot(r.x(b, k) - r.x(b, k - 1), r.y(b, k) - r.y(b, k - 1));
+      stop_room = std::min(stop_room, arc + std::max(c, 0.0f));
+      worst = std::min(worst, c);
       if (worst < limit || (worst <= 0.0f && start > 0.0f)) break;  // collides (or leaves the window) at step k
     }
     clearance_[b] = worst;
     const float v = r.v_sample[b];
-    const bool can_stop = v * v <= 2.0f * static_cast<float>(params_.acc_lim_x) * r.arc_length[b] + 1e-6f;  // V_a
+    const bool can_stop = v * v <= two_a * std::min(stop_room, r.arc_length[b]) + 1e-6f;  // V_a
     const bool collides = start > 0.0f ? worst <= 0.0f : worst < limit;
     if (collides || !can_stop) {
       cost[b] = inf;

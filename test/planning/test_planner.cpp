@@ -59,6 +59,7 @@ std::vector<Pose2D> straightPlan(double x0, double x1, double y) {
 
 TEST(TrajectoryGenerator, SamplesTheDynamicWindowAndIntegratesArcsExactly) {
   PlannerParams p = params();
+  p.use_dwa = true;  // dwa_local_planner's one-period window
   p.vx_samples = 5;
   p.vth_samples = 7;
   const TrajectoryGenerator gen(p);
@@ -156,6 +157,7 @@ TEST(ObstacleCritic, RejectsCollidingRolloutsAndKeepsFreeOnes) {
   Floor floor(10, 6);
   floor.box(2.6, 2.6, 3.2, 3.4);  // a box 0.6 m ahead of the SGV's front bumper
   PlannerParams p = params();
+  p.use_dwa = true;  // samples held at about 0.6 m/s: the straight ones cannot stop in time
   p.max_vel_x = 1.0;
   p.acc_lim_theta = 20.0;  // a wide window of turn rates, so some candidates can get round
   const Footprint fp = Footprint::fromVehicle(cfg().vehicle(), p.footprint_padding);
@@ -190,7 +192,10 @@ TEST(ObstacleCritic, RejectsCollidingRolloutsAndKeepsFreeOnes) {
 }
 
 TEST(EnergyCritic, PrefersWhatThePhysicsSaysIsCheaper) {
-  const PlannerParams p = params();
+  // Held turns (the one-period window): with use_dwa = false the candidates ramp their turn rate
+  // up across the horizon, and the ramp's yaw acceleration terms blur the comparison below.
+  PlannerParams p = params();
+  p.use_dwa = true;
   EnergyCritic critic(p, PowerModel(cfg().power_model, cfg().motor), cfg().vehicle().drive, physics());
   PlanningContext ctx;
   ctx.load = composeLoads(cfg().vehicle("table2_sgv"), {BoxLoad{68, 0.4, 0.3, 0.25, 0.0, 0.2, 0.125}}).inertial;
@@ -294,7 +299,9 @@ TEST(DwaPlanner, StandingTooCloseToAnObstacleDrivesOffInsteadOfFreezing) {
   const PlanningResult first = planner.computeVelocity({3.0, y, 0.0}, {0.0, 0.0}, floor);
   ASSERT_TRUE(first.ok()) << toString(first.status);
   EXPECT_GT(first.admissible, 0);
-  passOffset(planner, floor, {3.0, y, 0.0}, 8.0, y, 600);
+  // 1 cm from the shelf it may only creep (V_a: it must be able to stop within the clearance it
+  // has), so give it time: 1500 cycles, 75 s.
+  passOffset(planner, floor, {3.0, y, 0.0}, 8.0, y, 1500);
   EXPECT_TRUE(planner.goalReached());
 }
 

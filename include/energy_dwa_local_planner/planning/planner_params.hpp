@@ -30,7 +30,11 @@ struct PlannerParams {
   // true: dwa_local_planner's dynamic window, velocities reachable within one control period;
   // false: those reachable within sim_time, each rollout accelerating to its sample at the limits
   // (base_local_planner's trajectory rollout) — a realistic profile from a standstill.
-  bool use_dwa = true;
+  // false (default): sample every (v, ω) reachable within sim_time and ramp to it across the
+  // horizon; true: dwa_local_planner's window of one control period, held over sim_time. From rest
+  // that window holds only crawls, whose held energy makes standing look cheaper to the energy
+  // critic (the SGV stalled beside obstacles); the ramped candidates include the real start.
+  bool use_dwa = false;
   // --- cost weights (dwa_local_planner's, same scaling: metres for distances, 0-254 for costs)
   double path_distance_bias = 32.0;
   double goal_distance_bias = 24.0;
