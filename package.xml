@@ -40,7 +40,6 @@
   <!-- The nav_core plugin is built only where these are found (ROS Noetic); Debian 12 has none. -->
   <depend>nav_core</depend>
   <depend>costmap_2d</depend>
-  <depend>base_local_planner</depend>
 
   <!-- System libraries (Debian 12 package names in deps/debian-packages.txt) -->
   <depend>eigen</depend>

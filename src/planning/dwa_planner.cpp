@@ -63,6 +63,18 @@ void DwaPlanner::reconfigure(const PlannerParams& params) {
   buildCritics();
 }
 
+void DwaPlanner::reconfigure(const PlannerParams& params, std::unique_ptr<TorquePredictor> predictor) {
+  params.validate();  // throws before anything changes
+  if (!predictor) throw InvalidInput("predictor", "null", "a torque predictor");
+  energy_->releasePredictor();  // the old one goes
+  predictor_ = std::move(predictor);
+  params_ = params;
+  generator_.reconfigure(params_);
+  footprint_ = Footprint::fromVehicle(vehicle_, params_.footprint_padding);
+  rollouts_.resize(params_.batchSize(), params_.steps());
+  buildCritics();  // the new energy critic gives the predictor the load at its next prepare()
+}
+
 const Critic* DwaPlanner::critic(const std::string& name) const {
   for (const auto& c : critics_)
     if (name == c->name()) return c.get();

@@ -84,7 +84,10 @@ void PlannerNode::onReconfigure(energy_dwa_local_planner::EnergyDWAPlannerConfig
   if (!reconfigure_ready_) return;
   try {
     const PlannerParams next = ros_conv::plannerParams(config, params_);
-    planner_->reconfigure(next);
+    if (next.energy_predictor != params_.energy_predictor)
+      planner_->reconfigure(next, makeTorquePredictor(next, vehicle_, sgv_));
+    else
+      planner_->reconfigure(next);
     params_ = next;
     timer_.setPeriod(ros::Duration(1.0 / params_.controller_frequency));
     ROS_INFO("planner_node: reconfigured (energy_scale %g)", params_.energy_scale);

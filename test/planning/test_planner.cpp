@@ -380,6 +380,32 @@ TEST(DwaPlanner, PlanningCycleWithTheMlpPredictorAllocatesNothing) {
   EXPECT_EQ(ok, 20);
 }
 
+// dynamic_reconfigure can switch energy_predictor: the planner takes the new predictor, keeps
+// its plan and load, and its energy term then is the MLP's (close to, but not equal to, the
+// inverse dynamics'). A null predictor is refused and changes nothing.
+TEST(DwaPlanner, ReconfiguringThePredictorKeepsThePlanAndUsesTheNewOne) {
+  Floor floor(12, 6);
+  PlannerParams p = params();
+  const VehicleSpec& v = cfg().vehicle("table2_sgv");
+  DwaPlanner planner(p, v, cfg(), physics());
+  planner.setLoad(composeLoads(v, {BoxLoad{68, 0.4, 0.3, 0.25, 0.1, 0.2, 0.125}}).inertial, true);
+  ASSERT_TRUE(planner.setPlan(straightPlan(0.5, 11.0, 3.0), nullptr));
+  ASSERT_TRUE(planner.computeVelocity({2.0, 3.0, 0.0}, {0.5, 0.0}, floor).ok());
+  const Eigen::ArrayXf physics_energy = planner.critic("energy")->lastTerm();
+  PlannerParams q = p;
+  q.energy_predictor = EnergyPredictor::kMlp;
+  EXPECT_THROW(planner.reconfigure(q, nullptr), InvalidInput);
+  planner.reconfigure(q, makeTorquePredictor(q, v, cfg()));
+  EXPECT_EQ(planner.params().energy_predictor, EnergyPredictor::kMlp);
+  const PlanningResult r = planner.computeVelocity({2.0, 3.0, 0.0}, {0.5, 0.0}, floor);
+  ASSERT_TRUE(r.ok()) << toString(r.status);  // the plan survived
+  const Eigen::ArrayXf mlp_energy = planner.critic("energy")->lastTerm();
+  ASSERT_EQ(mlp_energy.size(), physics_energy.size());
+  const double diff = (mlp_energy - physics_energy).abs().maxCoeff(), scale = physics_energy.abs().maxCoeff();
+  EXPECT_GT(diff, 0.0) << "the energy term did not change: still the old predictor";
+  EXPECT_LT(diff, 0.5 * scale) << "MLP and physics energies should agree roughly";
+}
+
 TEST(DwaPlanner, StopsThenTurnsToTheGoalYaw) {
   Floor floor(8, 6);
   PlannerParams p = params();

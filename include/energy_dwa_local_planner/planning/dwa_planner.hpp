@@ -60,6 +60,8 @@ class DwaPlanner {
 
   // New parameters (dynamic_reconfigure). Validates first; on InvalidInput nothing changes.
   void reconfigure(const PlannerParams& params);
+  // The same with a new torque predictor (a change of energy_predictor); plan and load are kept.
+  void reconfigure(const PlannerParams& params, std::unique_ptr<TorquePredictor> predictor);
   const PlannerParams& params() const { return params_; }
   const Rollouts& rollouts() const { return rollouts_; }
   const std::vector<Pose2D>& localPlan() const { return local_plan_; }

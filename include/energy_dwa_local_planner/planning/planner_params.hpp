@@ -27,13 +27,11 @@ struct PlannerParams {
   int vx_samples = 20;
   int vth_samples = 40;
   double controller_frequency = 20.0;  // Hz, the planning rate (one control period = 1/f)
-  // true: dwa_local_planner's dynamic window, velocities reachable within one control period;
-  // false: those reachable within sim_time, each rollout accelerating to its sample at the limits
-  // (base_local_planner's trajectory rollout) — a realistic profile from a standstill.
-  // false (default): sample every (v, ω) reachable within sim_time and ramp to it across the
-  // horizon; true: dwa_local_planner's window of one control period, held over sim_time. From rest
-  // that window holds only crawls, whose held energy makes standing look cheaper to the energy
-  // critic (the SGV stalled beside obstacles); the ramped candidates include the real start.
+  // false (default): sample every (v, ω) reachable within sim_time, each rollout accelerating to
+  // its sample at the limits (base_local_planner's trajectory rollout); true: dwa_local_planner's
+  // dynamic window of one control period, held over sim_time. From rest that window holds only
+  // crawls, whose held energy makes standing look cheaper to the energy critic (the SGV stalled
+  // beside obstacles); the ramped candidates include the real start.
   bool use_dwa = false;
   // --- cost weights (dwa_local_planner's, same scaling: metres for distances, 0-254 for costs)
   double path_distance_bias = 32.0;
