@@ -45,7 +45,7 @@ void ObstacleCritic::score(const Rollouts& r, Eigen::Ref<Eigen::ArrayXf> cost) {
     float worst = inf, arc = 0.0f, stop_room = inf;
     for (int k = 1; k <= r.steps; ++k) {
       const float c = clearanceAt(b, k);
-      arc += std::hypot(r.x(b, k) - r.x(b, k - 1), r.y(b, k) - r.y(b, k - 1));
+      arc += std::abs(r.v(b, k - 1)) * r.dt;
       stop_room = std::min(stop_room, arc + std::max(c, 0.0f));
       worst = std::min(worst, c);
       if (worst < limit || (worst <= 0.0f && start > 0.0f)) break;  // collides (or leaves the window) at step k
