@@ -6,6 +6,8 @@
 #include <cstdio>
 
 #include "energy_dwa_local_planner/common/invalid_input.hpp"
+#include "energy_dwa_local_planner/dynamics/kinetic_model.hpp"
+#include "energy_dwa_local_planner/dynamics/resistance.hpp"
 #include "energy_dwa_local_planner/estimation/estimation_session.hpp"
 #include "energy_dwa_local_planner/planning/dwa_planner.hpp"
 #include "energy_dwa_local_planner/planning/torque_predictor_factory.hpp"
@@ -66,6 +68,25 @@ MissionRunner::MissionRunner(const SgvConfig& sgv, const SimParams& sim, const P
                        "a rate whose period is a whole number of milliseconds");
 }
 
+std::string MissionRunner::overloadReason(const LoadedVehicle& lv) const {
+  const VehicleSpec& vehicle = sgv_.vehicle(scenario_.vehicle);
+  const KineticModel model(lv.inertial, vehicle.drive, Resistance::fromStaticLoads(sgv_.resistance, vehicle, lv.inertial));
+  const double limit = sgv_.motor.torque_limit_nm;
+  const WheelPair cruise = model.inverse({planner_.max_vel_x, 0.0}, {0.0, 0.0});
+  const WheelPair accel = model.inverse({0.5 * planner_.max_vel_x, 0.0}, {planner_.acc_lim_x, 0.0});
+  const double need_cruise = std::max(std::abs(cruise.right), std::abs(cruise.left));
+  const double need_accel = std::max(std::abs(accel.right), std::abs(accel.left));
+  if (need_cruise > limit)
+    return "overload: " + formatNumber(std::round(lv.inertial.mass_kg)) + " kg needs " +
+           formatNumber(std::round(need_cruise * 10) / 10) + " N·m per wheel to cruise at " + formatNumber(planner_.max_vel_x) +
+           " m/s; the motors give " + formatNumber(limit) + " N·m";
+  if (need_accel > limit)
+    return "overload: " + formatNumber(std::round(lv.inertial.mass_kg)) + " kg needs " +
+           formatNumber(std::round(need_accel * 10) / 10) + " N·m per wheel to accelerate at " + formatNumber(planner_.acc_lim_x) +
+           " m/s²; the motors give " + formatNumber(limit) + " N·m";
+  return "";
+}
+
 MissionResult MissionRunner::run(const MissionVariant& variant, std::uint64_t seed,
                                  const std::function<void(const std::string&)>& progress) const {
   const auto wall_start = std::chrono::steady_clock::now();
@@ -120,6 +141,14 @@ MissionResult MissionRunner::run(const MissionVariant& variant, std::uint64_t se
     r.total_mass_kg = lv.inertial.mass_kg;
     r.load_com_x_m = lv.load_com_x_m, r.load_com_y_m = lv.load_com_y_m;
     r.real_com_x_m = lv.inertial.com_x_m, r.real_com_y_m = lv.inertial.com_y_m;
+    // A load the motors cannot carry: the kinetic model says what cruising at max_vel_x and
+    // accelerating at acc_lim_x need; the section is reported failed instead of timing out.
+    const std::string overload = overloadReason(lv);
+    if (!overload.empty()) {
+      r.reason = overload;
+      out.sections.push_back(r);
+      continue;
+    }
     switch (variant.load) {
       case LoadKnowledge::kOracle: planner.setLoad(lv.inertial, true); break;
       case LoadKnowledge::kNominal:

@@ -19,13 +19,14 @@ namespace {
 using test::shippedConfig;
 using test::sourcePath;
 
-// The obstacle world's hall with three sections: a wall across the hall blocks the first, the
-// second's goal stands in a pen too small for the SGV, the third is an ordinary 5 m drive. The
-// wall and the pen exist only on their sections.
+// The obstacle world's hall with four sections: a wall across the hall blocks the first, the
+// second's goal stands in a pen too small for the SGV, the third carries 400 kg (more than the
+// motors can accelerate at acc_lim_x), the fourth is an ordinary 2.5 m drive. The wall and the
+// pen exist only on their sections.
 std::string writeFailingScenario() {
   const std::string path = "/tmp/edwa_test_failing_scenario.yaml";
   std::ofstream(path) << "name: failing\n"
-                         "description: a blocked corridor, an unreachable goal, then a normal section\n"
+                         "description: a blocked corridor, an unreachable goal, an overload, then a normal section\n"
                          "map: " << sourcePath("worlds/obstacle/map.yaml") << "\n"
                          "vehicle: table4_sgv\n"
                          "start: {x_m: 2.0, y_m: 2.7, yaw_rad: 0.0}\n"
@@ -38,7 +39,11 @@ std::string writeFailingScenario() {
                          "    goal: {x_m: 12.0, y_m: 2.7, yaw_rad: 0.0}\n"
                          "    waypoints: [[12.0, 2.7]]\n"
                          "    loads: []\n"
-                         "  - name: normal\n    from: s2\n    to: end\n"
+                         "  - name: overload\n    from: s2\n    to: s3\n"
+                         "    goal: {x_m: 14.5, y_m: 2.7, yaw_rad: 0.0}\n"
+                         "    waypoints: [[14.5, 2.7]]\n"
+                         "    loads: [{mass_kg: 400.0, length_m: 1.0, width_m: 0.6, height_m: 0.3, x_m: 0.0, y_m: 0.0, z_m: 0.15}]\n"
+                         "  - name: normal\n    from: s3\n    to: end\n"
                          "    goal: {x_m: 17.0, y_m: 2.7, yaw_rad: 0.0}\n"
                          "    waypoints: [[14.5, 2.7], [17.0, 2.7]]\n"
                          "    loads: []\n"
@@ -59,16 +64,19 @@ TEST(MissionRunner, FailedSectionsAreReportedWithTheirReasonAndTheRunGoesOn) {
   opt.section_timeout_factor = 1.0;
   const MissionRunner runner(sgv, loadSimParams(sourcePath("config/sim.yaml")), pp, sc, opt);
   const MissionResult m = runner.run({"E", pp.energy_scale, EnergyPredictor::kPhysics, LoadKnowledge::kEstimated}, 1);
-  ASSERT_EQ(m.sections.size(), 3u);
+  ASSERT_EQ(m.sections.size(), 4u);
   EXPECT_FALSE(m.sections[0].success);
   EXPECT_FALSE(m.sections[0].reason.empty());
   EXPECT_EQ(m.sections[0].collisions, 0) << "the planner must stop before the wall, not hit it";
   EXPECT_FALSE(m.sections[1].success);
   EXPECT_FALSE(m.sections[1].reason.empty());
   EXPECT_EQ(m.sections[1].collisions, 0) << "the planner must not drive into the pen";
-  EXPECT_TRUE(m.sections[2].success) << m.sections[2].reason;
-  EXPECT_GT(m.sections[2].energy_j, 0.0);
-  EXPECT_EQ(m.failedSections(), 2);
+  EXPECT_FALSE(m.sections[2].success);
+  EXPECT_NE(m.sections[2].reason.find("overload"), std::string::npos) << m.sections[2].reason;
+  EXPECT_GT(m.sections[2].total_mass_kg, 400.0);  // what it carried is still reported
+  EXPECT_TRUE(m.sections[3].success) << m.sections[3].reason;
+  EXPECT_GT(m.sections[3].energy_j, 0.0);
+  EXPECT_EQ(m.failedSections(), 3);
   for (const SectionResult& r : m.sections) std::printf("%s: %s\n", r.name.c_str(), r.success ? "ok" : r.reason.c_str());
 }
 

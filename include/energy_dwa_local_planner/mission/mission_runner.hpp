@@ -11,6 +11,7 @@
 #include <string>
 #include <vector>
 
+#include "energy_dwa_local_planner/dynamics/load_composition.hpp"
 #include "energy_dwa_local_planner/estimation/estimation_session.hpp"
 #include "energy_dwa_local_planner/estimation/least_squares_estimator.hpp"
 #include "energy_dwa_local_planner/planning/local_grid.hpp"
@@ -107,6 +108,8 @@ class MissionRunner {
                     const std::function<void(const std::string&)>& progress = {}) const;
 
  private:
+  // Why the motors cannot carry this load ('' when they can).
+  std::string overloadReason(const LoadedVehicle& loaded) const;
   SgvConfig sgv_;
   SimParams sim_;
   PlannerParams planner_;
