@@ -4,6 +4,8 @@
 #   estimator_bench  load estimation accuracy (LS and MLP)       report/estimator.{json,md}
 #   planner_bench    planning cycle time over the mission        report/planner_bench.{json,md}
 #   mission_bench    the warehouse mission, all variants         report/mission.{json,md} + figures
+#                    the lab (Table 3), E0 and E, LAB_REPEAT     report/mission_lab.{json,md} + figures
+#                    repetitions (default 3; the paper's 28 take about 45 min here)
 # Table 1 (training) is not a benchmark run here: scripts/run_table1.py retrains (README, "Learning").
 set -euo pipefail
 source "$(dirname "$0")/env.sh"
@@ -13,7 +15,9 @@ mkdir -p "$out"
 run() { echo; echo "== $*"; local t0; t0=$(date +%s); "$@"; echo "   ($(( $(date +%s) - t0 )) s wall)"; }
 run "$bin/sim_bench" --out-dir "$out"
 run "$bin/estimator_bench" --out-dir "$out"
-[[ -x "$bin/mlp_bench" ]] && run "$bin/mlp_bench" --out-dir "$out"
+run "$bin/mlp_bench"   # prints only
 run "$bin/planner_bench" --out-dir "$out"
 run "$bin/mission_bench" --variants "${MISSION_VARIANTS:-E0,E,E-nominal,E-oracle,E-mlp}" --out-dir "$out" 2>"$out/mission_progress.log"
 run "$PYTHON" "$EDWA_ROOT/scripts/mission_report.py" --stem "$out/mission"
+run "$bin/mission_bench" --world lab --variants E0,E --repeat "${LAB_REPEAT:-3}" --out-dir "$out" 2>"$out/mission_lab_progress.log"
+run "$PYTHON" "$EDWA_ROOT/scripts/mission_report.py" --stem "$out/mission_lab"
