@@ -24,26 +24,19 @@ const char* toString(LoadKnowledge k) {
   return "?";
 }
 
-double MissionResult::totalEnergyJ() const {
-  double s = 0;
-  for (const auto& r : sections) s += r.energy_j;
+namespace {
+template <typename T>
+T sumOver(const std::vector<SectionResult>& sections, T SectionResult::*field) {
+  T s{};
+  for (const SectionResult& r : sections) s += r.*field;
   return s;
 }
-double MissionResult::totalTimeS() const {
-  double s = 0;
-  for (const auto& r : sections) s += r.time_s;
-  return s;
-}
-double MissionResult::totalDistanceM() const {
-  double s = 0;
-  for (const auto& r : sections) s += r.distance_m;
-  return s;
-}
-int MissionResult::totalCollisions() const {
-  int s = 0;
-  for (const auto& r : sections) s += r.collisions;
-  return s;
-}
+}  // namespace
+
+double MissionResult::totalEnergyJ() const { return sumOver(sections, &SectionResult::energy_j); }
+double MissionResult::totalTimeS() const { return sumOver(sections, &SectionResult::time_s); }
+double MissionResult::totalDistanceM() const { return sumOver(sections, &SectionResult::distance_m); }
+int MissionResult::totalCollisions() const { return sumOver(sections, &SectionResult::collisions); }
 int MissionResult::failedSections() const {
   int s = 0;
   for (const auto& r : sections) s += !r.success;
@@ -74,16 +67,14 @@ std::string MissionRunner::overloadReason(const LoadedVehicle& lv) const {
   const double limit = sgv_.motor.torque_limit_nm;
   const WheelPair cruise = model.inverse({planner_.max_vel_x, 0.0}, {0.0, 0.0});
   const WheelPair accel = model.inverse({0.5 * planner_.max_vel_x, 0.0}, {planner_.acc_lim_x, 0.0});
-  const double need_cruise = std::max(std::abs(cruise.right), std::abs(cruise.left));
-  const double need_accel = std::max(std::abs(accel.right), std::abs(accel.left));
-  if (need_cruise > limit)
+  const auto need = [](const WheelPair& t) { return std::max(std::abs(t.right), std::abs(t.left)); };
+  const auto reason = [&](double torque, const std::string& doing) {
     return "overload: " + formatNumber(std::round(lv.inertial.mass_kg)) + " kg needs " +
-           formatNumber(std::round(need_cruise * 10) / 10) + " N·m per wheel to cruise at " + formatNumber(planner_.max_vel_x) +
-           " m/s; the motors give " + formatNumber(limit) + " N·m";
-  if (need_accel > limit)
-    return "overload: " + formatNumber(std::round(lv.inertial.mass_kg)) + " kg needs " +
-           formatNumber(std::round(need_accel * 10) / 10) + " N·m per wheel to accelerate at " + formatNumber(planner_.acc_lim_x) +
-           " m/s²; the motors give " + formatNumber(limit) + " N·m";
+           formatNumber(std::round(torque * 10) / 10) + " N·m per wheel to " + doing + "; the motors give " +
+           formatNumber(limit) + " N·m";
+  };
+  if (need(cruise) > limit) return reason(need(cruise), "cruise at " + formatNumber(planner_.max_vel_x) + " m/s");
+  if (need(accel) > limit) return reason(need(accel), "accelerate at " + formatNumber(planner_.acc_lim_x) + " m/s²");
   return "";
 }
 

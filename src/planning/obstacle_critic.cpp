@@ -33,7 +33,8 @@ void ObstacleCritic::score(const Rollouts& r, Eigen::Ref<Eigen::ArrayXf> cost) {
   // the padded footprint touching an obstacle. Rejecting every rollout then would stop the SGV
   // for good, so from such a pose a rollout is rejected only if it gets closer than it is now.
   const float start = r.batch > 0 ? clearanceAt(0, 0) : inf;
-  const float limit = start > 0.0f ? 0.0f : std::max(start, -0.5f) - 1e-4f;
+  const float limit = std::max(start, -0.5f) - 1e-4f;
+  const auto collides = [&](float worst) { return start > 0.0f ? worst <= 0.0f : worst < limit; };
   // V_a of eq. 7, with what the lidar has not seen yet in mind: at every pose of a rollout the SGV
   // must be able to stop within the arc it has run plus the clearance it has there, so it passes
   // close to an obstacle only as fast as it could stop if the obstacle reached a little further
@@ -48,13 +49,12 @@ void ObstacleCritic::score(const Rollouts& r, Eigen::Ref<Eigen::ArrayXf> cost) {
       arc += std::abs(r.v(b, k - 1)) * r.dt;
       stop_room = std::min(stop_room, arc + std::max(c, 0.0f));
       worst = std::min(worst, c);
-      if (worst < limit || (worst <= 0.0f && start > 0.0f)) break;  // collides (or leaves the window) at step k
+      if (collides(worst)) break;  // collides (or leaves the window) at step k
     }
     clearance_[b] = worst;
     const float v = r.v_sample[b];
     const bool can_stop = v * v <= two_a * std::min(stop_room, r.arc_length[b]) + 1e-6f;  // V_a
-    const bool collides = start > 0.0f ? worst <= 0.0f : worst < limit;
-    if (collides || !can_stop) {
+    if (collides(worst) || !can_stop) {
       cost[b] = inf;
     } else if (worst < params_.inflation_radius) {
       cost[b] += static_cast<float>(params_.occdist_scale * 252.0 * std::exp(-params_.cost_scaling_factor * worst));

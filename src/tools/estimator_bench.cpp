@@ -14,6 +14,7 @@
 #include <sstream>
 
 #include "energy_dwa_local_planner/common/invalid_input.hpp"
+#include "energy_dwa_local_planner/common/tool_main.hpp"
 #include "energy_dwa_local_planner/estimation/estimation_session.hpp"
 #include "energy_dwa_local_planner/estimation/least_squares_estimator.hpp"
 #include "energy_dwa_local_planner/estimation/mlp_load_estimator.hpp"
@@ -321,11 +322,4 @@ int run(int argc, char** argv) {
 }  // namespace
 }  // namespace edwa
 
-int main(int argc, char** argv) {
-  try {
-    return edwa::run(argc, argv);
-  } catch (const edwa::InvalidInput& err) {
-    std::cerr << "estimator_bench: " << err.what() << "\n";
-    return 2;
-  }
-}
+int main(int argc, char** argv) { return edwa::runTool("estimator_bench", edwa::run, argc, argv); }

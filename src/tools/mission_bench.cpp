@@ -12,6 +12,7 @@
 #include <sstream>
 
 #include "energy_dwa_local_planner/common/invalid_input.hpp"
+#include "energy_dwa_local_planner/common/tool_main.hpp"
 #include "energy_dwa_local_planner/mission/mission_report.hpp"
 #include "energy_dwa_local_planner/mission/mission_runner.hpp"
 
@@ -106,11 +107,4 @@ int run(int argc, char** argv) {
 }  // namespace
 }  // namespace edwa
 
-int main(int argc, char** argv) {
-  try {
-    return edwa::run(argc, argv);
-  } catch (const edwa::InvalidInput& err) {
-    std::cerr << "mission_bench: " << err.what() << "\n";
-    return 2;
-  }
-}
+int main(int argc, char** argv) { return edwa::runTool("mission_bench", edwa::run, argc, argv); }

@@ -11,6 +11,7 @@
 #include <thread>
 
 #include "energy_dwa_local_planner/common/invalid_input.hpp"
+#include "energy_dwa_local_planner/common/tool_main.hpp"
 #include "energy_dwa_local_planner/mission/mission_report.hpp"
 #include "energy_dwa_local_planner/mission/mission_runner.hpp"
 
@@ -88,11 +89,4 @@ int run(int argc, char** argv) {
 }  // namespace
 }  // namespace edwa
 
-int main(int argc, char** argv) {
-  try {
-    return edwa::run(argc, argv);
-  } catch (const edwa::InvalidInput& err) {
-    std::cerr << "planner_bench: " << err.what() << "\n";
-    return 2;
-  }
-}
+int main(int argc, char** argv) { return edwa::runTool("planner_bench", edwa::run, argc, argv); }
