@@ -276,18 +276,11 @@ void EnergyDWAPlannerROS::onReconfigure(energy_dwa_local_planner::EnergyDWAPlann
   std::lock_guard<std::mutex> lock(mutex_);
   try {
     const PlannerParams next = ros_conv::plannerParams(config, params_);
-    if (next.energy_predictor != params_.energy_predictor) {
-      // DwaPlanner::reconfigure keeps its predictor, so a new kind means a new planner (with
-      // the same plan and load).
-      auto planner = std::make_unique<DwaPlanner>(next, vehicle_, sgv_, makeTorquePredictor(next, vehicle_, sgv_));
-      std::string why;
-      if (have_plan_ && !planner->setPlan(plan_global_, &why)) throw InvalidInput("plan", "the current plan", why);
-      planner_ = std::move(planner);
-      applyLoad();
-      last_status_ = PlannerStatus::kNoPlan;
-    } else {
+    // A new predictor kind is swapped into the same planner: plan, load and state are kept.
+    if (next.energy_predictor != params_.energy_predictor)
+      planner_->reconfigure(next, makeTorquePredictor(next, vehicle_, sgv_));
+    else
       planner_->reconfigure(next);
-    }
     params_ = next;
     ROS_INFO("EnergyDWAPlannerROS: reconfigured (energy_scale %g, %s, %s)", params_.energy_scale,
              toString(params_.energy_predictor), toString(params_.energy_normalization));
