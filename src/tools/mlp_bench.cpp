@@ -31,6 +31,27 @@ void usage() {
                "  --batches  comma-separated batch sizes (default 1,100,10000,27200)\n";
 }
 
+// This core's multiply-add throughput in packet operations per second, on 12 independent packets
+// so that latency does not count (Eigen's packets: the kernel's vector width).
+double multiplyAddRate() {
+  namespace ei = Eigen::internal;
+  using Packet = ei::packet_traits<float>::type;
+  const Packet m = ei::pset1<Packet>(0.999f), c = ei::pset1<Packet>(1e-3f);
+  Packet y[12];
+  for (int j = 0; j < 12; ++j) y[j] = ei::pset1<Packet>(0.1f * static_cast<float>(j));
+  const long iterations = 20000000;
+  const auto t0 = std::chrono::steady_clock::now();
+  for (long k = 0; k < iterations; ++k) {
+#pragma GCC unroll 12
+    for (int j = 0; j < 12; ++j) y[j] = ei::pmadd(y[j], m, c);
+  }
+  const double elapsed = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  Packet sum = y[0];
+  for (int j = 1; j < 12; ++j) sum = ei::padd(sum, y[j]);
+  if (ei::predux(sum) == 12345.678f) std::printf(" ");  // keeps the loop
+  return 12.0 * iterations / elapsed;
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -113,6 +134,17 @@ int main(int argc, char** argv) {
         best = std::max(best, static_cast<double>(calls) * n / elapsed);
       }
       std::printf("reference, Eigen GEMM + tanh at batch %ld: %.2f M evaluations/s best of 5\n", n, best / 1e6);
+    }
+    // What this core allows at best: one evaluation's multiply-adds at the core's measured rate
+    // (the tanh evaluations and the data movement come on top, on the same vector ports).
+    {
+      constexpr int lanes = Eigen::internal::packet_traits<float>::size;
+      long macs = 0;
+      for (const edwa::MlpLayer& l : model.layers()) macs += l.weights.size();
+      const double rate = multiplyAddRate() * lanes;
+      std::printf("this core: %.1f G float multiply-adds/s (%d lanes); one evaluation = %ld multiply-adds: the "
+                  "multiply-adds alone allow at most %.1f M evaluations/s (the kernel reaches %.0f %% of that)\n",
+                  rate / 1e9, lanes, macs, rate / macs / 1e6, at_10000 > 0 ? 100.0 * at_10000 * macs / rate : 0.0);
     }
     const double cycle = 800.0 * 34.0;
     if (at_10000 > 0)
