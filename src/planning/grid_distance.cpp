@@ -24,7 +24,8 @@ int GridDistance::compute(const ObstacleField& field, const std::vector<Pose2D>&
     dist_.resize(n);
     steps_.resize(n);
     passable_.resize(n);
-    for (auto& b : buckets_) b.reserve(n);  // a bucket holds one distance value: at most n cells
+    next_.resize(n);
+    prev_.resize(n);
   }
   width_ = w, height_ = h;
   res_ = static_cast<float>(field.resolution() * kCoarsen);
@@ -40,11 +41,11 @@ int GridDistance::compute(const ObstacleField& field, const std::vector<Pose2D>&
     std::uint8_t* out = &passable_[static_cast<std::size_t>(fj / kCoarsen) * w];
     for (int fi = 0; fi < fw; ++fi) {
       std::uint8_t& o = out[fi / kCoarsen];
-      o = std::min<std::uint8_t>(o, row[fi] >= wall ? 2 : (row[fi] > 0.0f ? 1 : 0));
+      o = std::min<std::uint8_t>(o, row[fi] <= 0.0f ? 0 : (row[fi] >= wall ? 2 : 1));  // 0: lethal
     }
   }
   std::fill(steps_.begin(), steps_.end(), kInf);
-  for (auto& b : buckets_) b.clear();
+  std::fill(std::begin(head_), std::end(head_), -1);
   int seeds = 0;
   for (const Pose2D& p : points) {
     int i, j;
@@ -52,7 +53,7 @@ int GridDistance::compute(const ObstacleField& field, const std::vector<Pose2D>&
     const int c = j * w + i;
     if (passable_[static_cast<std::size_t>(c)] != 2 || steps_[static_cast<std::size_t>(c)] == 0) continue;
     steps_[static_cast<std::size_t>(c)] = 0;
-    buckets_[0].push_back(c);
+    pushCell(c, 0);
     ++seeds;
   }
   // Dial: process distances in increasing order; weights 5 and 7 (times kSoftWallFactor into a
@@ -60,12 +61,13 @@ int GridDistance::compute(const ObstacleField& field, const std::vector<Pose2D>&
   static constexpr int kDi[8] = {1, -1, 0, 0, 1, 1, -1, -1};
   static constexpr int kDj[8] = {0, 0, 1, -1, 1, -1, 1, -1};
   static constexpr int kW[8] = {5, 5, 5, 5, 7, 7, 7, 7};
-  std::size_t pending = static_cast<std::size_t>(seeds);
+  std::size_t pending = static_cast<std::size_t>(seeds);  // cells in the buckets
   for (int d = 0; pending > 0; ++d) {
-    std::vector<int>& bucket = buckets_[d % kBuckets];
-    for (std::size_t k = 0; k < bucket.size(); ++k) {
-      const int c = bucket[k];
-      if (steps_[static_cast<std::size_t>(c)] != d) continue;  // reached sooner since
+    int& head = head_[d % kBuckets];
+    while (head >= 0) {  // new entries go to later buckets only (0 < weight < kBuckets)
+      const int c = head;
+      unlinkCell(c, d);
+      --pending;
       const int ci = c % w, cj = c / w;
       for (int e = 0; e < 8; ++e) {
         const int ni = ci + kDi[e], nj = cj + kDj[e];
@@ -74,18 +76,32 @@ int GridDistance::compute(const ObstacleField& field, const std::vector<Pose2D>&
         if (passable_[nc] == 0) continue;
         const int nd = d + kW[e] * (passable_[nc] == 2 ? 1 : kSoftWallFactor);
         if (nd < steps_[nc]) {
+          if (steps_[nc] != kInf) unlinkCell(static_cast<int>(nc), steps_[nc]);  // reached sooner
+          else ++pending;
           steps_[nc] = nd;
-          buckets_[nd % kBuckets].push_back(static_cast<int>(nc));
-          ++pending;
+          pushCell(static_cast<int>(nc), nd);
         }
       }
     }
-    pending -= bucket.size();
-    bucket.clear();
   }
   const float scale = res_ / 5.0f;
   for (std::size_t c = 0; c < n; ++c) dist_[c] = steps_[c] == kInf ? unreachable_ : steps_[c] * scale;
   return seeds;
+}
+
+void GridDistance::pushCell(int c, int d) {
+  int& head = head_[d % kBuckets];
+  prev_[static_cast<std::size_t>(c)] = -1;
+  next_[static_cast<std::size_t>(c)] = head;
+  if (head >= 0) prev_[static_cast<std::size_t>(head)] = c;
+  head = c;
+}
+
+void GridDistance::unlinkCell(int c, int d) {
+  const int p = prev_[static_cast<std::size_t>(c)], q = next_[static_cast<std::size_t>(c)];
+  if (p >= 0) next_[static_cast<std::size_t>(p)] = q;
+  else head_[d % kBuckets] = q;
+  if (q >= 0) prev_[static_cast<std::size_t>(q)] = p;
 }
 
 }  // namespace edwa

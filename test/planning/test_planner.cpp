@@ -8,6 +8,7 @@
 #include "energy_dwa_local_planner/common/invalid_input.hpp"
 #include "energy_dwa_local_planner/dynamics/load_composition.hpp"
 #include "energy_dwa_local_planner/planning/dwa_planner.hpp"
+#include "energy_dwa_local_planner/planning/grid_distance.hpp"
 #include "energy_dwa_local_planner/planning/local_grid.hpp"
 #include "energy_dwa_local_planner/planning/path_critics.hpp"
 #include "energy_dwa_local_planner/planning/torque_predictor_factory.hpp"
@@ -153,6 +154,41 @@ TEST(LocalGrid, AFaceSeenAtAGrazingAngleKeepsItsCells) {
   EXPECT_EQ(rowMarks(2.025), first);
 }
 
+TEST(GridDistance, ChamferDistancesAroundWallsAndSoftWallsAndNoneIntoEnclosures) {
+  // 4 × 4 m at 5 cm: the grid works on 10 cm cells. Seed in the cell at (0.05, 0.05).
+  Floor floor(4.0, 4.0);
+  GridDistance g;
+  EXPECT_EQ(g.compute(floor.f, {{0.05, 0.05, 0.0}}, 0.0), 1);
+  EXPECT_NEAR(g.cell(1.05, 0.05), 1.0, 1e-5);  // 10 straight steps of 5 fifths
+  EXPECT_NEAR(g.cell(1.05, 1.05), 1.4, 1e-5);  // 10 diagonal steps of 7 fifths
+  EXPECT_NEAR(g.cell(3.05, 1.05), 3.4, 1e-5);  // 10 diagonal and 20 straight steps
+  // A wall from the floor's edge up to y = 3 m between x = 2.0 and 2.2: the way from the seed to
+  // (3.05, 0.05) runs over its top: 190 fifths to the cell above the wall, 5 across it, 168 down
+  // to the goal = 7.26 m (the straight line is 3 m). A wall clearance of 0 keeps the wall a wall.
+  floor.box(2.0, 0.0, 2.2, 3.0);
+  g.compute(floor.f, {{0.05, 0.05, 0.0}}, 0.0);
+  const float around = g.cell(3.05, 0.05);
+  EXPECT_NEAR(around, 7.26f, 1e-4);
+  EXPECT_GE(g.cell(2.1, 1.0), g.unreachable());  // inside the wall
+  // With a 0.3 m wall clearance the cells beside the wall cost 10× to cross: the way round grows,
+  // but stays a way (soft, not impassable).
+  g.compute(floor.f, {{0.05, 0.05, 0.0}}, 0.3);
+  EXPECT_GT(g.cell(3.05, 0.05), around + 0.3f);
+  EXPECT_LT(g.cell(3.05, 0.05), g.unreachable());
+  // An enclosure: nothing inside it is reachable from outside; a seed inside reaches it.
+  Floor box(4.0, 4.0);
+  box.box(1.0, 1.0, 3.0, 1.2);
+  box.box(1.0, 2.8, 3.0, 3.0);
+  box.box(1.0, 1.0, 1.2, 3.0);
+  box.box(2.8, 1.0, 3.0, 3.0);
+  g.compute(box.f, {{0.05, 0.05, 0.0}}, 0.0);
+  EXPECT_GE(g.cell(2.0, 2.0), g.unreachable());
+  EXPECT_LT(g.cell(3.95, 3.95), g.unreachable());
+  g.compute(box.f, {{2.0, 2.0, 0.0}}, 0.0);
+  EXPECT_NEAR(g.cell(2.0, 2.0), 0.0, 1e-6);
+  EXPECT_GE(g.cell(0.05, 0.05), g.unreachable());
+}
+
 TEST(ObstacleCritic, RejectsCollidingRolloutsAndKeepsFreeOnes) {
   Floor floor(10, 6);
   floor.box(2.6, 2.6, 3.2, 3.4);  // a box 0.6 m ahead of the SGV's front bumper
@@ -207,10 +243,12 @@ TEST(EnergyCritic, PrefersWhatThePhysicsSaysIsCheaper) {
   const Eigen::ArrayXf& e = critic.lastTerm();
   // Among equal speeds, a left turn (toward the loaded side) costs less than the mirror right turn.
   for (int b = 0; b < r.batch; ++b)
-    for (int c = 0; c < r.batch; ++c)
+    for (int c = 0; c < r.batch; ++c) {
       if (r.v_sample[b] == r.v_sample[c] && r.v_sample[b] > 0.2f && r.w_sample[b] > 0.3f &&
-          std::abs(r.w_sample[b] + r.w_sample[c]) < 1e-6f)
+          std::abs(r.w_sample[b] + r.w_sample[c]) < 1e-6f) {
         EXPECT_LT(e[b], e[c]) << "v " << r.v_sample[b] << " w " << r.w_sample[b];
+      }
+    }
   // Accelerating costs more over the horizon than holding the speed.
   int hold = -1, faster = -1;
   for (int b = 0; b < r.batch; ++b) {

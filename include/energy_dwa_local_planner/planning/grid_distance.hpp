@@ -5,8 +5,10 @@
 // "closer to the goal"; but they are not impassable: an SGV that stands among such cells (braked
 // next to an obstacle) still sees which way leads out, where hard walls made every rollout
 // "unreachable" and equal, and it stood still. Obstacle cells themselves are impassable. Dial's
-// bucket Dijkstra on the 8-connected grid with the 5-7 chamfer weights (7/5 ≈ √2 to 1 %).
-// Buffers are sized with the window; no allocation after.
+// bucket Dijkstra on the 8-connected grid with the 5-7 chamfer weights (7/5 ≈ √2 to 1 %); each
+// bucket is a doubly linked list threaded through per-cell arrays, so a cell whose distance drops
+// moves to its new bucket in O(1) and the buckets take 2 ints per cell in all. Buffers are sized
+// with the window; no allocation after.
 #pragma once
 
 #include <algorithm>
@@ -55,10 +57,9 @@ class GridDistance {
     i = static_cast<int>(gx), j = static_cast<int>(gy);
     return i < width_ && j < height_;
   }
+  void pushCell(int c, int d);
+  void unlinkCell(int c, int d);
 
- public:
-
- private:
   int width_ = 0, height_ = 0;
   float origin_x_ = 0, origin_y_ = 0, inv_res_ = 20, res_ = 0.05f;
   float unreachable_ = 1e3f;
@@ -67,7 +68,8 @@ class GridDistance {
   std::vector<std::uint8_t> passable_;  // 0 obstacle, 1 closer than the wall clearance, 2 free
   static constexpr int kSoftWallFactor = 10;
   static constexpr int kBuckets = 128;  // > the largest edge weight, 7 × kSoftWallFactor
-  std::vector<int> buckets_[kBuckets];
+  int head_[kBuckets] = {};        // first cell of each bucket's list, −1 when empty
+  std::vector<int> next_, prev_;   // per cell: its neighbours in its bucket's list, −1 at the ends
 };
 
 }  // namespace edwa
