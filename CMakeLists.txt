@@ -57,7 +57,9 @@ endfunction()
 # -----------------------------------------------------------------------------------------------
 add_library(edwa_core
   src/common/invalid_input.cpp
+  src/common/json_writer.cpp
   src/common/noise_type.cpp
+  src/common/text_file.cpp
   src/common/yaml_reader.cpp
   src/dynamics/box_load.cpp
   src/dynamics/drive_geometry.cpp

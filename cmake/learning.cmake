@@ -17,7 +17,6 @@ add_library(edwa_learning
   src/learning/dataset_file.cpp
   src/learning/derivative_filter.cpp
   src/learning/episode_generator.cpp
-  src/learning/json_writer.cpp
   src/learning/load_sampler.cpp
   src/learning/model_source.cpp
   src/learning/reference_profile.cpp

@@ -1,29 +1,22 @@
 #include "energy_dwa_local_planner/mission/mission_report.hpp"
 
 #include "energy_dwa_local_planner/common/invalid_input.hpp"
+#include "energy_dwa_local_planner/common/text_file.hpp"
 
 namespace edwa {
-
-std::string jsonQuoted(const std::string& s) {
-  std::string out = "\"";
-  for (char c : s) {
-    if (c == '"' || c == '\\') out += '\\';
-    if (c == '\n') {
-      out += "\\n";
-      continue;
-    }
-    out += c;
-  }
-  return out + "\"";
-}
 
 MissionReportWriter::MissionReportWriter(const std::string& stem, const Scenario& scenario, double energy_scale,
                                          int repeat, const std::string& power_model)
     : stem_(stem), scenario_(scenario), trace_(stem + "_trace.csv") {
   if (!trace_) throw InvalidInput("report stem", "'" + stem + "'", "a path in a writable folder");
   trace_ << "variant,section,t_s,x_m,y_m,v_mps,omega_rps,power_right_w,power_left_w\n";
-  js_ << "{\n  \"world\": " << jsonQuoted(scenario.name) << ",\n  \"energy_scale\": " << energy_scale
-      << ",\n  \"repeat\": " << repeat << ",\n  \"power_model\": " << jsonQuoted(power_model) << ",\n  \"runs\": [\n";
+  js_.beginObject()
+      .field("world", scenario.name)
+      .field("energy_scale", energy_scale)
+      .field("repeat", repeat)
+      .field("power_model", power_model)
+      .key("runs")
+      .beginArray();
 }
 
 void MissionReportWriter::add(const MissionResult& m, bool with_trace) {
@@ -32,34 +25,50 @@ void MissionReportWriter::add(const MissionResult& m, bool with_trace) {
     for (const TraceSample& t : m.trace)
       trace_ << v.name << ',' << scenario_.sections.at(static_cast<std::size_t>(t.section)).name << ',' << t.t << ','
              << t.x << ',' << t.y << ',' << t.v << ',' << t.w << ',' << t.p_right << ',' << t.p_left << '\n';
-  js_ << (first_run_ ? "" : ",\n") << "    {\"variant\": " << jsonQuoted(v.name) << ", \"energy_scale\": " << v.energy_scale
-      << ", \"predictor\": " << jsonQuoted(toString(v.predictor)) << ", \"load\": " << jsonQuoted(toString(v.load))
-      << ", \"seed\": " << m.seed << ", \"wall_s\": " << m.wall_s << ", \"planner_cycle_median_ms\": "
-      << m.planner_cycle_median_ms << ",\n     \"sections\": [";
-  first_run_ = false;
-  for (std::size_t k = 0; k < m.sections.size(); ++k) {
-    const SectionResult& r = m.sections[k];
-    js_ << (k ? ",\n" : "\n") << "       {\"section\": " << jsonQuoted(r.name) << ", \"from\": " << jsonQuoted(r.from)
-        << ", \"to\": " << jsonQuoted(r.to) << ", \"total_mass_kg\": " << r.total_mass_kg
-        << ", \"load_com_x_m\": " << r.load_com_x_m << ", \"load_com_y_m\": " << r.load_com_y_m
-        << ", \"real_com_x_m\": " << r.real_com_x_m << ", \"real_com_y_m\": " << r.real_com_y_m
-        << ", \"est_mass_kg\": " << r.est_mass_kg << ", \"est_com_x_m\": " << r.est_com_x_m
-        << ", \"est_com_y_m\": " << r.est_com_y_m << ", \"est_quality\": " << jsonQuoted(r.est_quality)
-        << ", \"est_time_s\": " << r.est_time_s << ", \"time_s\": " << r.time_s << ", \"distance_m\": " << r.distance_m
-        << ", \"route_length_m\": " << r.route_length_m << ", \"energy_j\": " << r.energy_j
-        << ", \"energy_right_j\": " << r.energy_right_j << ", \"energy_left_j\": " << r.energy_left_j
-        << ", \"dod_end\": " << r.dod_end << ", \"collisions\": " << r.collisions
-        << ", \"success\": " << (r.success ? "true" : "false") << ", \"reason\": " << jsonQuoted(r.reason) << "}";
-  }
-  js_ << "]}";
+  js_.beginObject()
+      .field("variant", v.name)
+      .field("energy_scale", v.energy_scale)
+      .field("predictor", toString(v.predictor))
+      .field("load", toString(v.load))
+      .field("seed", m.seed)
+      .field("wall_s", m.wall_s)
+      .field("planner_cycle_median_ms", m.planner_cycle_median_ms)
+      .key("sections")
+      .beginArray();
+  for (const SectionResult& r : m.sections)
+    js_.beginObject()
+        .field("section", r.name)
+        .field("from", r.from)
+        .field("to", r.to)
+        .field("total_mass_kg", r.total_mass_kg)
+        .field("load_com_x_m", r.load_com_x_m)
+        .field("load_com_y_m", r.load_com_y_m)
+        .field("real_com_x_m", r.real_com_x_m)
+        .field("real_com_y_m", r.real_com_y_m)
+        .field("est_mass_kg", r.est_mass_kg)
+        .field("est_com_x_m", r.est_com_x_m)
+        .field("est_com_y_m", r.est_com_y_m)
+        .field("est_quality", r.est_quality)
+        .field("est_time_s", r.est_time_s)
+        .field("time_s", r.time_s)
+        .field("distance_m", r.distance_m)
+        .field("route_length_m", r.route_length_m)
+        .field("energy_j", r.energy_j)
+        .field("energy_right_j", r.energy_right_j)
+        .field("energy_left_j", r.energy_left_j)
+        .field("dod_end", r.dod_end)
+        .field("collisions", r.collisions)
+        .field("success", r.success)
+        .field("reason", r.reason)
+        .endObject();
+  js_.endArray().endObject();
 }
 
 void MissionReportWriter::close(double wall_s) {
-  js_ << "\n  ],\n  \"wall_s\": " << wall_s << "\n}\n";
-  std::ofstream out(stem_ + ".json");
-  out << js_.str();
-  if (!out) throw InvalidInput("report stem", "'" + stem_ + "'", "a path in a writable folder");
+  js_.endArray().field("wall_s", wall_s).endObject();
+  writeTextFile(stem_ + ".json", js_.text(), "report stem");
   trace_.flush();
+  if (!trace_) throw InvalidInput("report stem", "'" + stem_ + "'", "a completed write of its _trace.csv (disk full?)");
 }
 
 }  // namespace edwa

@@ -6,7 +6,6 @@
 #include <chrono>
 #include <cmath>
 #include <cstdio>
-#include <fstream>
 #include <functional>
 #include <iostream>
 #include <map>
@@ -14,6 +13,8 @@
 #include <sstream>
 
 #include "energy_dwa_local_planner/common/invalid_input.hpp"
+#include "energy_dwa_local_planner/common/json_writer.hpp"
+#include "energy_dwa_local_planner/common/text_file.hpp"
 #include "energy_dwa_local_planner/common/tool_main.hpp"
 #include "energy_dwa_local_planner/estimation/estimation_session.hpp"
 #include "energy_dwa_local_planner/estimation/least_squares_estimator.hpp"
@@ -271,7 +272,7 @@ int run(int argc, char** argv) {
       sums.push_back(summarise(outcomes, method, noise, [](const Outcome&) { return true; }, "all"));
       sums.push_back(summarise(outcomes, method, noise, [](const Outcome& o) { return o.config.rfind("table", 0) == 0; }, "paper"));
     }
-  std::ostringstream md, js;
+  std::ostringstream md;
   md.setf(std::ios::fixed);
   md.precision(2);
   md << "# Load estimation benchmark (`estimator_bench`)\n\n"
@@ -299,22 +300,40 @@ int run(int argc, char** argv) {
     if (o.noise == "1" && o.config.rfind("table", 0) == 0)
       md << "| " << o.config << " | " << o.method << " | " << o.true_m << " | " << 100 * o.true_rx << " | " << 100 * o.true_ry << " | " << o.est_m
          << " | " << 100 * o.est_rx << " | " << 100 * o.est_ry << " |\n";
-  js << "{\n  \"configs\": " << all.size() << ", \"timeout_s\": " << timeout << ", \"wall_s\": " << wall << ",\n  \"summary\": [\n";
-  for (std::size_t i = 0; i < sums.size(); ++i) {
-    const Summary& s = sums[i];
-    js << "    {\"method\": \"" << s.method << "\", \"noise\": \"" << s.noise << "\", \"set\": \"" << s.set << "\", \"n\": " << s.n
-       << ", \"rx_err_median_cm\": " << s.rx_med_cm << ", \"rx_err_p95_cm\": " << s.rx_p95_cm << ", \"ry_err_median_cm\": "
-       << s.ry_med_cm << ", \"ry_err_p95_cm\": " << s.ry_p95_cm << ", \"mass_err_median_kg\": " << s.m_med_kg
-       << ", \"mass_err_p95_kg\": " << s.m_p95_kg << ", \"mass_err_median_pct\": " << s.m_med_pct << ", \"mass_err_p95_pct\": "
-       << s.m_p95_pct << ", \"smape_rx_pct\": " << s.smape_rx << ", \"smape_ry_pct\": " << s.smape_ry << ", \"sign_rx_pct\": "
-       << s.sign_rx_pct << ", \"sign_ry_pct\": " << s.sign_ry_pct << ", \"rx_identified_pct\": " << s.rx_identified_pct
-       << ", \"within_2sigma_pct\": " << s.within2sigma_pct << ", \"time_median_s\": " << s.time_med_s << ", \"time_p95_s\": "
-       << s.time_p95_s << "}" << (i + 1 < sums.size() ? "," : "") << "\n";
-  }
-  js << "  ]\n}\n";
+  JsonWriter js;
+  js.beginObject()
+      .field("configs", all.size())
+      .field("timeout_s", timeout)
+      .field("wall_s", wall)
+      .key("summary")
+      .beginArray();
+  for (const Summary& s : sums)
+    js.beginObject()
+        .field("method", s.method)
+        .field("noise", s.noise)
+        .field("set", s.set)
+        .field("n", s.n)
+        .field("rx_err_median_cm", s.rx_med_cm)
+        .field("rx_err_p95_cm", s.rx_p95_cm)
+        .field("ry_err_median_cm", s.ry_med_cm)
+        .field("ry_err_p95_cm", s.ry_p95_cm)
+        .field("mass_err_median_kg", s.m_med_kg)
+        .field("mass_err_p95_kg", s.m_p95_kg)
+        .field("mass_err_median_pct", s.m_med_pct)
+        .field("mass_err_p95_pct", s.m_p95_pct)
+        .field("smape_rx_pct", s.smape_rx)
+        .field("smape_ry_pct", s.smape_ry)
+        .field("sign_rx_pct", s.sign_rx_pct)
+        .field("sign_ry_pct", s.sign_ry_pct)
+        .field("rx_identified_pct", s.rx_identified_pct)
+        .field("within_2sigma_pct", s.within2sigma_pct)
+        .field("time_median_s", s.time_med_s)
+        .field("time_p95_s", s.time_p95_s)
+        .endObject();
+  js.endArray().endObject();
   std::cout << md.str();
-  std::ofstream(out_dir + "/estimator.md") << md.str();
-  std::ofstream(out_dir + "/estimator.json") << js.str();
+  writeTextFile(out_dir + "/estimator.md", md.str(), "--out-dir");
+  writeTextFile(out_dir + "/estimator.json", js.text(), "--out-dir");
   std::fprintf(stderr, "wrote %s/estimator.{json,md}\n", out_dir.c_str());
   return 0;
 }

@@ -6,13 +6,14 @@
 // figures depend on the machine and its load, which the output states.
 #include <chrono>
 #include <cstdio>
-#include <fstream>
 #include <iostream>
+#include <sstream>
 #include <thread>
 
 #include "energy_dwa_local_planner/common/invalid_input.hpp"
+#include "energy_dwa_local_planner/common/json_writer.hpp"
+#include "energy_dwa_local_planner/common/text_file.hpp"
 #include "energy_dwa_local_planner/common/tool_main.hpp"
-#include "energy_dwa_local_planner/mission/mission_report.hpp"
 #include "energy_dwa_local_planner/mission/mission_runner.hpp"
 
 namespace edwa {
@@ -49,16 +50,23 @@ int run(int argc, char** argv) {
               sc.name.c_str(), planner.vx_samples, planner.vth_samples, planner.sim_time, planner.sim_dt,
               planner.use_dwa ? "dynamic window" : "reachable window", std::thread::hardware_concurrency());
   std::printf("%-26s %8s %10s %10s %10s %8s\n", "case", "cycles", "median ms", "p99 ms", "max ms", "mission");
-  std::ostringstream js, md;
-  js << "{\n  \"world\": " << jsonQuoted(sc.name) << ", \"vx_samples\": " << planner.vx_samples
-     << ", \"vth_samples\": " << planner.vth_samples << ", \"sim_time\": " << planner.sim_time
-     << ", \"sim_dt\": " << planner.sim_dt << ", \"energy_scale\": " << delta << ",\n  \"cases\": [";
+  std::ostringstream md;
+  JsonWriter js;
+  js.beginObject()
+      .field("world", sc.name)
+      .field("vx_samples", planner.vx_samples)
+      .field("vth_samples", planner.vth_samples)
+      .field("sim_time", planner.sim_time)
+      .field("sim_dt", planner.sim_dt)
+      .field("use_dwa", planner.use_dwa)
+      .field("energy_scale", delta)
+      .key("cases")
+      .beginArray();
   md << "# planner_bench\n\nOne planning cycle (DwaPlanner::computeVelocity, one thread) over the " << sc.name
      << " mission on the simulator, lidar obstacles in the LocalGrid; " << planner.vx_samples << " x "
      << planner.vth_samples << " samples, sim_time " << planner.sim_time << " s, sim_dt " << planner.sim_dt
      << " s. Target: median <= 2 ms with the MLP energy critic.\n\n"
      << "| case | cycles | median [ms] | p99 [ms] | max [ms] | mission |\n|---|---:|---:|---:|---:|---|\n";
-  bool first = true;
   for (const Case& c : cases) {
     MissionResult m;
     std::string status;
@@ -70,18 +78,22 @@ int run(int argc, char** argv) {
     }
     std::printf("%-26s %8zu %10.3f %10.3f %10.3f  %s\n", c.name.c_str(), m.planner_cycles, m.planner_cycle_median_ms,
                 m.planner_cycle_p99_ms, m.planner_cycle_max_ms, status.c_str());
-    js << (first ? "\n" : ",\n") << "    {\"case\": " << jsonQuoted(c.name) << ", \"cycles\": " << m.planner_cycles
-       << ", \"median_ms\": " << m.planner_cycle_median_ms << ", \"p99_ms\": " << m.planner_cycle_p99_ms
-       << ", \"max_ms\": " << m.planner_cycle_max_ms << ", \"status\": " << jsonQuoted(status) << "}";
+    js.beginObject()
+        .field("case", c.name)
+        .field("cycles", m.planner_cycles)
+        .field("median_ms", m.planner_cycle_median_ms)
+        .field("p99_ms", m.planner_cycle_p99_ms)
+        .field("max_ms", m.planner_cycle_max_ms)
+        .field("status", status)
+        .endObject();
     md << "| " << c.name << " | " << m.planner_cycles << " | " << m.planner_cycle_median_ms << " | "
        << m.planner_cycle_p99_ms << " | " << m.planner_cycle_max_ms << " | " << status << " |\n";
-    first = false;
   }
-  js << "\n  ]\n}\n";
-  md << "\nFor scale (issue 6): ROS's dwa_local_planner critic set needs about 18 ms per cycle for the same "
-        "sample count and horizon on this kind of machine.\n";
-  std::ofstream(out_dir + "/planner_bench.json") << js.str();
-  std::ofstream(out_dir + "/planner_bench.md") << md.str();
+  js.endArray().endObject();
+  md << "\nFor scale, issue 6 says ROS's dwa_local_planner critic set needs about 18 ms per cycle for the same "
+        "sample count and horizon on this kind of machine (not measured here: Debian has no dwa_local_planner).\n";
+  writeTextFile(out_dir + "/planner_bench.json", js.text(), "--out-dir");
+  writeTextFile(out_dir + "/planner_bench.md", md.str(), "--out-dir");
   std::printf("wrote %s/planner_bench.{json,md}\n", out_dir.c_str());
   return 0;
 }

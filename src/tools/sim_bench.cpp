@@ -7,7 +7,6 @@
 #include <chrono>
 #include <cmath>
 #include <cstdio>
-#include <fstream>
 #include <iostream>
 #include <sstream>
 #include <string>
@@ -15,6 +14,8 @@
 #include <yaml-cpp/yaml.h>
 
 #include "energy_dwa_local_planner/common/invalid_input.hpp"
+#include "energy_dwa_local_planner/common/json_writer.hpp"
+#include "energy_dwa_local_planner/common/text_file.hpp"
 #include "energy_dwa_local_planner/sim/pure_pursuit.hpp"
 #include "energy_dwa_local_planner/sim/sgv_simulator.hpp"
 
@@ -117,7 +118,8 @@ int run(int argc, char** argv) {
   SgvSimulator sim(sgv, quiet, sgv.vehicle(sc.vehicle), map, {});
   const std::vector<SectionRun> runs = driveRoute(sim, sc, 0.6);
   const YAML::Node table2 = YAML::LoadFile(std::string(EDWA_SOURCE_DIR) + "/reference/paper_tables.json")["table2_simulation_mission"]["rows"];
-  std::ostringstream md, js;
+  std::ostringstream md;
+  JsonWriter js;
   md << "# Simulator benchmark (`sim_bench`)\n\n"
      << "Speed, warehouse world headless on one core: **" << std::fixed;
   md.precision(1);
@@ -126,8 +128,16 @@ int run(int argc, char** argv) {
      << "Energy at a steady 0.6 m/s along the warehouse route with Table 2's load on each section (pure pursuit, "
         "no unexpected obstacles), `dc_motor` power model:\n\n"
      << "| section | mass kg | distance m | time s | energy J | J/m | paper E0 J/m | collisions |\n|---|---|---|---|---|---|---|---|\n";
-  js << "{\n  \"speed\": {\"lidar_on_x_real_time\": " << on << ", \"lidar_off_x_real_time\": " << off
-     << ", \"sim_seconds\": " << seconds << ", \"rays\": " << params.lidar.rays << "},\n  \"route_0_6_mps\": [\n";
+  js.beginObject()
+      .key("speed")
+      .beginObject()
+      .field("lidar_on_x_real_time", on)
+      .field("lidar_off_x_real_time", off)
+      .field("sim_seconds", seconds)
+      .field("rays", params.lidar.rays)
+      .endObject()
+      .key("route_0_6_mps")
+      .beginArray();
   double dist = 0, energy = 0, time = 0, paper_e = 0, paper_d = 0;
   std::printf("energy: warehouse route at 0.6 m/s with Table 2's loads\n");
   for (std::size_t k = 0; k < runs.size(); ++k) {
@@ -144,10 +154,17 @@ int run(int argc, char** argv) {
     md << r.energy_j << " | ";
     md.precision(1);
     md << r.energy_j / r.distance_m << " | " << paper_jpm << " | " << r.collisions << " |\n";
-    js << "    {\"section\": \"" << r.name << "\", \"mass_kg\": " << r.mass_kg << ", \"distance_m\": " << r.distance_m
-       << ", \"time_s\": " << r.time_s << ", \"energy_j\": " << r.energy_j << ", \"energy_right_j\": "
-       << r.energy_motor_j.right << ", \"energy_left_j\": " << r.energy_motor_j.left << ", \"reached\": "
-       << (r.reached ? "true" : "false") << ", \"collisions\": " << r.collisions << "}" << (k + 1 < runs.size() ? "," : "") << "\n";
+    js.beginObject()
+        .field("section", r.name)
+        .field("mass_kg", r.mass_kg)
+        .field("distance_m", r.distance_m)
+        .field("time_s", r.time_s)
+        .field("energy_j", r.energy_j)
+        .field("energy_right_j", r.energy_motor_j.right)
+        .field("energy_left_j", r.energy_motor_j.left)
+        .field("reached", r.reached)
+        .field("collisions", r.collisions)
+        .endObject();
     dist += r.distance_m, energy += r.energy_j, time += r.time_s;
   }
   std::printf("  total: %.1f m, %.0f s, %.0f J = %.1f J/m (paper Table 2 E0: %.0f J / %.1f m = %.1f J/m)\n", dist, time,
@@ -157,10 +174,18 @@ int run(int argc, char** argv) {
   md << energy << " | ";
   md.precision(1);
   md << energy / dist << " | " << paper_e / paper_d << " | |\n";
-  js << "  ],\n  \"route_total\": {\"distance_m\": " << dist << ", \"time_s\": " << time << ", \"energy_j\": " << energy
-     << ", \"j_per_m\": " << energy / dist << ", \"paper_e0_j_per_m\": " << paper_e / paper_d << "}\n}\n";
-  std::ofstream(out_dir + "/sim_bench.md") << md.str();
-  std::ofstream(out_dir + "/sim_bench.json") << js.str();
+  js.endArray()
+      .key("route_total")
+      .beginObject()
+      .field("distance_m", dist)
+      .field("time_s", time)
+      .field("energy_j", energy)
+      .field("j_per_m", energy / dist)
+      .field("paper_e0_j_per_m", paper_e / paper_d)
+      .endObject()
+      .endObject();
+  writeTextFile(out_dir + "/sim_bench.md", md.str(), "--out-dir");
+  writeTextFile(out_dir + "/sim_bench.json", js.text(), "--out-dir");
   std::printf("wrote %s/sim_bench.{json,md}\n", out_dir.c_str());
   return 0;
 }

@@ -6,8 +6,11 @@
 #include <fstream>
 
 #include <gtest/gtest.h>
+#include <yaml-cpp/yaml.h>
 
 #include "../support/test_config.hpp"
+#include "energy_dwa_local_planner/common/invalid_input.hpp"
+#include "energy_dwa_local_planner/mission/mission_report.hpp"
 #include "energy_dwa_local_planner/mission/mission_runner.hpp"
 #include "energy_dwa_local_planner/planning/dwa_planner.hpp"
 #include "energy_dwa_local_planner/planning/torque_predictor_factory.hpp"
@@ -131,6 +134,56 @@ TEST(MissionRunner, WheelsRollWithoutSlipThroughTheSectionDReplay) {
   }
   EXPECT_LT(worst, 0.5) << "a wheel slipped by " << worst << " rad/s at t = " << worst_t << " s";
   EXPECT_EQ(sim.collisions().events, 0);
+}
+
+// The report writer: the JSON that scripts/mission_report.py reads holds every run and section
+// with escaped text and null for numbers JSON cannot hold; a folder that does not exist is an
+// error naming the stem.
+TEST(MissionReportWriter, WritesEveryRunAndSectionAsValidJson) {
+  Scenario sc;
+  sc.name = "hall \"B\"";
+  sc.sections.push_back({});
+  sc.sections[0].name = "a";
+  MissionResult run;
+  run.variant = {"E", 3.0, EnergyPredictor::kPhysics, LoadKnowledge::kEstimated};
+  run.seed = 7;
+  SectionResult s;
+  s.name = "a", s.from = "P0", s.to = "P1", s.energy_j = 1234.5, s.success = false;
+  s.reason = "no valid trajectory for 10 s\nthen gave up";
+  s.est_mass_kg = std::nan("");
+  run.sections = {s, s};
+  run.trace.push_back({0.1f, 1.0f, 2.0f, 0.5f, 0.0f, 10.0f, 11.0f, 0});
+  const std::string stem = ::testing::TempDir() + "edwa_report_test";
+  {
+    MissionReportWriter w(stem, sc, 3.0, 1, "dc_motor");
+    w.add(run, true);
+    run.variant.name = "E0";
+    w.add(run, false);
+    w.close(12.5);
+  }
+  const YAML::Node doc = YAML::LoadFile(stem + ".json");
+  EXPECT_EQ(doc["world"].as<std::string>(), "hall \"B\"");
+  ASSERT_EQ(doc["runs"].size(), 2u);
+  EXPECT_EQ(doc["runs"][1]["variant"].as<std::string>(), "E0");
+  EXPECT_EQ(doc["runs"][0]["seed"].as<int>(), 7);
+  ASSERT_EQ(doc["runs"][0]["sections"].size(), 2u);
+  const YAML::Node sec = doc["runs"][0]["sections"][1];
+  EXPECT_DOUBLE_EQ(sec["energy_j"].as<double>(), 1234.5);
+  EXPECT_FALSE(sec["success"].as<bool>());
+  EXPECT_EQ(sec["reason"].as<std::string>(), s.reason);
+  EXPECT_TRUE(sec["est_mass_kg"].IsNull());
+  EXPECT_DOUBLE_EQ(doc["wall_s"].as<double>(), 12.5);
+  std::ifstream trace(stem + "_trace.csv");
+  std::string header, line;
+  std::getline(trace, header);
+  std::getline(trace, line);
+  EXPECT_EQ(line, "E,a,0.1,1,2,0.5,0,10,11");
+  try {
+    MissionReportWriter("/nonexistent-folder/report", sc, 3.0, 1, "dc_motor");
+    ADD_FAILURE() << "no error for a folder that does not exist";
+  } catch (const InvalidInput& e) {
+    EXPECT_NE(std::string(e.what()).find("/nonexistent-folder/report"), std::string::npos) << e.what();
+  }
 }
 
 }  // namespace

@@ -9,7 +9,7 @@
 #include <string>
 
 #include "energy_dwa_local_planner/learning/dataset.hpp"
-#include "energy_dwa_local_planner/learning/json_writer.hpp"
+#include "energy_dwa_local_planner/common/json_writer.hpp"
 
 namespace edwa {
 

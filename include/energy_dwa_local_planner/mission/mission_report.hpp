@@ -6,15 +6,12 @@
 #pragma once
 
 #include <fstream>
-#include <sstream>
 #include <string>
 
+#include "energy_dwa_local_planner/common/json_writer.hpp"
 #include "energy_dwa_local_planner/mission/mission_runner.hpp"
 
 namespace edwa {
-
-// A string as a JSON string literal (quotes and backslashes escaped).
-std::string jsonQuoted(const std::string& s);
 
 class MissionReportWriter {
  public:
@@ -30,8 +27,7 @@ class MissionReportWriter {
   std::string stem_;
   Scenario scenario_;
   std::ofstream trace_;
-  std::ostringstream js_;
-  bool first_run_ = true;
+  JsonWriter js_;
 };
 
 }  // namespace edwa

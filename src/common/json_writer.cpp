@@ -1,4 +1,4 @@
-#include "energy_dwa_local_planner/learning/json_writer.hpp"
+#include "energy_dwa_local_planner/common/json_writer.hpp"
 
 #include <cmath>
 #include <cstdio>
