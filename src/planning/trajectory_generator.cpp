@@ -69,19 +69,23 @@ void TrajectoryGenerator::generate(const Pose2D& pose, const BodyVelocity& u0, R
   const float fdt = static_cast<float>(dt);
   // Mean velocity over step k of u(t) = u0 + a min(t, T): with G(t) = ∫0^t min(s, T) ds
   // (t²/2 before T, T t − T²/2 after), the mean is u0 + a (G(t1) − G(t0)) / dt.
+  // G(t) = m (t − m/2) with m = min(t, T) covers both cases without a branch. Every expression in
+  // this loop is branch-free, so Eigen vectorises it (sin and cos included).
   const auto ramp = out.ramp_s;
   for (int k = 0; k < ns; ++k) {
     const float t0 = k * fdt, t1 = (k + 1) * fdt;
-    const auto g0 = (ramp >= t0).select(Eigen::ArrayXf::Constant(nb, 0.5f * t0 * t0), ramp * t0 - 0.5f * ramp * ramp);
-    const auto g1 = (ramp >= t1).select(Eigen::ArrayXf::Constant(nb, 0.5f * t1 * t1), ramp * t1 - 0.5f * ramp * ramp);
-    const auto reached = (g1 - g0) / fdt;  // mean of min(t, T) over the step
+    const auto m0 = ramp.min(t0), m1 = ramp.min(t1);
+    const auto reached = (m1 * (t1 - 0.5f * m1) - m0 * (t0 - 0.5f * m0)) / fdt;  // mean of min(t, T) over the step
     out.v.col(k) = v0 + out.v_accel * reached;
     out.w.col(k) = w0 + out.w_accel * reached;
     // Exact circular arc over the step: Δx = v/ω (sin(θ+ωdt) − sin θ), Δy = −v/ω (cos(θ+ωdt) − cos θ);
-    // written with the chord so that ω → 0 needs no special case: chord = v dt sinc(ω dt / 2).
+    // written with the chord so that ω → 0 needs no special case: chord = v dt sinc(ω dt / 2), with
+    // sinc(x) = sin(x)/x by its series to x⁸: below 3e-8 relative for |x| ≤ 1 (|ω dt| ≤ 2 rad per
+    // step, far beyond any yaw rate the limits allow), exact in float for the usual |x| < 0.1.
     const auto th = out.yaw.col(k);
     const auto half = 0.5f * out.w.col(k) * fdt;
-    const auto sinc = (half.abs() < 1e-4f).select(1.0f - half * half / 6.0f, half.sin() / half);
+    const auto x2 = half * half;
+    const auto sinc = 1.0f - x2 * (1.0f / 6 - x2 * (1.0f / 120 - x2 * (1.0f / 5040 - x2 * (1.0f / 362880))));
     const auto chord = out.v.col(k) * fdt * sinc;
     const auto mid = th + half;
     out.x.col(k + 1) = out.x.col(k) + chord * mid.cos();
