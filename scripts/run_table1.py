@@ -7,8 +7,11 @@ Steps (each skipped when its output exists, unless --force):
   2. scripts/train.py for MLP and LSTM x model 1, 2 x paper, extended features x noise 1, 2, 3
      (MLP also at the stress level, and model 2 with extended features + i_z as an extra row)
      ->  OUT/runs/<method>_model<k>_<features>_noise<T>.json (+ _model.json for MLPs)
-  3. --install: copy the MLP noise-1 models into models/ (model{1,2}_{paper,extended}.json with
-     their metrics) and their golden vectors into test/data/
+  3. --install: for each of the four default models (MLP, noise 1, models 1 and 2, paper and
+     extended features) train --install-seeds more initialisations (seeds 2, 3, ...) on the same
+     split as seed 1 (OUT/runs/seeds/), and copy the one with the lowest validation loss into
+     models/ (model{1,2}_{paper,extended}.json with its metrics) and its golden vectors into
+     test/data/. Table 1 itself reports seed 1 throughout.
   4. scripts/table1_report.py  ->  report/table1.{json,md,png}
 
 Runs one job at a time under `nice`, torch on one thread (the machine is shared).
@@ -57,6 +60,8 @@ def main() -> int:
     p.add_argument("--lstm-epoch-samples", type=int, default=50000)
     p.add_argument("--force", action="store_true", help="redo steps whose outputs exist")
     p.add_argument("--install", action="store_true", help="install the MLP noise-1 models as the defaults")
+    p.add_argument("--install-seeds", type=int, default=3,
+                   help="initialisations tried per default model; the lowest validation loss is installed")
     p.add_argument("--no-report", action="store_true")
     args = p.parse_args()
 
@@ -102,17 +107,40 @@ def main() -> int:
         run(cmd, runs / f"{stem}.log")
 
     if args.install:
+        seeds_dir = runs / "seeds"
+        seeds_dir.mkdir(exist_ok=True)
         for model in ("1", "2"):
             for features in ("paper", "extended"):
                 stem = f"mlp_model{model}_{features}_noise1"
                 name = f"model{model}_{features}"
-                doc = json.loads((runs / f"{stem}_model.json").read_text())
+                # Candidates: seed 1 from Table 1, then more initialisations on seed 1's split, so that
+                # their validation losses are measured on the same episodes.
+                candidates = [(runs / f"{stem}.json", runs / f"{stem}_model.json", runs / f"{stem}_golden.json")]
+                for seed in range(2, args.install_seeds + 1):
+                    base = seeds_dir / f"{stem}_seed{seed}"
+                    files = (base.with_suffix(".json"), pathlib.Path(f"{base}_model.json"), pathlib.Path(f"{base}_golden.json"))
+                    if args.force or not files[0].exists():
+                        run([PY, str(ROOT / "scripts/train.py"), "--data", str(data / "sim_noise1.json"), "--model", model,
+                             "--features", features, "--method", "mlp", "--seed", str(seed), "--split-seed", str(args.seed),
+                             "--name", name, "--epochs", str(args.mlp_epochs), "--patience", "15",
+                             "--out-metrics", str(files[0]), "--out-model", str(files[1]), "--golden", str(files[2])],
+                            pathlib.Path(f"{base}.log"))
+                    candidates.append(files)
+                losses = [min(e["val_loss"] for e in json.loads(c[0].read_text())["history"]) for c in candidates]
+                best = min(range(len(candidates)), key=lambda i: losses[i])
+                log(f"{name}: validation losses " + ", ".join(f"seed {i + 1} {l:.5f}" for i, l in enumerate(losses)) +
+                    f": installing seed {best + 1}")
+                metrics_path, model_path, golden_path = candidates[best]
+                doc = json.loads(model_path.read_text())
                 doc["metrics"]["metrics_file"] = f"{name}.metrics.json"
                 (ROOT / "models" / f"{name}.json").write_text(json.dumps(doc, separators=(", ", ": ")) + "\n")
-                metrics = json.loads((runs / f"{stem}.json").read_text())
+                metrics = json.loads(metrics_path.read_text())
                 metrics["data"] = f".build/table1/data/{pathlib.Path(metrics['data']).name}"
+                metrics["selection"] = {"validation_losses_by_seed": {str(i + 1): l for i, l in enumerate(losses)},
+                                        "installed_seed": best + 1,
+                                        "rule": "lowest validation loss among the seeds, all on the split of seed 1"}
                 (ROOT / "models" / f"{name}.metrics.json").write_text(json.dumps(metrics, indent=1) + "\n")
-                golden = json.loads((runs / f"{stem}_golden.json").read_text())
+                golden = json.loads(golden_path.read_text())
                 golden["model"] = f"models/{name}.json"
                 (ROOT / "test" / "data" / f"golden_{name}.json").write_text(json.dumps(golden, separators=(",", ":")) + "\n")
                 log(f"installed models/{name}.json, its metrics and test/data/golden_{name}.json")

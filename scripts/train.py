@@ -197,7 +197,9 @@ def main() -> int:
                    help="training samples drawn (without replacement) per epoch; default all (LSTM: 60000)")
     p.add_argument("--window", type=int, default=10, help="LSTM window, samples (10 = 0.2 s at 50 Hz)")
     p.add_argument("--max-minutes", type=float, default=None, help="stop training after this wall time")
-    p.add_argument("--seed", type=int, default=1)
+    p.add_argument("--seed", type=int, default=1, help="seed of the weights' initialisation and the batch order")
+    p.add_argument("--split-seed", type=int, default=None,
+                   help="seed of the split by episode (default: --seed); fix it to compare seeds on one validation set")
     p.add_argument("--threads", type=int, default=1, help="torch threads (default 1: the machine is shared)")
     args = p.parse_args()
 
@@ -233,7 +235,8 @@ def main() -> int:
         raise SystemExit(f"{args.data}: no column(s) {missing}")
     x_all = np.stack([cols[c] for c in inputs], axis=1).astype(np.float32)
     y_all = np.stack([cols[c] for c in outputs], axis=1).astype(np.float32)
-    masks = split_by_episode(episode, args.seed)
+    split_seed = args.seed if args.split_seed is None else args.split_seed
+    masks = split_by_episode(episode, split_seed)
     window = args.window if lstm else 1
     pos = position_in_episode(episode)
     scored = pos >= args.window - 1  # common test subset for MLP and LSTM (same --window)
@@ -337,11 +340,12 @@ def main() -> int:
     noise = meta.get("noise", {}).get("type", "?")
     training = {"data_hash": "sha256:" + meta["sha256"], "data_file": str(args.data.name), "source": src,
                 "noise": noise, "noise_definition": meta.get("noise", {}).get("definition", ""),
-                "feature_set": args.features, "method": args.method, "seed": args.seed, "epochs": len(history),
+                "feature_set": args.features, "method": args.method, "seed": args.seed, "split_seed": split_seed,
+                "epochs": len(history),
                 "best_epoch": best_epoch, "stopped": stopped, "optimizer": f"Adam lr {args.lr}, halved on plateaus",
                 "loss": "MSE on standardised outputs", "batch_size": batch,
                 "epoch_samples": int(epoch_samples or len(idx["train"])),
-                "split": "by episode 70/15/15 (seeded)", "framework": f"torch {torch.__version__}"}
+                "split": f"by episode 70/15/15 (seed {split_seed})", "best_val_loss": best_val, "framework": f"torch {torch.__version__}"}
     if lstm:
         training["window_samples"] = args.window
     metrics = {

@@ -34,6 +34,7 @@ void ProfileParams::validate(const std::string& prefix) const {
   requireNonNegative(max_reverse_mps, prefix + ".max_reverse_mps");
   requirePositive(max_omega_rps, prefix + ".max_omega_rps");
   requireInRange(reverse_probability, 0.0, 1.0, prefix + ".reverse_probability");
+  requireInRange(straight_probability, 0.0, 1.0, prefix + ".straight_probability");
 }
 
 std::vector<BodyVelocity> randomReferenceProfile(double duration_s, double rate_hz, const ProfileParams& p,
@@ -66,6 +67,8 @@ std::vector<BodyVelocity> randomReferenceProfile(double duration_s, double rate_
       target.omega_rps = (uniform(rng, 0.0, 1.0) < 0.5 ? -1.0 : 1.0) * uniform(rng, 0.3, 1.0) * p.max_omega_rps;
     } else if (kind == Segment::kStop) {
       target = {};
+    } else if (uniform(rng, 0.0, 1.0) < p.straight_probability) {  // a straight step or ramp
+      target.omega_rps = 0.0;
     }
     for (std::size_t i = 0; i < steps && out.size() < n; ++i) {
       const double t = i * dt;
@@ -86,14 +89,15 @@ std::vector<BodyVelocity> randomReferenceProfile(double duration_s, double rate_
 }
 
 std::string describeProfiles(const ProfileParams& p) {
-  char buf[600];
+  char buf[800];
   std::snprintf(buf, sizeof(buf),
                 "chains of segments (step 25 %%, ramp 20 %%, sine 20 %%, turn 20 %%, stop 15 %%), 1-5 s each (stops "
                 "0.5-2 s): steps to random targets, linear ramps, sines at 0.1-1 Hz, arcs at 0.1-0.8 x max v with "
-                "0.3-1 x max omega or turns in place, stops. v in [-%.3g, %.3g] m/s (reverse with probability %.2g "
-                "per segment), omega in [-%.3g, %.3g] rad/s; the controller's reference follows these commands at the "
-                "acceleration limits.",
-                p.max_reverse_mps, p.max_v_mps, p.reverse_probability, p.max_omega_rps, p.max_omega_rps);
+                "0.3-1 x max omega or turns in place, stops; a step or ramp is straight (omega 0) with probability "
+                "%.2g. v in [-%.3g, %.3g] m/s (reverse with probability %.2g per segment), omega in [-%.3g, %.3g] "
+                "rad/s; the controller's reference follows these commands at the acceleration limits.",
+                p.straight_probability, p.max_reverse_mps, p.max_v_mps, p.reverse_probability, p.max_omega_rps,
+                p.max_omega_rps);
   return buf;
 }
 

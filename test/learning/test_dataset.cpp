@@ -20,6 +20,7 @@
 #include "energy_dwa_local_planner/learning/dataset_file.hpp"
 #include "energy_dwa_local_planner/learning/episode_generator.hpp"
 #include "energy_dwa_local_planner/learning/model_source.hpp"
+#include "energy_dwa_local_planner/learning/reference_shaper.hpp"
 #include "energy_dwa_local_planner/learning/sim_source.hpp"
 #include "energy_dwa_local_planner/sim/sim_params.hpp"
 
@@ -117,7 +118,7 @@ TEST(ReferenceProfile, StaysWithinTheVelocityLimitsAndCoversThem) {
   std::mt19937_64 rng(5);
   const ProfileParams p;
   double v_max = -1, v_min = 1, w_max = 0;
-  int stops = 0;
+  int stops = 0, straight = 0, total = 0;
   for (int e = 0; e < 50; ++e) {
     const std::vector<BodyVelocity> prof = randomReferenceProfile(20.0, 50.0, p, rng);
     ASSERT_EQ(prof.size(), 1000u);
@@ -127,12 +128,24 @@ TEST(ReferenceProfile, StaysWithinTheVelocityLimitsAndCoversThem) {
       ASSERT_LE(std::abs(u.omega_rps), 1.0);
       v_max = std::max(v_max, u.v_mps), v_min = std::min(v_min, u.v_mps), w_max = std::max(w_max, std::abs(u.omega_rps));
       stops += u.v_mps == 0.0 && u.omega_rps == 0.0;
+      straight += u.v_mps != 0.0 && u.omega_rps == 0.0;
+      ++total;
     }
   }
   EXPECT_GT(v_max, 0.9);
   EXPECT_LT(v_min, -0.2);
   EXPECT_GT(w_max, 0.9);
   EXPECT_GT(stops, 500);
+  // Straight driving (the SGV's most common motion): half the steps and ramps, 45 % of segments.
+  std::printf("straight driving in %.1f %% of the commands\n", 100.0 * straight / total);
+  EXPECT_GT(straight, total / 10);
+  ProfileParams never = p;
+  never.straight_probability = 0.0;
+  int straight_never = 0;
+  for (int e = 0; e < 10; ++e)
+    for (const BodyVelocity& u : randomReferenceProfile(20.0, 50.0, never, rng))
+      straight_never += u.v_mps != 0.0 && u.omega_rps == 0.0;
+  EXPECT_LT(straight_never, total / 50);
 }
 
 // The model source is eq. 6 itself: the recorded torques are what KineticModel::inverse needs for
@@ -148,7 +161,10 @@ TEST(ModelSource, RecordedTorquesAreTheInverseDynamicsOfTheRecordedMotion) {
                            Resistance::fromStaticLoads(cfg().resistance, cfg().vehicle(), load.loaded.inertial));
   const double dt = 0.02;
   double err2 = 0.0, tau2 = 0.0, track2 = 0.0;
+  // The controller follows the commands as shaped at the acceleration limits (a step is a ramp).
+  ReferenceShaper shaper{simParams().control.accel_limit_mps2, simParams().control.angular_accel_limit_rps2, {}, {}};
   for (std::size_t k = 0; k + 1 < e.ticks(); ++k) {
+    shaper.step(cmd[k], dt);
     EXPECT_LE(std::abs(e.tau_r_nm[k]), 20.0);
     EXPECT_LE(std::abs(e.tau_l_nm[k]), 20.0);
     const BodyVelocity mid{0.5 * (e.v_mps[k] + e.v_mps[k + 1]), 0.5 * (e.omega_rps[k] + e.omega_rps[k + 1])};
@@ -156,13 +172,13 @@ TEST(ModelSource, RecordedTorquesAreTheInverseDynamicsOfTheRecordedMotion) {
     const WheelPair tau = model.inverse(mid, a);
     err2 += std::pow(tau.right - e.tau_r_nm[k], 2) + std::pow(tau.left - e.tau_l_nm[k], 2);
     tau2 += std::pow(e.tau_r_nm[k], 2) + std::pow(e.tau_l_nm[k], 2);
-    track2 += std::pow(e.v_mps[k] - cmd[k].v_mps, 2);
+    track2 += std::pow(e.v_mps[k + 1] - shaper.reference.v_mps, 2);
   }
   const double n = 2.0 * (e.ticks() - 1);
   std::cout << "torque rms " << std::sqrt(tau2 / n) << " N*m, inverse-dynamics mismatch rms "
             << std::sqrt(err2 / n) << " N*m, v tracking rms " << std::sqrt(track2 / (n / 2)) << " m/s\n";
   EXPECT_LT(std::sqrt(err2 / n), 0.02 * std::sqrt(tau2 / n) + 0.01);
-  EXPECT_LT(std::sqrt(track2 / (n / 2)), 0.15);  // the controller follows the (shaped) commands
+  EXPECT_LT(std::sqrt(track2 / (n / 2)), 0.05);  // the controller follows the shaped commands
 }
 
 TEST(SimSource, RecordsEncoderVelocitiesAndAppliedTorquesThatFollowTheCommands) {
