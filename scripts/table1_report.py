@@ -40,6 +40,18 @@ def load_runs(runs: pathlib.Path) -> list[dict[str, Any]]:
     return rows
 
 
+def expected_stems() -> list[str]:
+    """Every run scripts/run_table1.py makes by default (the LSTM skips the stress level)."""
+    stems = []
+    for method in ("mlp", "lstm"):
+        for model in ("1", "2"):
+            for features in ("paper", "extended"):
+                for noise in NOISES:
+                    if not (method == "lstm" and noise == "stress"):
+                        stems.append(f"{method}_model{model}_{features}_noise{noise}")
+    return stems + [f"mlp_model2_extended_iz_noise{n}" for n in NOISES]
+
+
 def paper_value(paper: dict, method: str, model: int, output: str, kind: str, noise: str) -> float | None:
     if noise not in ("1", "2", "3"):
         return None
@@ -156,6 +168,9 @@ def markdown(doc: dict[str, Any]) -> str:
              "Torques are scored against the measured (noisy) torques, as a dataset's user can, and against "
              "the clean ones (\"vs clean\"); the measured torques themselves carry noise of the RMSE given in "
              "the last column, a floor for the first score.", ""]
+    if doc.get("not_run"):
+        lines += ["**Not in this table** (not run for this report): " + ", ".join(f"`{x}`" for x in doc["not_run"]) +
+                  ".", ""]
 
     def section(model: int, title: str, outs: list[str]) -> None:
         lines.append(f"## {title}")
@@ -339,6 +354,8 @@ def main() -> int:
     paper = json.loads(args.paper.read_text())
     doc = build(rows, paper)
     doc["setup"] = setup_info(rows)
+    present = {f"{r['method']}_model{r['model']}_{r['features']}_noise{r['noise']}" for r in rows}
+    doc["not_run"] = [x for x in expected_stems() if x not in present]
     doc["goals"] = goals(doc["rows"])
     doc["notes"] = notes(doc)
     doc["paper_table1"] = paper["table1_parameter_estimation"]
