@@ -301,7 +301,7 @@ def notes(doc: dict[str, Any]) -> list[str]:
             f"{fmt(o['r_x']['rmse_predicting_train_mean'])} / {fmt(o['r_y']['rmse_predicting_train_mean'])} m for "
             "predicting the training mean. One sample of (v, ω, τ) does not determine the CoM: r_y shows only "
             "while accelerating, r_x only while turning at speed (eq. 6), and most samples do neither. Our "
-            "RMSE is below the paper's only because our loads (1-5 containers or 0-100 kg on an 82 kg "
+            "RMSE comes near or below the paper's although the model barely beats the mean, because our loads (1-5 containers or 0-100 kg on an 82 kg "
             "vehicle, CoM_g within ±0.25 m) spread the CoM less than the paper's range; SMAPE is large "
             "because r_x and r_y are often near zero. Averaging over an episode helps (per-episode mean "
             f"error {fmt(oe['r_x']['episode_mean_estimate_abs_error_cm']['mean'], 2)} / "
