@@ -53,26 +53,19 @@ void DwaPlanner::buildCritics() {
 }
 
 void DwaPlanner::reconfigure(const PlannerParams& params) {
-  params.validate();  // throws before anything changes
-  // Take the predictor (and its load) back from the energy critic; rebuild everything around it.
-  predictor_ = energy_->releasePredictor();
-  params_ = params;
-  generator_.reconfigure(params_);
-  footprint_ = Footprint::fromVehicle(vehicle_, params_.footprint_padding);
-  rollouts_.resize(params_.batchSize(), params_.steps());
-  buildCritics();
+  params.validate();  // throws before the predictor (and its load) is taken back from the energy critic
+  reconfigure(params, energy_->releasePredictor());
 }
 
 void DwaPlanner::reconfigure(const PlannerParams& params, std::unique_ptr<TorquePredictor> predictor) {
   params.validate();  // throws before anything changes
   if (!predictor) throw InvalidInput("predictor", "null", "a torque predictor");
-  energy_->releasePredictor();  // the old one goes
   predictor_ = std::move(predictor);
   params_ = params;
   generator_.reconfigure(params_);
   footprint_ = Footprint::fromVehicle(vehicle_, params_.footprint_padding);
   rollouts_.resize(params_.batchSize(), params_.steps());
-  buildCritics();  // the new energy critic gives the predictor the load at its next prepare()
+  buildCritics();  // the old energy critic goes (with a replaced predictor); the new one gets the load at prepare()
 }
 
 const Critic* DwaPlanner::critic(const std::string& name) const {
