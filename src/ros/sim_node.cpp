@@ -50,6 +50,11 @@ SimNode::SimNode(ros::NodeHandle& nh, ros::NodeHandle& pnh) : nh_(nh), pnh_(pnh)
 
   realtime_factor_ = param<double>(pnh_, "realtime_factor", 1.0);
   requireNonNegative(realtime_factor_, "~realtime_factor");
+  command_sync_ = param<bool>(pnh_, "command_sync", false);
+  command_period_s_ = param<double>(pnh_, "command_period_s", 0.05);
+  requireInRange(command_period_s_, 0.005, 1.0, "~command_period_s");
+  command_sync_timeout_s_ = param<double>(pnh_, "command_sync_timeout_s", 1.0);
+  requireInRange(command_sync_timeout_s_, 0.01, 60.0, "~command_sync_timeout_s");
   auto_stations_ = param<bool>(pnh_, "auto_stations", true);
   station_tolerance_m_ = param<double>(pnh_, "station_tolerance_m", 0.35);
   requirePositive(station_tolerance_m_, "~station_tolerance_m");
@@ -80,9 +85,10 @@ SimNode::SimNode(ros::NodeHandle& nh, ros::NodeHandle& pnh) : nh_(nh), pnh_(pnh)
   publishMap();
   publishStaticTransforms();
   restart();
-  ROS_INFO("sim_node: world '%s' (%s), %zu sections, controller %s, lidar %s, realtime factor %g",
+  ROS_INFO("sim_node: world '%s' (%s), %zu sections, controller %s, lidar %s, realtime factor %g%s",
            scenario_.name.c_str(), scenario_.path.c_str(), scenario_.sections.size(), sim_->controllerName(),
-           sim_->lidarEnabled() ? "on" : "off", realtime_factor_);
+           sim_->lidarEnabled() ? "on" : "off", realtime_factor_,
+           command_sync_ ? (", command sync every " + formatNumber(command_period_s_) + " s").c_str() : "");
 }
 
 SimNode::~SimNode() = default;
@@ -91,6 +97,8 @@ void SimNode::restart() {
   // ROS time must not run backwards: the simulator's clock restarts at 0, ours carries on.
   time_offset_s_ += sim_->time();
   sim_->reset(scenario_.start);
+  last_command_s_ = -1.0;
+  commands_flowing_ = false;
   section_index_ = 0;
   stopped_since_s_ = -1.0;
   enterSection(0);
@@ -108,6 +116,8 @@ void SimNode::enterSection(std::size_t k) {
 }
 
 void SimNode::onCommand(const geometry_msgs::Twist::ConstPtr& msg) {
+  last_command_s_ = sim_->time();
+  commands_flowing_ = true;
   if (!sim_->commandVelocity({msg->linear.x, msg->angular.z}))
     ROS_WARN_THROTTLE(1.0, "sim_node: ignoring non-finite /cmd_vel (linear.x %g, angular.z %g); %lu ignored so far",
                       msg->linear.x, msg->angular.z, static_cast<unsigned long>(sim_->ignoredCommands()));
@@ -172,6 +182,26 @@ void SimNode::advanceStations() {
   if (sim_->time() - stopped_since_s_ >= 0.5) {  // stood at the station for half a second
     stopped_since_s_ = -1.0;
     enterSection(section_index_ + 1);
+  }
+}
+
+void SimNode::waitForCommand() {
+  // One clock tick of slack: a controller woken by this tick's clock has not answered yet.
+  const double tick = clock_steps_ * sim_->params().physics.step_s;
+  if (!command_sync_ || !commands_flowing_ || sim_->time() - last_command_s_ < command_period_s_ + tick - 1e-9) return;
+  ++sync_waits_;
+  const auto until = std::chrono::steady_clock::now() + std::chrono::duration<double>(command_sync_timeout_s_);
+  const double before = last_command_s_;
+  while (ros::ok() && last_command_s_ == before) {
+    if (std::chrono::steady_clock::now() >= until) {
+      ++sync_timeouts_;
+      commands_flowing_ = false;  // no controller now: run freely until the next command
+      ROS_DEBUG("sim_node: no command for %.2f s of wall time at t = %.2f s: running freely", command_sync_timeout_s_,
+                sim_->time());
+      return;
+    }
+    std::this_thread::sleep_for(std::chrono::microseconds(100));
+    ros::spinOnce();
   }
 }
 
@@ -314,6 +344,7 @@ int SimNode::spin() {
         publishClock();
         advanceStations();
         ros::spinOnce();
+        waitForCommand();
         if (realtime_factor_ > 0.0) {
           const auto due = wall_start + std::chrono::duration<double>((sim_->time() - sim_start) / realtime_factor_);
           std::this_thread::sleep_until(due);

@@ -8,6 +8,14 @@
 //             joint_states (wheel_right_joint, wheel_left_joint: rad, rad/s, N·m), map (latched),
 //             sgv/power (SgvPower), sgv/load_changed (LoadChanged, latched), sgv/ground_truth
 // Services    sgv/set_loads (SetLoads), sgv/reset (std_srvs/Trigger), sgv/get_ground_truth
+//
+// Command sync (~command_sync, for tests and benchmarks): while a controller is sending commands,
+// simulated time does not run more than ~command_period_s (its control period) past the last
+// command; it waits (in wall time, at most ~command_sync_timeout_s) for the next one. So every
+// control period gets its command however long the planner takes to compute it, the results do
+// not depend on the machine's speed or load, and the simulation runs as fast as the slowest node
+// allows. When no command comes within the timeout (no goal, a recovery behaviour), time runs
+// freely again until the next command.
 #pragma once
 
 #include <memory>
@@ -38,6 +46,7 @@ class SimNode {
   void enterSection(std::size_t k);
   void advanceStations();
   void onCommand(const geometry_msgs::Twist::ConstPtr& msg);
+  void waitForCommand();
   bool onSetLoads(energy_dwa_local_planner::SetLoads::Request& req, energy_dwa_local_planner::SetLoads::Response& res);
   bool onReset(std_srvs::Trigger::Request& req, std_srvs::Trigger::Response& res);
   bool onGroundTruth(energy_dwa_local_planner::GetGroundTruth::Request& req,
@@ -64,6 +73,11 @@ class SimNode {
   std::size_t section_index_ = 0;
   double stopped_since_s_ = -1.0;
   double time_offset_s_ = 0.0;
+  bool command_sync_ = false;
+  double command_period_s_ = 0.05, command_sync_timeout_s_ = 1.0;
+  double last_command_s_ = -1.0;  // sim time of the last command received (this episode's clock)
+  bool commands_flowing_ = false;
+  unsigned long sync_waits_ = 0, sync_timeouts_ = 0;
 
   ros::Publisher clock_pub_, odom_pub_, joints_pub_, scan_pub_, power_pub_, truth_pub_, loads_pub_, map_pub_;
   ros::Subscriber cmd_sub_;
