@@ -14,8 +14,6 @@ namespace edwa {
 
 namespace {
 
-using MoveBaseClient = actionlib::SimpleActionClient<move_base_msgs::MoveBaseAction>;
-
 template <typename T>
 T param(ros::NodeHandle& nh, const std::string& name, const T& fallback) {
   T value;
@@ -65,6 +63,9 @@ MissionNode::MissionNode(ros::NodeHandle& nh, ros::NodeHandle& pnh) : nh_(nh), p
   if (sections_ == 0) sections_ = static_cast<int>(scenario_.sections.size());
   timeout_factor_ = param<double>(pnh_, "timeout_factor", 4.0);
   requirePositive(timeout_factor_, "~timeout_factor");
+  via_handover_m_ = param<double>(pnh_, "via_handover_m", 1.5);
+  requirePositive(via_handover_m_, "~via_handover_m");
+  planner_namespace_ = param<std::string>(pnh_, "planner_namespace", "/planner_node");
 
   truth_ = nh_.serviceClient<energy_dwa_local_planner::GetGroundTruth>("sgv/get_ground_truth");
   power_sub_ = nh_.subscribe<energy_dwa_local_planner::SgvPower>(
@@ -127,16 +128,27 @@ energy_dwa_local_planner::MissionSection MissionNode::driveSection(std::size_t k
     p0 = power_;
     have_estimate_ = false;  // count only this section's estimate
   }
-  MoveBaseClient client("move_base", true);
-  if (!client.waitForServer(ros::Duration(10.0))) {
-    out.reason = "no move_base action server";
-    return out;
-  }
-  move_base_msgs::MoveBaseGoal goal;
-  goal.target_pose.header.frame_id = "map";
-  goal.target_pose.header.stamp = ros::Time::now();
-  goal.target_pose.pose = ros_conv::toPose(s.goal);
-  client.sendGoal(goal);
+  MoveBaseClient& client = *client_;
+  // Legs: to the first via point, from there to the next, ..., to the goal. A via leg is handed
+  // over to the next (a new goal, which move_base takes as a preemption and plans afresh) within
+  // ~via_handover_m of its end, before the local planner brakes for it, so a loop back to the
+  // station is driven without stopping on the way (as mission_bench does).
+  std::vector<std::size_t> leg_end = s.via;
+  leg_end.push_back(s.waypoints.size() - 1);
+  std::size_t leg = 0;
+  const auto legGoal = [&](std::size_t l) {
+    move_base_msgs::MoveBaseGoal goal;
+    goal.target_pose.header.frame_id = "map";
+    goal.target_pose.header.stamp = ros::Time::now();
+    Pose2D target = s.goal;
+    if (l + 1 < leg_end.size()) {
+      const PlanarWaypoint &a = s.waypoints[leg_end[l]], &b = s.waypoints[leg_end[l] + 1];
+      target = {a.x_m, a.y_m, std::atan2(b.y_m - a.y_m, b.x_m - a.x_m)};  // facing the way on
+    }
+    goal.target_pose.pose = ros_conv::toPose(target);
+    return goal;
+  };
+  client.sendGoal(legGoal(0));
   const double timeout_s = timeout_factor_ * out.route_length_m / 0.5 + 20.0;
   const ros::Time start = ros::Time::now(), until = start + ros::Duration(timeout_s);
   double last_x = gt0.pose.x, last_y = gt0.pose.y;
@@ -154,6 +166,15 @@ energy_dwa_local_planner::MissionSection MissionNode::driveSection(std::size_t k
         out.est_mass_kg = estimate_.mass_kg;
         out.est_com_x_m = estimate_.com_x_m;
         out.est_com_y_m = estimate_.com_y_m;
+      }
+    }
+    if (leg + 1 < leg_end.size()) {
+      const PlanarWaypoint& via = s.waypoints[leg_end[leg]];
+      // A via leg that ends early (move_base reached or gave up on it) also hands over.
+      if (done || std::hypot(gt.pose.x - via.x_m, gt.pose.y - via.y_m) < via_handover_m_) {
+        client.sendGoal(legGoal(++leg));
+        done = false;
+        continue;
       }
     }
     if (done) break;
@@ -188,6 +209,15 @@ int MissionNode::run() {
     ROS_ERROR("mission_node: no sgv/get_ground_truth service (is sim_node running?)");
     return sections_;
   }
+  // In wall time: simulated time may run far faster than real time while nothing drives.
+  client_ = std::make_unique<MoveBaseClient>(nh_, "move_base", true);
+  const ros::WallTime server_until = ros::WallTime::now() + ros::WallDuration(60.0);
+  while (ros::ok() && !client_->isServerConnected() && ros::WallTime::now() < server_until)
+    ros::WallDuration(0.05).sleep();
+  if (!client_->isServerConnected()) {
+    ROS_ERROR("mission_node: no move_base action server after 60 s (wall time)");
+    return sections_;
+  }
   const auto wall0 = std::chrono::steady_clock::now();
   std::vector<energy_dwa_local_planner::MissionSection> results;
   int failed = 0;
@@ -215,8 +245,10 @@ int MissionNode::run() {
 
 void MissionNode::writeReport(const std::vector<energy_dwa_local_planner::MissionSection>& results,
                               double wall_s) const {
+  // The energy_scale that ran: the planner's own parameter (0 for a planner without one, such as
+  // dwa_local_planner: the general DWA).
   double delta = 0.0;
-  ros::NodeHandle planner("planner_node");
+  ros::NodeHandle planner(planner_namespace_);
   planner.param("energy_scale", delta, 0.0);
   MissionResult m;
   m.variant.name = variant_;

@@ -11,16 +11,22 @@
 //             ~sections (int, 0)          run the first N sections (0 = all)
 //             ~report_stem (string, "")   where to write the report ('' = publish only)
 //             ~timeout_factor (double, 4) section timeout = factor x route length / 0.5 m/s + 20 s (sim)
+//             ~via_handover_m (double, 1.5) a leg ending on a via point gives way to the next this close (m)
+//             ~planner_namespace (string, "/planner_node") where the local planner's energy_scale is
+//                                         read for the report (move_base: /move_base/EnergyDWAPlannerROS)
 // Action      move_base (move_base_msgs/MoveBase, client)
 // Services    sgv/get_ground_truth (GetGroundTruth, client)
 // Subscribes  sgv/power (SgvPower), load_estimate (LoadEstimate)
 // Publishes   ~section_result (MissionSection, latched, one per section)
 #pragma once
 
+#include <memory>
 #include <mutex>
 #include <string>
 #include <vector>
 
+#include <actionlib/client/simple_action_client.h>
+#include <move_base_msgs/MoveBaseAction.h>
 #include <ros/ros.h>
 
 #include "energy_dwa_local_planner/GetGroundTruth.h"
@@ -30,6 +36,8 @@
 #include "energy_dwa_local_planner/sim/scenario.hpp"
 
 namespace edwa {
+
+using MoveBaseClient = actionlib::SimpleActionClient<move_base_msgs::MoveBaseAction>;
 
 class MissionNode {
  public:
@@ -52,7 +60,10 @@ class MissionNode {
   std::string variant_, report_stem_, power_model_;
   int sections_ = 0;
   double timeout_factor_ = 4.0;
+  double via_handover_m_ = 1.5;
+  std::string planner_namespace_;
   ros::ServiceClient truth_;
+  std::unique_ptr<MoveBaseClient> client_;
   ros::Subscriber power_sub_, estimate_sub_;
   ros::Publisher result_pub_;
   std::mutex mutex_;  // guards the two latest messages below
