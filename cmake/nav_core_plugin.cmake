@@ -18,10 +18,26 @@ if(nav_core_FOUND AND costmap_2d_FOUND)
   target_include_directories(energy_dwa_planner_ros SYSTEM PRIVATE ${nav_core_INCLUDE_DIRS} ${costmap_2d_INCLUDE_DIRS})
   target_link_libraries(energy_dwa_planner_ros edwa_ros edwa_planning ${nav_core_LIBRARIES} ${costmap_2d_LIBRARIES})
   add_dependencies(energy_dwa_planner_ros ${PROJECT_NAME}_generate_messages_cpp ${PROJECT_NAME}_gencfg)
+
+  # Real move_base on the simulator (launch/move_base_sim.launch), with the plugin and with the
+  # real dwa_local_planner on the same launch. Needs move_base and dwa_local_planner at run time.
+  if(CATKIN_ENABLE_TESTING)
+    add_executable(test_move_base EXCLUDE_FROM_ALL test/ros/test_move_base.cpp)
+    target_link_libraries(test_move_base edwa_ros GTest::gtest)
+    add_dependencies(tests test_move_base energy_dwa_planner_ros)
+    foreach(t move_base_energy_obstacle move_base_energy_corridor move_base_dwa_obstacle)
+      add_rostest(test/ros/${t}.test DEPENDENCIES test_move_base energy_dwa_planner_ros sim_node estimator_node)
+    endforeach()
+  endif()
 else()
   message(STATUS "energy_dwa_local_planner: skipping the nav_core plugin EnergyDWAPlannerROS: nav_core and/or "
                  "costmap_2d are not installed (e.g. on Debian 12, which packages neither); planner_node "
-                 "provides the same planner without move_base")
+                 "provides the same planner without move_base; the move_base tests are skipped")
+  # One test that says why the move_base tests do not run, so the summary shows it as skipped.
+  if(CATKIN_ENABLE_TESTING)
+    catkin_add_gtest(test_move_base_skipped test/ros/test_move_base_skipped.cpp)
+    target_link_libraries(test_move_base_skipped GTest::gtest_main)
+  endif()
 endif()
 
 # The plugin's ROS-side helpers (plan transform, odometry, load input, costmap cell copy, RViz
