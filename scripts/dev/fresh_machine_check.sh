@@ -1,6 +1,7 @@
 #!/usr/bin/env bash
 # Developer check: runs the README's commands in a clean Debian 12 root (debootstrap minbase,
-# chroot), so a missing entry in deps/debian-packages.txt shows up. Needs root and debootstrap.
+# chroot), so a missing entry in deps/debian-packages.txt shows up. Needs root and debootstrap
+# (apt-get install debootstrap).
 #   scripts/dev/fresh_machine_check.sh [BASE_DIR] [COMMAND...]
 # BASE_DIR keeps a pristine minbase root to copy from (made on first use); COMMAND defaults to
 # "make test". The checkout is cloned from HEAD, so only committed files take part.
@@ -19,6 +20,9 @@ cp /etc/resolv.conf "$root/etc/resolv.conf"
 # container runtime) has one, and roslaunch resolves "localhost" through it.
 [ -e "$root/etc/hosts" ] || printf '127.0.0.1\tlocalhost\n::1\t\tlocalhost ip6-localhost ip6-loopback\n' > "$root/etc/hosts"
 git clone -q "$repo" "$root/src/energy_dwa_local_planner"
+# CI's layout: ../shared beside the checkout (the navigation snapshot for the move_base tests).
+# EDWA_FRESH_NO_SHARED=1 leaves it out, to check a user's plain clone.
+if [ -d "$repo/../shared" ] && [ -z "${EDWA_FRESH_NO_SHARED:-}" ]; then cp -a "$repo/../shared" "$root/src/shared"; fi
 mount -t proc proc "$root/proc"
 mount --bind /dev "$root/dev"
 trap 'umount "$root/dev" "$root/proc" 2>/dev/null || true' EXIT
