@@ -1,0 +1,432 @@
+#!/usr/bin/python3
+"""movebase_bench: the planners users compare, inside the real move_base, on this package's simulator.
+
+Drives worlds (default: the warehouse, sections a-f, and the lab, attempts 1-6) through real
+move_base (launch/move_base_sim.launch: sim_node with command sync, estimator_node, move_base,
+mission_node) for each variant and noise seed, one roslaunch per run with its own ROS master:
+
+  dwa          dwa_local_planner/DWAPlannerROS with this package's limits, sampling (20 x 40) and
+               weights under its names (config/move_base_dwa.yaml)
+  dwa-default  the same at dwa_local_planner's own default sampling (vx_samples 3, vth_samples 20,
+               sim_granularity 0.025), which keeps its control rate on a small computer
+  E0           EnergyDWAPlannerROS with energy_scale 0: the general DWA
+  E            EnergyDWAPlannerROS with its shipped defaults (config/move_base_energy_dwa.yaml)
+  E-mlp        E with energy_predictor mlp (model 2)
+
+Per section and variant it reports reached, time, distance, energy, collisions; per run
+move_base's full control-cycle time (wall clock, median and p99) and its "Control loop missed its
+desired rate" warnings; totals with savings paired by seed against dwa_local_planner (the better
+of its two configurations) and against E0. It writes report/movebase.{json,md}, the per-world
+runs in mission_bench's format (report/movebase_<world>.json, renderable with
+scripts/mission_report.py) and a figure of the paths (report/movebase_paths.png). A run that
+fails (move_base aborts, a node dies, a timeout) is reported with its reason and the rest goes on.
+
+Needs the plugin built against ROS navigation (make build does it where navigation or the
+upstream snapshot is available); otherwise it says so and exits 0.
+
+  scripts/movebase_bench.py                               # warehouse + lab, 2 seeds, all variants
+  scripts/movebase_bench.py --worlds obstacle --variants dwa,E --repeat 1
+"""
+from __future__ import annotations
+
+import argparse
+import json
+import math
+import os
+import pathlib
+import re
+import shutil
+import signal
+import statistics
+import subprocess
+import sys
+import tempfile
+import time
+from concurrent.futures import ThreadPoolExecutor
+
+ROOT = pathlib.Path(__file__).resolve().parent.parent
+WS = ROOT / ".build" / "ws"
+PKG = "energy_dwa_local_planner"
+
+VARIANTS: dict[str, dict] = {
+    "dwa": {"planner": "dwa", "overrides": {}},
+    "dwa-default": {"planner": "dwa",
+                    "overrides": {"DWAPlannerROS": {"vx_samples": 3, "vth_samples": 20, "sim_granularity": 0.025}}},
+    "E0": {"planner": "energy", "overrides": {"EnergyDWAPlannerROS": {"energy_scale": 0.0}}},
+    "E": {"planner": "energy", "overrides": {}},
+    "E-mlp": {"planner": "energy", "overrides": {"EnergyDWAPlannerROS": {"energy_predictor": "mlp"}}},
+}
+DWA_VARIANTS = ("dwa", "dwa-default")
+CYCLE_RE = re.compile(r"Full control cycle time: ([0-9.eE+-]+)")
+MISSED_RE = re.compile(r"Control loop missed its desired rate")
+DIED_RE = re.compile(r"\[([\w/]+)-\d+\] process has died \[pid \d+, exit code (-?\d+)")
+
+
+def ros_env(port: int, log_dir: pathlib.Path) -> dict[str, str]:
+    """The environment of one run: the workspace's setup (it chains navigation's), its own master."""
+    setup = WS / "devel" / "setup.bash"
+    out = subprocess.run(["/bin/bash", "-c", f"source '{setup}' && env -0"], check=True, capture_output=True,
+                         env={"PATH": "/usr/bin:/bin:/usr/sbin:/sbin", "HOME": os.environ.get("HOME", "/root")})
+    env = dict(kv.split("=", 1) for kv in out.stdout.decode().split("\0") if "=" in kv)
+    env.update(ROS_MASTER_URI=f"http://localhost:{port}", ROS_HOSTNAME="localhost", ROS_LOG_DIR=str(log_dir),
+               ROS_HOME=str(log_dir.parent), PYTHONUNBUFFERED="1")
+    env["PATH"] = "/usr/bin:/bin:/usr/sbin:/sbin:" + env.get("PATH", "")
+    return env
+
+
+def plugin_available(env: dict[str, str]) -> str:
+    """'' when move_base, dwa_local_planner and the plugin are there, else why not."""
+    if not (WS / "devel" / "lib" / "libenergy_dwa_planner_ros.so").exists():
+        return "the plugin libenergy_dwa_planner_ros.so is not built (no ROS navigation found by make build)"
+    for pkg in ("move_base", "dwa_local_planner"):
+        if subprocess.run(["rospack", "find", pkg], env=env, capture_output=True).returncode != 0:
+            return f"rospack cannot find {pkg}"
+    return ""
+
+
+def route_length(world: str) -> tuple[float, int]:
+    """Total waypoint-polyline length (m) and section count of a world, for timeouts."""
+    import yaml  # Debian's python3-yaml
+
+    sc = yaml.safe_load(open(ROOT / "worlds" / world / "scenario.yaml"))
+    x, y = sc["start"]["x_m"], sc["start"]["y_m"]
+    total = 0.0
+    for s in sc["sections"]:
+        for px, py in s["waypoints"]:
+            total += math.hypot(px - x, py - y)
+            x, y = px, py
+    return total, len(sc["sections"])
+
+
+def write_overrides(path: pathlib.Path, overrides: dict) -> None:
+    import yaml
+
+    path.write_text(yaml.safe_dump(overrides, default_flow_style=False) if overrides else "{}\n")
+
+
+def cycle_stats(values: list[float], period_s: float) -> dict:
+    if not values:
+        return {"n": 0}
+    v = sorted(values)
+    p99 = v[min(len(v) - 1, int(math.ceil(0.99 * len(v))) - 1)]
+    return {"n": len(v), "median_ms": 1e3 * statistics.median(v), "p99_ms": 1e3 * p99, "max_ms": 1e3 * v[-1],
+            "over_period_share": sum(1 for x in v if x > period_s) / len(v)}
+
+
+def run_one(job: dict) -> dict:
+    """One roslaunch of the rig for (world, variant, seed); returns its run record."""
+    world, variant, seed, port, out_dir = job["world"], job["variant"], job["seed"], job["port"], job["tmp"]
+    spec = VARIANTS[variant]
+    rundir = out_dir / f"{world}_{variant}_{seed}"
+    shutil.rmtree(rundir, ignore_errors=True)
+    (rundir / "log").mkdir(parents=True)
+    overrides = rundir / "overrides.yaml"
+    write_overrides(overrides, spec["overrides"])
+    logcfg = rundir / "rosconsole.config"
+    # move_base's "Full control cycle time" is a DEBUG message of its logger ros.move_base.
+    logcfg.write_text("log4j.logger.ros=INFO\nlog4j.logger.ros.move_base=DEBUG\n")
+    stem = rundir / "mission"
+    env = ros_env(port, rundir / "log")
+    cmd = ["roslaunch", "-p", str(port), PKG, "move_base_sim.launch", f"world:={world}", f"planner:={spec['planner']}",
+           "mission:=true", f"variant:={variant}", f"report_stem:={stem}", f"seed:={seed}", f"noise:={job['noise']}",
+           f"realtime_factor:={job['rtf']}", f"planner_overrides:={overrides}", f"move_base_log_level:={logcfg}"]
+    length, sections = route_length(world)
+    # mission_node times each section out at 4 x length / 0.5 m/s + 20 s of sim time; allow for
+    # runs slower than real time (dwa_local_planner at 20 x 40 samples) and for start-up.
+    timeout = (4.0 * length / 0.5 + 20.0 * sections) / 0.5 + 120.0
+    t0 = time.monotonic()
+    record = {"world": world, "variant": variant, "planner": spec["planner"], "seed": seed, "overrides": spec["overrides"]}
+    with open(rundir / "launch.log", "w") as log:
+        proc = subprocess.Popen(cmd, env=env, stdout=log, stderr=subprocess.STDOUT, start_new_session=True)
+        try:
+            proc.wait(timeout=timeout)
+            failure = "" if proc.returncode == 0 else f"roslaunch exited with {proc.returncode}"
+        except subprocess.TimeoutExpired:
+            failure = f"timeout after {timeout:.0f} s of wall time"
+            os.killpg(proc.pid, signal.SIGINT)
+            try:
+                proc.wait(timeout=20)
+            except subprocess.TimeoutExpired:
+                os.killpg(proc.pid, signal.SIGKILL)
+                proc.wait()
+    record["wall_s"] = time.monotonic() - t0
+    launch_log = (rundir / "launch.log").read_text(errors="replace")
+    died = [f"{m.group(1)} died (exit code {m.group(2)})" for m in DIED_RE.finditer(launch_log)
+            if m.group(1) != "mission_node"]
+    if died:
+        failure = "; ".join(died) + (f"; {failure}" if failure else "")
+    # move_base's own log: control-cycle times and missed-rate warnings.
+    cycles: list[float] = []
+    missed = 0
+    for f in (rundir / "log").rglob("move_base-*stdout.log"):
+        for line in open(f, errors="replace"):
+            m = CYCLE_RE.search(line)
+            if m:
+                cycles.append(float(m.group(1)))
+            elif MISSED_RE.search(line):
+                missed += 1
+    record["cycle"] = cycle_stats(cycles, 1.0 / job["controller_frequency"])
+    record["missed_rate_warnings"] = missed
+    report = pathlib.Path(str(stem) + ".json")
+    if report.exists():
+        data = json.loads(report.read_text())
+        run = data["runs"][0]
+        record.update(energy_scale=run.get("energy_scale"), predictor=run.get("predictor"), sections=run["sections"],
+                      power_model=data.get("power_model"))
+        done = len(run["sections"])
+        if done < sections and not failure:
+            failure = f"only {done} of {sections} sections reported"
+    else:
+        record["sections"] = []
+        failure = failure or "mission_node wrote no report"
+    record["failure"] = failure
+    trace = pathlib.Path(str(stem) + "_trace.csv")
+    record["trace"] = str(trace) if trace.exists() else ""
+    return record
+
+
+def fmt_ms(values: list[float], digits: int = 0) -> str:
+    if not values:
+        return "–"
+    m = statistics.mean(values)
+    if len(values) == 1:
+        return f"{m:.{digits}f}"
+    return f"{m:.{digits}f} ± {statistics.stdev(values):.{digits}f}"
+
+
+def totals(rec: dict) -> dict:
+    s = rec["sections"]
+    return {"time_s": sum(x["time_s"] for x in s), "distance_m": sum(x["distance_m"] for x in s),
+            "energy_j": sum(x["energy_j"] for x in s), "collisions": sum(x["collisions"] for x in s),
+            "reached": sum(1 for x in s if x["success"]), "sections": len(s)}
+
+
+def clean(rec: dict, n_sections: int) -> bool:
+    """Every section reached, no collision, no failure of the run."""
+    t = totals(rec)
+    return not rec["failure"] and t["reached"] == n_sections and t["collisions"] == 0
+
+
+def paired(records: list[dict], base: str, other: str, n_sections: int) -> tuple[list[float], list[float]]:
+    """Per seed where both runs are clean: the energy and time saving of `other` vs `base` (%, + = less)."""
+    by = {(r["variant"], r["seed"]): r for r in records}
+    e, t = [], []
+    for (v, seed), rb in by.items():
+        if v != base or (other, seed) not in by:
+            continue
+        ro = by[(other, seed)]
+        if clean(rb, n_sections) and clean(ro, n_sections):
+            tb, to = totals(rb), totals(ro)
+            e.append(100.0 * (tb["energy_j"] - to["energy_j"]) / tb["energy_j"])
+            t.append(100.0 * (tb["time_s"] - to["time_s"]) / tb["time_s"])
+    return e, t
+
+
+def markdown(worlds: dict[str, list[dict]], args, machine: str) -> str:
+    lines = ["# movebase_bench: the planners inside the real move_base", "",
+             "Generated by `scripts/movebase_bench.py` (`make movebase_bench`). Real move_base, navfn, costmap_2d and "
+             "the real dwa_local_planner (ROS navigation noetic-devel 1.17.3, built from the upstream snapshot or an "
+             "installed Noetic) on this package's ODE simulator (`launch/move_base_sim.launch`): the same move_base and "
+             "costmap configuration (`config/move_base_energy_dwa.yaml`) for every variant; only the local planner "
+             "differs. The simulator runs with command sync (simulated time waits for each control period's command), "
+             f"capped at {args.realtime_factor:g}x real time, noise type {args.noise}, seeds {args.seed}..{args.seed + args.repeat - 1}.",
+             "", f"Machine: {machine}.", "",
+             "Variants: `dwa` = dwa_local_planner with our limits, sampling (20 x 40, sim_granularity 0.05) and weights "
+             "under its names (`config/move_base_dwa.yaml`); `dwa-default` = the same at its default sampling (3 x 20, "
+             "0.025); `E0` = EnergyDWAPlannerROS with energy_scale 0 (the general DWA); `E` = its shipped defaults; "
+             "`E-mlp` = E with model 2. Cycle times are move_base's \"Full control cycle time\" (wall clock, "
+             "everything move_base does in one control cycle including the local planner); \"> period\" is the share "
+             "of cycles longer than the control period, i.e. that would miss the rate on this machine at real time; "
+             "\"missed\" counts move_base's own missed-rate warnings, measured in simulated time (command sync hides "
+             "slow cycles from it).", ""]
+    summary = {}
+    for world, recs in worlds.items():
+        _, n_sections = route_length(world)
+        variants = [v for v in VARIANTS if any(r["variant"] == v for r in recs)]
+        lines += [f"## {world}", "", "| variant | runs clean | reached | time (s) | distance (m) | energy (J) | collisions "
+                  "| cycle median (ms) | cycle p99 (ms) | > period | missed |", "|---|---|---|---|---|---|---|---|---|---|---|"]
+        summary[world] = {}
+        for v in variants:
+            rs = [r for r in recs if r["variant"] == v]
+            ts = [totals(r) for r in rs]
+            ok = [t for r, t in zip(rs, ts) if clean(r, n_sections)]
+            cyc = [r["cycle"] for r in rs if r["cycle"].get("n")]
+            lines.append(
+                f"| {v} | {len(ok)}/{len(rs)} | {sum(t['reached'] for t in ts)}/{n_sections * len(rs)} "
+                f"| {fmt_ms([t['time_s'] for t in ok], 1)} | {fmt_ms([t['distance_m'] for t in ok], 1)} "
+                f"| {fmt_ms([t['energy_j'] for t in ok])} | {sum(t['collisions'] for t in ts)} "
+                f"| {fmt_ms([c['median_ms'] for c in cyc], 1)} | {fmt_ms([c['p99_ms'] for c in cyc], 1)} "
+                f"| {fmt_ms([100 * c['over_period_share'] for c in cyc], 0)} % | {sum(r['missed_rate_warnings'] for r in rs)} |")
+            summary[world][v] = {"runs": len(rs), "clean": len(ok),
+                                 "energy_j": statistics.mean([t["energy_j"] for t in ok]) if ok else None,
+                                 "time_s": statistics.mean([t["time_s"] for t in ok]) if ok else None}
+        fails = [r for r in recs if not clean(r, n_sections)]
+        if fails:
+            lines += ["", "Runs that were not clean:", ""]
+            for r in fails:
+                why = r["failure"] or "; ".join(f"{s['section']}: {s['reason']}" for s in r["sections"] if s["reason"])
+                lines.append(f"- {r['variant']} seed {r['seed']}: {why or 'a collision'}")
+        # Savings paired by seed: vs the better dwa configuration (lower mean energy), and vs E0.
+        dwas = [v for v in DWA_VARIANTS if summary[world].get(v, {}).get("energy_j")]
+        best_dwa = min(dwas, key=lambda v: summary[world][v]["energy_j"]) if dwas else None
+        lines += ["", "Savings paired by seed (+ = less than the baseline; only seeds where both runs are clean):", "",
+                  "| variant | vs " + (best_dwa or "dwa") + ": energy | time | vs E0: energy | time |", "|---|---|---|---|---|"]
+        for v in variants:
+            if v in DWA_VARIANTS:
+                continue
+            cells = []
+            for base in (best_dwa, "E0"):
+                if base is None or base == v or base not in variants:
+                    cells += ["–", "–"]
+                    continue
+                e, t = paired(recs, base, v, n_sections)
+                cells += [fmt_ms(e, 1) + " %" if e else "–", fmt_ms(t, 1) + " %" if t else "–"]
+            lines.append(f"| {v} | " + " | ".join(cells) + " |")
+        summary[world]["best_dwa"] = best_dwa
+        # Per section: mean energy and time of the clean sections.
+        lines += ["", "Per section (mean over seeds; energy J / time s):", "",
+                  "| section | " + " | ".join(variants) + " |", "|---|" + "---|" * len(variants)]
+        names = []
+        for r in recs:
+            for s in r["sections"]:
+                if s["section"] not in names:
+                    names.append(s["section"])
+        for name in names:
+            row = [name]
+            for v in variants:
+                ss = [s for r in recs if r["variant"] == v for s in r["sections"] if s["section"] == name and s["success"]
+                      and s["collisions"] == 0]
+                row.append(f"{statistics.mean(s['energy_j'] for s in ss):.0f} / {statistics.mean(s['time_s'] for s in ss):.1f}"
+                           if ss else "failed")
+            lines.append("| " + " | ".join(row) + " |")
+        lines.append("")
+    lines += ["![paths](movebase_paths.png)", ""]
+    return "\n".join(lines), summary
+
+
+def paths_figure(worlds: dict[str, list[dict]], out: pathlib.Path) -> None:
+    import matplotlib
+
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+
+    sys.path.insert(0, str(ROOT / "scripts"))
+    import mission_report  # noqa: E402  (draw_map, read_trace)
+
+    colours = {"dwa": "tab:red", "dwa-default": "tab:orange", "E0": "tab:blue", "E": "tab:green", "E-mlp": "tab:purple"}
+    fig, axes = plt.subplots(1, len(worlds), figsize=(8 * len(worlds), 6), squeeze=False)
+    for ax, (world, recs) in zip(axes[0], worlds.items()):
+        mission_report.draw_map(ax, ROOT / "worlds" / world / "scenario.yaml")
+        first_seed = min(r["seed"] for r in recs)
+        for r in recs:
+            if r["seed"] != first_seed or not r["trace"]:
+                continue
+            t = mission_report.read_trace(pathlib.Path(r["trace"][: -len("_trace.csv")]))
+            for v, cols in t.items():
+                mission_report.plot_sections(ax, cols, colours.get(v, "k"), v)
+        ax.set_title(f"{world}: real move_base, seed {first_seed}")
+        ax.set_aspect("equal")
+        ax.legend(loc="best", fontsize=7)
+    fig.tight_layout()
+    fig.savefig(out, dpi=110)
+    plt.close(fig)
+
+
+def machine() -> str:
+    cpu = "?"
+    try:
+        for line in open("/proc/cpuinfo"):
+            if line.startswith("model name"):
+                cpu = line.split(":", 1)[1].strip()
+                break
+    except OSError:
+        pass
+    return f"{cpu}, {os.cpu_count()} cores, {time.strftime('%Y-%m-%d %H:%M')}"
+
+
+def main() -> int:
+    ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
+    ap.add_argument("--worlds", default="warehouse,lab", help="comma-separated worlds (default: warehouse,lab)")
+    ap.add_argument("--variants", default=",".join(VARIANTS), help=f"comma-separated, of {', '.join(VARIANTS)}")
+    ap.add_argument("--repeat", type=int, default=int(os.environ.get("MOVEBASE_REPEAT", "2")),
+                    help="noise seeds per variant (default 2, or $MOVEBASE_REPEAT)")
+    ap.add_argument("--seed", type=int, default=1, help="first noise seed (default 1)")
+    ap.add_argument("--noise", default="1", help="sensor noise type: none, 1, 2, 3, stress (default 1)")
+    ap.add_argument("--realtime-factor", type=float, default=2.0,
+                    help="cap on the simulation speed (default 2; command sync slows it further for slow planners)")
+    ap.add_argument("-j", "--jobs", type=int, default=1, help="runs at once, each with its own ROS master (default 1)")
+    ap.add_argument("--port", type=int, default=11600, help="first ROS master port (default 11600)")
+    ap.add_argument("--out-dir", type=pathlib.Path, default=ROOT / "report")
+    args = ap.parse_args()
+    variants = [v.strip() for v in args.variants.split(",") if v.strip()]
+    bad = [v for v in variants if v not in VARIANTS]
+    if bad:
+        ap.error(f"unknown variant(s) {', '.join(bad)}: expected some of {', '.join(VARIANTS)}")
+    worlds = [w.strip() for w in args.worlds.split(",") if w.strip()]
+    for w in worlds:
+        if not (ROOT / "worlds" / w / "scenario.yaml").exists():
+            ap.error(f"--worlds: no worlds/{w}/scenario.yaml")
+    if args.repeat < 1 or args.jobs < 1:
+        ap.error("--repeat and --jobs must be at least 1")
+    tmp = ROOT / ".build" / "movebase_bench"
+    tmp.mkdir(parents=True, exist_ok=True)
+    why = plugin_available(ros_env(args.port, tmp / "probe_log"))
+    if why:
+        print(f"movebase_bench: skipped: {why}")
+        return 0
+    jobs = [{"world": w, "variant": v, "seed": s, "noise": args.noise, "rtf": args.realtime_factor, "tmp": tmp,
+             "controller_frequency": 20.0} for w in worlds for s in range(args.seed, args.seed + args.repeat) for v in variants]
+    print(f"movebase_bench: {len(jobs)} runs ({', '.join(worlds)} x {', '.join(variants)} x {args.repeat} seeds), "
+          f"{args.jobs} at a time", flush=True)
+    t0 = time.monotonic()
+    results: list[dict] = []
+    free_ports = list(range(args.port, args.port + args.jobs))
+
+    def go(job: dict) -> dict:
+        job["port"] = free_ports.pop()
+        try:
+            return run_one(job)
+        finally:
+            free_ports.append(job["port"])
+
+    with ThreadPoolExecutor(max_workers=args.jobs) as pool:
+        for i, rec in enumerate(pool.map(go, jobs), 1):
+            results.append(rec)
+            _, n = route_length(rec["world"])
+            t = totals(rec)
+            state = "ok" if clean(rec, n) else "NOT CLEAN: " + (rec["failure"] or "; ".join(
+                f"{s['section']}: {s['reason']}" for s in rec["sections"] if s["reason"]) or "collision")
+            cyc = rec["cycle"]
+            print(f"[{i}/{len(jobs)}] {rec['world']} {rec['variant']} seed {rec['seed']}: {t['reached']}/{n} reached, "
+                  f"{t['time_s']:.1f} s, {t['distance_m']:.1f} m, {t['energy_j']:.0f} J, {t['collisions']} collisions, "
+                  f"cycle {cyc.get('median_ms', float('nan')):.1f}/{cyc.get('p99_ms', float('nan')):.1f} ms, "
+                  f"{rec['wall_s']:.0f} s wall — {state}", flush=True)
+    by_world = {w: [r for r in results if r["world"] == w] for w in worlds}
+    args.out_dir.mkdir(parents=True, exist_ok=True)
+    for w, recs in by_world.items():
+        # mission_bench's format, so scripts/mission_report.py renders it too.
+        runs = [{"variant": r["variant"], "energy_scale": r.get("energy_scale"), "predictor": r.get("predictor"),
+                 "load": "estimated", "seed": r["seed"], "wall_s": r["wall_s"], "planner": r["planner"],
+                 "cycle": r["cycle"], "missed_rate_warnings": r["missed_rate_warnings"], "failure": r["failure"],
+                 "sections": r["sections"]} for r in recs]
+        (args.out_dir / f"movebase_{w}.json").write_text(json.dumps(
+            {"world": w, "repeat": args.repeat, "power_model": next((r.get("power_model") for r in recs if r.get("power_model")), None),
+             "source": "movebase_bench (real move_base)", "runs": runs}, indent=1))
+    md, summary = markdown(by_world, args, machine())
+    wall = time.monotonic() - t0
+    md += f"\n{len(jobs)} runs in {wall / 60:.1f} min wall ({args.jobs} at a time).\n"
+    (args.out_dir / "movebase.md").write_text(md)
+    (args.out_dir / "movebase.json").write_text(json.dumps(
+        {"worlds": worlds, "variants": variants, "repeat": args.repeat, "seed": args.seed, "noise": args.noise,
+         "realtime_factor": args.realtime_factor, "machine": machine(), "wall_s": wall, "summary": summary,
+         "runs": [{k: v for k, v in r.items() if k != "trace"} for r in results]}, indent=1))
+    try:
+        paths_figure(by_world, args.out_dir / "movebase_paths.png")
+    except Exception as err:  # a figure must not lose the measured tables
+        print(f"movebase_bench: no paths figure: {err}", file=sys.stderr)
+    print(md)
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())
