@@ -20,6 +20,8 @@ namespace edwa {
 
 namespace {
 
+constexpr double kIdleAfterS = 1.0;  // s of simulated time without a command: no controller drives
+
 template <typename T>
 T param(ros::NodeHandle& nh, const std::string& name, const T& fallback) {
   T value;
@@ -53,8 +55,8 @@ SimNode::SimNode(ros::NodeHandle& nh, ros::NodeHandle& pnh) : nh_(nh), pnh_(pnh)
   command_sync_ = param<bool>(pnh_, "command_sync", false);
   command_period_s_ = param<double>(pnh_, "command_period_s", 0.05);
   requireInRange(command_period_s_, 0.005, 1.0, "~command_period_s");
-  command_sync_timeout_s_ = param<double>(pnh_, "command_sync_timeout_s", 1.0);
-  requireInRange(command_sync_timeout_s_, 0.01, 60.0, "~command_sync_timeout_s");
+  command_sync_max_wait_s_ = param<double>(pnh_, "command_sync_max_wait_s", 0.025);
+  requireInRange(command_sync_max_wait_s_, 0.0, 10.0, "~command_sync_max_wait_s");
   auto_stations_ = param<bool>(pnh_, "auto_stations", true);
   station_tolerance_m_ = param<double>(pnh_, "station_tolerance_m", 0.35);
   requirePositive(station_tolerance_m_, "~station_tolerance_m");
@@ -107,6 +109,7 @@ void SimNode::restart() {
 
 void SimNode::enterSection(std::size_t k) {
   section_index_ = k;
+  left_station_ = false;
   const Section& s = scenario_.sections[k];
   sim_->setSection(s.name);
   sim_->setLoads(s.loads);
@@ -173,8 +176,11 @@ void SimNode::advanceStations() {
   const Pose2D goal = scenario_.sections[section_index_].goal;
   const GroundTruth g = sim_->groundTruth();
   const bool at_goal = std::hypot(g.pose.x_m - goal.x_m, g.pose.y_m - goal.y_m) < station_tolerance_m_;
+  // Arriving needs having been away: a section that loops back to its own station (the lab)
+  // starts at its goal.
+  if (!at_goal) left_station_ = true;
   const bool still = std::abs(g.velocity.v_mps) < 0.02 && std::abs(g.velocity.omega_rps) < 0.05;
-  if (!(at_goal && still)) {
+  if (!(at_goal && still && left_station_)) {
     stopped_since_s_ = -1.0;
     return;
   }
@@ -188,21 +194,23 @@ void SimNode::advanceStations() {
 void SimNode::waitForCommand() {
   // One clock tick of slack: a controller woken by this tick's clock has not answered yet.
   const double tick = clock_steps_ * sim_->params().physics.step_s;
-  if (!command_sync_ || !commands_flowing_ || sim_->time() - last_command_s_ < command_period_s_ + tick - 1e-9) return;
+  const double since = sim_->time() - last_command_s_;
+  if (!command_sync_ || !commands_flowing_ || since < command_period_s_ + tick - 1e-9) return;
+  if (since > kIdleAfterS) {  // no controller now (no goal, a recovery): run freely until one commands
+    commands_flowing_ = false;
+    return;
+  }
+  // Wait for the late command, but never freeze time: after the longest wait per tick, step on (a
+  // controller that needs simulated time to pass, as move_base between a new goal and its plan,
+  // gets it at command_sync_max_wait_s per tick).
   ++sync_waits_;
-  const auto until = std::chrono::steady_clock::now() + std::chrono::duration<double>(command_sync_timeout_s_);
+  const auto until = std::chrono::steady_clock::now() + std::chrono::duration<double>(command_sync_max_wait_s_);
   const double before = last_command_s_;
-  while (ros::ok() && last_command_s_ == before) {
-    if (std::chrono::steady_clock::now() >= until) {
-      ++sync_timeouts_;
-      commands_flowing_ = false;  // no controller now: run freely until the next command
-      ROS_DEBUG("sim_node: no command for %.2f s of wall time at t = %.2f s: running freely", command_sync_timeout_s_,
-                sim_->time());
-      return;
-    }
+  while (ros::ok() && last_command_s_ == before && std::chrono::steady_clock::now() < until) {
     std::this_thread::sleep_for(std::chrono::microseconds(100));
     ros::spinOnce();
   }
+  if (last_command_s_ == before) ++sync_timeouts_;
 }
 
 ros::Time SimNode::now() const { return ros::Time(time_offset_s_ + sim_->time()); }

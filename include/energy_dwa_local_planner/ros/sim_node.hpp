@@ -11,11 +11,13 @@
 //
 // Command sync (~command_sync, for tests and benchmarks): while a controller is sending commands,
 // simulated time does not run more than ~command_period_s (its control period) past the last
-// command; it waits (in wall time, at most ~command_sync_timeout_s) for the next one. So every
-// control period gets its command however long the planner takes to compute it, the results do
-// not depend on the machine's speed or load, and the simulation runs as fast as the slowest node
-// allows. When no command comes within the timeout (no goal, a recovery behaviour), time runs
-// freely again until the next command.
+// command; at each clock tick after that it waits up to ~command_sync_max_wait_s of wall time for
+// the next one before stepping on. So every control period gets its command however long the
+// planner takes to compute it (within a few ticks), the results hardly depend on the machine's
+// speed or load, and the simulation runs as fast as the slowest node allows; a controller that
+// needs time to pass before it commands again (move_base between a new goal and its plan) gets it
+// slowly. After 1 s of simulated time without a command (no goal, a recovery behaviour) time runs
+// freely until the next one.
 #pragma once
 
 #include <memory>
@@ -72,9 +74,10 @@ class SimNode {
   int clock_steps_ = 5, odom_steps_ = 20, power_steps_ = 100;
   std::size_t section_index_ = 0;
   double stopped_since_s_ = -1.0;
+  bool left_station_ = false;  // the SGV has been away from the section's goal since entering it
   double time_offset_s_ = 0.0;
   bool command_sync_ = false;
-  double command_period_s_ = 0.05, command_sync_timeout_s_ = 1.0;
+  double command_period_s_ = 0.05, command_sync_max_wait_s_ = 0.025;
   double last_command_s_ = -1.0;  // sim time of the last command received (this episode's clock)
   bool commands_flowing_ = false;
   unsigned long sync_waits_ = 0, sync_timeouts_ = 0;
