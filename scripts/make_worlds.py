@@ -120,8 +120,12 @@ class WorldSpec:
     side_width_both: Optional[float] = None   # if set, both sides of each obstacle need this
     need_turns: Tuple[bool, bool] = (False, False)  # (left, right) turns required somewhere
     loop: bool = False               # every section drives the same closed loop (stop to stop)
-    marks: List[Tuple[str, Point]] = field(default_factory=list)  # named route points (snapped
-    #                                  to the nearest waypoint): the preview and YAML show them
+    marks: List[Tuple[str, Point]] = field(default_factory=list)  # named route points in route
+    #                                  order (each snapped to the nearest waypoint after the
+    #                                  previous mark): the preview and YAML show them
+    route_only: Tuple[str, ...] = ()  # marks that are not the paper's waypoints: via points that
+    #                                  keep a shortest-path global planner (move_base's navfn,
+    #                                  which sees only the goals) on the route
     table_notes: List[str] = field(default_factory=list)  # preview only: lines under the legend
 
 
@@ -223,10 +227,15 @@ def build_sections(spec: WorldSpec) -> List[Section]:
 
 
 def mark_indices(spec: WorldSpec, built: List[Section]) -> List[Tuple[str, int]]:
-    """The marks as indices of the first section's waypoints (the nearest waypoint to each)."""
+    """The marks as indices of the first section's waypoints: the nearest waypoint to each, after
+    the previous mark's (a loop passes some places twice)."""
     wps = built[0].waypoints
-    return [(label, int(np.argmin(np.linalg.norm(wps - np.asarray(p), axis=1))))
-            for label, p in spec.marks]
+    out, first = [], 0
+    for label, p in spec.marks:
+        i = first + int(np.argmin(np.linalg.norm(wps[first:] - np.asarray(p), axis=1)))
+        out.append((label, i))
+        first = i + 1
+    return out
 
 
 def turns_of(sec: Section) -> List[float]:
@@ -892,7 +901,11 @@ def lab_world(table3: Dict[int, dict], sgv: dict) -> WorldSpec:
         size=LAB_SIZE, free=[inner], solid=LAB_ROWS + cabinets,
         vehicle="table4_sgv", start=LAB_STATION, turn_radius=1.0, max_step=2.5,
         sections=sections, obstacles=obstacles, need_turns=(True, True), loop=True,
-        marks=[("1", (xr, 2.45)), ("2", (xl, 6.0))],
+        # Waypoints 1 and 2 are the paper's; r1-r3 make each leg's shortest path the figure of
+        # eight's: up the left aisle and east along the top (r1), down the right aisle to the
+        # middle (r2), west through the middle aisle again (r3), then home.
+        marks=[("1", (xr, 2.45)), ("2", (xl, 6.0)), ("r1", (9.275, yt)), ("r2", (xr, 6.0)), ("r3", (4.725, ym))],
+        route_only=("r1", "r2", "r3"),
         table_notes=notes)
 
 
@@ -970,14 +983,21 @@ def scenario_text(spec: WorldSpec, built: List[Section]) -> str:
                 f"    from: {scalar(s.origin)}", f"    to: {scalar(s.to)}",
                 f"    goal: {pose(sec.goal)}", "    waypoints:"]
         marks = dict((i, label) for label, i in mark_indices(spec, built))
-        out += [f"      - [{num(x)}, {num(y)}]".ljust(32) + f"  # waypoint {marks[i]}"
+        kind = lambda i: "route point" if marks[i] in spec.route_only else "waypoint"  # noqa: E731
+        out += [f"      - [{num(x)}, {num(y)}]".ljust(32) + f"  # {kind(i)} {marks[i]}"
                 if i in marks else f"      - [{num(x)}, {num(y)}]"
                 for i, (x, y) in enumerate(sec.waypoints)]
         if spec.loop and marks:
             via = ", ".join(f"[{num(sec.waypoints[i][0])}, {num(sec.waypoints[i][1])}]"
                             for i in sorted(marks))
-            out.append(f"    via: [{via}]".ljust(32) + "  # waypoints " +
-                       ", ".join(marks[i] for i in sorted(marks)) + ": passed without stopping")
+            paper = [marks[i] for i in sorted(marks) if marks[i] not in spec.route_only]
+            route = [marks[i] for i in sorted(marks) if marks[i] in spec.route_only]
+            text = (f"via: passed without stopping: waypoints {', '.join(paper)}"
+                    + (f", and route points {', '.join(route)}, which keep a shortest-path global"
+                       " planner (move_base's navfn sees only the goals) on the figure of eight"
+                       if route else ""))
+            out += [f"    # {line}" for line in wrap_comment(text)]
+            out.append(f"    via: [{via}]")
         if not s.loads:
             out.append("    loads: []")
             continue
@@ -1139,11 +1159,19 @@ def draw_loop_preview(spec: WorldSpec, grid: np.ndarray, built: List[Section], p
                             f"{sec.spec.to}, {sec.length:.1f} m, {len(sec.waypoints)} wp")]
     for label, i in mark_indices(spec, built):
         x, y = sec.waypoints[i]
+        if label in spec.route_only:
+            ax.scatter([x], [y], s=90, c="white", edgecolors="black", linewidths=0.8, zorder=7)
+            ax.text(x, y + 0.35, label, ha="center", va="bottom", fontsize=7, zorder=8)
+            continue
         ax.scatter([x], [y], s=260, c="#ffd700", edgecolors="black", linewidths=0.8, zorder=7)
         ax.text(x, y, label, ha="center", va="center", fontsize=8, fontweight="bold", zorder=8)
-    if spec.marks:
+    paper_marks = [m[0] for m in spec.marks if m[0] not in spec.route_only]
+    if paper_marks:
         handles.append(Line2D([], [], ls="", marker="o", ms=11, mfc="#ffd700", mec="black",
-                              label="waypoints " + ", ".join(m[0] for m in spec.marks)))
+                              label="waypoints " + ", ".join(paper_marks)))
+    if spec.route_only:
+        handles.append(Line2D([], [], ls="", marker="o", ms=7, mfc="white", mec="black",
+                              label="route points " + ", ".join(spec.route_only) + " (via goals for move_base)"))
     draw_body(ax, sec.prev, body, "#2ca02c", "station")
     handles.append(Patch(facecolor="#2ca02c", edgecolor="black",
                          label="station: start and end of every loop (SGV body)"))

@@ -52,20 +52,20 @@ sections:
       - [2.45, 8.6]
       - [4.725, 8.6]
       - [7.0, 8.6]
-      - [9.275, 8.6]
+      - [9.275, 8.6]              # route point r1
       - [11.55, 8.6]
       - [11.933, 8.524]
       - [12.257, 8.307]
       - [12.474, 7.983]
       - [12.55, 7.6]
-      - [12.55, 6.0]
+      - [12.55, 6.0]              # route point r2
       - [12.474, 5.617]
       - [12.257, 5.293]
       - [11.933, 5.076]
       - [11.55, 5.0]
       - [9.275, 5.0]
       - [7.0, 5.0]
-      - [4.725, 5.0]
+      - [4.725, 5.0]              # route point r3
       - [2.45, 5.0]
       - [2.067, 4.924]
       - [1.743, 4.707]
@@ -77,7 +77,9 @@ sections:
       - [2.067, 1.476]
       - [2.45, 1.4]
       - [4.0, 1.4]
-    via: [[12.55, 2.4], [1.45, 6.0]]  # waypoints 1, 2: passed without stopping
+    # via: passed without stopping: waypoints 1, 2, and route points r1, r2, r3, which keep a
+    # shortest-path global planner (move_base's navfn sees only the goals) on the figure of eight
+    via: [[12.55, 2.4], [1.45, 6.0], [9.275, 8.6], [12.55, 6.0], [4.725, 5.0]]
     loads:
       # stack of 2 x table5_container (37 kg) at (5.5, 12) cm from P (Table 3, attempt 1); turned 90
       # deg (0.21 m along x, 0.30 m along y) so it clears the other stack, 29 cm away
@@ -121,20 +123,20 @@ sections:
       - [2.45, 8.6]
       - [4.725, 8.6]
       - [7.0, 8.6]
-      - [9.275, 8.6]
+      - [9.275, 8.6]              # route point r1
       - [11.55, 8.6]
       - [11.933, 8.524]
       - [12.257, 8.307]
       - [12.474, 7.983]
       - [12.55, 7.6]
-      - [12.55, 6.0]
+      - [12.55, 6.0]              # route point r2
       - [12.474, 5.617]
       - [12.257, 5.293]
       - [11.933, 5.076]
       - [11.55, 5.0]
       - [9.275, 5.0]
       - [7.0, 5.0]
-      - [4.725, 5.0]
+      - [4.725, 5.0]              # route point r3
       - [2.45, 5.0]
       - [2.067, 4.924]
       - [1.743, 4.707]
@@ -146,7 +148,9 @@ sections:
       - [2.067, 1.476]
       - [2.45, 1.4]
       - [4.0, 1.4]
-    via: [[12.55, 2.4], [1.45, 6.0]]  # waypoints 1, 2: passed without stopping
+    # via: passed without stopping: waypoints 1, 2, and route points r1, r2, r3, which keep a
+    # shortest-path global planner (move_base's navfn sees only the goals) on the figure of eight
+    via: [[12.55, 2.4], [1.45, 6.0], [9.275, 8.6], [12.55, 6.0], [4.725, 5.0]]
     loads:
       # stack of 4 x table5_container (74 kg) at (30.5, -11.5) cm from P (Table 3, attempt 2)
       - {preset: table5_container, x_m: 0.305, y_m: -0.115, z_m: 0.09}
@@ -186,20 +190,20 @@ sections:
       - [2.45, 8.6]
       - [4.725, 8.6]
       - [7.0, 8.6]
-      - [9.275, 8.6]
+      - [9.275, 8.6]              # route point r1
       - [11.55, 8.6]
       - [11.933, 8.524]
       - [12.257, 8.307]
       - [12.474, 7.983]
       - [12.55, 7.6]
-      - [12.55, 6.0]
+      - [12.55, 6.0]              # route point r2
       - [12.474, 5.617]
       - [12.257, 5.293]
       - [11.933, 5.076]
       - [11.55, 5.0]
       - [9.275, 5.0]
       - [7.0, 5.0]
-      - [4.725, 5.0]
+      - [4.725, 5.0]              # route point r3
       - [2.45, 5.0]
       - [2.067, 4.924]
       - [1.743, 4.707]
@@ -211,7 +215,9 @@ sections:
       - [2.067, 1.476]
       - [2.45, 1.4]
       - [4.0, 1.4]
-    via: [[12.55, 2.4], [1.45, 6.0]]  # waypoints 1, 2: passed without stopping
+    # via: passed without stopping: waypoints 1, 2, and route points r1, r2, r3, which keep a
+    # shortest-path global planner (move_base's navfn sees only the goals) on the figure of eight
+    via: [[12.55, 2.4], [1.45, 6.0], [9.275, 8.6], [12.55, 6.0], [4.725, 5.0]]
     loads:
       # stack of 4 x table5_container (74 kg) at (-27, 11.5) cm from P (Table 3, attempt 3)
       - {preset: table5_container, x_m: -0.27, y_m: 0.115, z_m: 0.09}
@@ -251,20 +257,20 @@ sections:
       - [2.45, 8.6]
       - [4.725, 8.6]
       - [7.0, 8.6]
-      - [9.275, 8.6]
+      - [9.275, 8.6]              # route point r1
       - [11.55, 8.6]
       - [11.933, 8.524]
       - [12.257, 8.307]
       - [12.474, 7.983]
       - [12.55, 7.6]
-      - [12.55, 6.0]
+      - [12.55, 6.0]              # route point r2
       - [12.474, 5.617]
       - [12.257, 5.293]
       - [11.933, 5.076]
       - [11.55, 5.0]
       - [9.275, 5.0]
       - [7.0, 5.0]
-      - [4.725, 5.0]
+      - [4.725, 5.0]              # route point r3
       - [2.45, 5.0]
       - [2.067, 4.924]
       - [1.743, 4.707]
@@ -276,7 +282,9 @@ sections:
       - [2.067, 1.476]
       - [2.45, 1.4]
       - [4.0, 1.4]
-    via: [[12.55, 2.4], [1.45, 6.0]]  # waypoints 1, 2: passed without stopping
+    # via: passed without stopping: waypoints 1, 2, and route points r1, r2, r3, which keep a
+    # shortest-path global planner (move_base's navfn sees only the goals) on the figure of eight
+    via: [[12.55, 2.4], [1.45, 6.0], [9.275, 8.6], [12.55, 6.0], [4.725, 5.0]]
     loads:
       # stack of 5 x table5_container (92.5 kg) at (-15, -10) cm from P (Table 3, attempt 4)
       - {preset: table5_container, x_m: -0.15, y_m: -0.1, z_m: 0.09}
@@ -317,20 +325,20 @@ sections:
       - [2.45, 8.6]
       - [4.725, 8.6]
       - [7.0, 8.6]
-      - [9.275, 8.6]
+      - [9.275, 8.6]              # route point r1
       - [11.55, 8.6]
       - [11.933, 8.524]
       - [12.257, 8.307]
       - [12.474, 7.983]
       - [12.55, 7.6]
-      - [12.55, 6.0]
+      - [12.55, 6.0]              # route point r2
       - [12.474, 5.617]
       - [12.257, 5.293]
       - [11.933, 5.076]
       - [11.55, 5.0]
       - [9.275, 5.0]
       - [7.0, 5.0]
-      - [4.725, 5.0]
+      - [4.725, 5.0]              # route point r3
       - [2.45, 5.0]
       - [2.067, 4.924]
       - [1.743, 4.707]
@@ -342,7 +350,9 @@ sections:
       - [2.067, 1.476]
       - [2.45, 1.4]
       - [4.0, 1.4]
-    via: [[12.55, 2.4], [1.45, 6.0]]  # waypoints 1, 2: passed without stopping
+    # via: passed without stopping: waypoints 1, 2, and route points r1, r2, r3, which keep a
+    # shortest-path global planner (move_base's navfn sees only the goals) on the figure of eight
+    via: [[12.55, 2.4], [1.45, 6.0], [9.275, 8.6], [12.55, 6.0], [4.725, 5.0]]
     loads:
       # stack of 5 x table5_container (92.5 kg) at (5, 4) cm from P (Table 3, attempt 5)
       - {preset: table5_container, x_m: 0.05, y_m: 0.04, z_m: 0.09}
@@ -383,20 +393,20 @@ sections:
       - [2.45, 8.6]
       - [4.725, 8.6]
       - [7.0, 8.6]
-      - [9.275, 8.6]
+      - [9.275, 8.6]              # route point r1
       - [11.55, 8.6]
       - [11.933, 8.524]
       - [12.257, 8.307]
       - [12.474, 7.983]
       - [12.55, 7.6]
-      - [12.55, 6.0]
+      - [12.55, 6.0]              # route point r2
       - [12.474, 5.617]
       - [12.257, 5.293]
       - [11.933, 5.076]
       - [11.55, 5.0]
       - [9.275, 5.0]
       - [7.0, 5.0]
-      - [4.725, 5.0]
+      - [4.725, 5.0]              # route point r3
       - [2.45, 5.0]
       - [2.067, 4.924]
       - [1.743, 4.707]
@@ -408,7 +418,9 @@ sections:
       - [2.067, 1.476]
       - [2.45, 1.4]
       - [4.0, 1.4]
-    via: [[12.55, 2.4], [1.45, 6.0]]  # waypoints 1, 2: passed without stopping
+    # via: passed without stopping: waypoints 1, 2, and route points r1, r2, r3, which keep a
+    # shortest-path global planner (move_base's navfn sees only the goals) on the figure of eight
+    via: [[12.55, 2.4], [1.45, 6.0], [9.275, 8.6], [12.55, 6.0], [4.725, 5.0]]
     loads:
       # stack of 2 x table5_container (37 kg) at (12, -11) cm from P (Table 3, attempt 6)
       - {preset: table5_container, x_m: 0.12, y_m: -0.11, z_m: 0.09}
