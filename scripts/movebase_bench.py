@@ -124,7 +124,7 @@ def run_one(job: dict) -> dict:
     write_overrides(overrides, spec["overrides"])
     logcfg = rundir / "rosconsole.config"
     # move_base's "Full control cycle time" is a DEBUG message of its logger ros.move_base.
-    logcfg.write_text("log4j.logger.ros=INFO\nlog4j.logger.ros.move_base=DEBUG\n")
+    logcfg.write_text("log4j.logger.ros=INFO\nlog4j.logger.ros.move_base.move_base=DEBUG\n")
     stem = rundir / "mission"
     env = ros_env(port, rundir / "log")
     cmd = ["roslaunch", "-p", str(port), PKG, "move_base_sim.launch", f"world:={world}", f"planner:={spec['planner']}",
