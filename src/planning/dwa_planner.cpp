@@ -10,7 +10,12 @@
 namespace edwa {
 
 namespace {
-constexpr double kGridMargin = 0.1;  // m beyond the footprint's reach that the grids keep clear
+// Standing within this of the goal (m) but outside its tolerance, the SGV turns to face it
+// (within kCreepAim, rad) and drives straight onto it at most kCreepSpeed (m/s).
+constexpr double kCreepRadius = 1.0;
+constexpr double kCreepAim = 0.15;
+constexpr double kCreepSpeed = 0.3;
+constexpr double kGridMargin = 0.1;  // m beyond the footprint's reach that the grids keep clear, at least
 }
 
 const char* toString(PlannerStatus s) {
@@ -79,6 +84,7 @@ bool DwaPlanner::setPlan(const std::vector<Pose2D>& plan, std::string* error) {
   local_plan_.clear();
   closest_ = 0;
   latched_ = false;
+  braking_ = false;
   goal_reached_ = false;
   if (plan.empty()) {
     if (error) *error = "the plan is empty";
@@ -91,25 +97,36 @@ bool DwaPlanner::setPlan(const std::vector<Pose2D>& plan, std::string* error) {
     }
   // Dense enough that every plan cell seeds the path grid (scenario waypoints are metres apart).
   const double step = 0.5 * params_.sim_granularity;
-  plan_.push_back(plan.front());
-  for (std::size_t i = 1; i < plan.size(); ++i) {
-    const Pose2D& a = plan[i - 1];
-    const Pose2D& b = plan[i];
+  const auto extendTo = [&](const Pose2D& b) {
+    const Pose2D a = plan_.back();
     const int n = static_cast<int>(std::ceil(std::hypot(b.x_m - a.x_m, b.y_m - a.y_m) / step));
     for (int k = 1; k < n; ++k) {
       const double t = static_cast<double>(k) / n;
       plan_.push_back({a.x_m + t * (b.x_m - a.x_m), a.y_m + t * (b.y_m - a.y_m), a.yaw_rad + t * wrapAngle(b.yaw_rad - a.yaw_rad)});
     }
     plan_.push_back(b);
-  }
+  };
+  plan_.push_back(plan.front());
+  for (std::size_t i = 1; i < plan.size(); ++i) extendTo(plan[i]);
+  // The heading the plan arrives with: the direction from the point `back_m` before the goal.
+  const auto arrivalHeading = [&](double back_m) {
+    const Pose2D& g = plan_.back();
+    for (std::size_t i = plan_.size() - 1; i-- > 0;)
+      if (std::hypot(g.x_m - plan_[i].x_m, g.y_m - plan_[i].y_m) >= back_m)
+        return std::atan2(g.y_m - plan_[i].y_m, g.x_m - plan_[i].x_m);
+    return plan_.size() > 1 ? std::atan2(g.y_m - plan_[0].y_m, g.x_m - plan_[0].x_m) : g.yaw_rad;
+  };
   // Extended past the goal along its heading by the forward point's distance, so the alignment
   // term does not pull the SGV back from a goal it is about to reach. Goal stays plan_[goal_index_].
   goal_index_ = plan_.size() - 1;
-  const Pose2D& g = plan_.back();
-  const Pose2D& before = plan_.size() > 1 ? plan_[plan_.size() - 2] : g;
-  const double heading = plan_.size() > 1 ? std::atan2(g.y_m - before.y_m, g.x_m - before.x_m) : g.yaw_rad;
+  const Pose2D g = plan_.back();
+  const double heading = arrivalHeading(0.3);
   for (double d = step; d <= params_.forward_point_distance + step; d += step)
     plan_.push_back({g.x_m + d * std::cos(heading), g.y_m + d * std::sin(heading), g.yaw_rad});
+  // Arriving along the plan's last stretch leaves this much to turn in place at the goal.
+  context_.goal_yaw_rad = g.yaw_rad;
+  context_.yaw_tolerance_rad = params_.yaw_goal_tolerance;
+  context_.plan_arrival_turn_rad = std::max(0.0, std::abs(wrapAngle(g.yaw_rad - heading)) - params_.yaw_goal_tolerance);
   local_plan_.reserve(plan_.size() + 1);  // the cycle only fills it
   goal_cell_.reserve(1);
   return true;
@@ -145,7 +162,12 @@ bool DwaPlanner::updateLocalPlan(const Pose2D& robot, const ObstacleField& field
   // Distances through free space: cells closer to an obstacle than the footprint reaches sideways
   // (its circles' cover) plus a margin are walls, so plan points under an unexpected obstacle are
   // not seeds and the goal distance runs round it along a line the SGV can actually drive.
-  const double wall = 0.5 * footprint_.width_m + footprint_.overshoot_m + kGridMargin;
+  // The margin is also what the obstacle critic's V_a needs to let the SGV pass at max_vel_x
+  // (a clearance of v²/2a less the first step's run), so the shortest way round an obstacle or a
+  // corner is one it can drive at full speed.
+  const double vmax = params_.max_vel_x, step_run = vmax * params_.stepDt();
+  const double margin = std::max(kGridMargin, vmax * vmax / (2.0 * params_.acc_lim_x) - step_run);
+  const double wall = 0.5 * footprint_.width_m + footprint_.overshoot_m + margin;
   if (path_grid_.compute(field, local_plan_, wall) == 0) return false;
   // The local goal: the last plan point in the window that the SGV can stand on. The plan is
   // blocked when a point before it cannot be stood on (an obstacle the plan does not know).
@@ -165,16 +187,101 @@ bool DwaPlanner::updateLocalPlan(const Pose2D& robot, const ObstacleField& field
   return true;
 }
 
-PlanningResult DwaPlanner::approachGoal(const Pose2D& robot, const BodyVelocity& u, const ObstacleField& field) {
+double DwaPlanner::stopDeceleration() const {
+  // The energy-aware planner stops the way its energy model says is cheapest; the general DWA at
+  // the acceleration limit.
+  return params_.energy_scale > 0.0 && energy_ ? energy_->stopDeceleration() : params_.acc_lim_x;
+}
+
+bool DwaPlanner::footprintFree(const Pose2D& p, const ObstacleField& field) const {
+  const float c = static_cast<float>(std::cos(p.yaw_rad)), s = static_cast<float>(std::sin(p.yaw_rad));
+  for (const FootprintCircle& fc : footprint_.circles) {
+    const float d = field.clearance(static_cast<float>(p.x_m) + c * fc.x_m - s * fc.y_m,
+                                    static_cast<float>(p.y_m) + s * fc.x_m + c * fc.y_m);
+    if (d < footprint_.radius_m) return false;
+  }
+  return true;
+}
+
+Pose2D DwaPlanner::brakingEnd(const Pose2D& robot, const BodyVelocity& u) const {
+  // Braking from now on at the stop deceleration, the turn rate running down at its limit, in
+  // control periods (as approachGoal commands it).
+  const double a = stopDeceleration(), period = 1.0 / params_.controller_frequency;
+  const double dw = params_.acc_lim_theta * period;
+  Pose2D p = robot;
+  for (double v = u.v_mps, w = u.omega_rps; v > 0.0;) {
+    v = std::max(0.0, v - a * period), w = std::copysign(std::max(0.0, std::abs(w) - dw), w);
+    p = {p.x_m + v * period * std::cos(p.yaw_rad + 0.5 * w * period), p.y_m + v * period * std::sin(p.yaw_rad + 0.5 * w * period),
+         p.yaw_rad + w * period};
+  }
+  return p;
+}
+
+PlanningResult DwaPlanner::creepToGoal(const Pose2D& robot, const BodyVelocity& u, const ObstacleField& field) {
+  // Standing close to the goal but outside its tolerance (a stop that ended off it), where the
+  // DWA may find standing cheapest: turn in place to face the goal, then drive straight onto it.
+  PlanningResult out;
+  const Pose2D& goal = plan_[goal_index_];
+  const double period = 1.0 / params_.controller_frequency;
+  const double d = std::hypot(goal.x_m - robot.x_m, goal.y_m - robot.y_m);
+  const double bearing = wrapAngle(std::atan2(goal.y_m - robot.y_m, goal.x_m - robot.x_m) - robot.yaw_rad);
+  const double dw = params_.acc_lim_theta * period;
+  double v = 0.0, w = 0.0;
+  if (std::abs(bearing) > kCreepAim) {
+    w = std::copysign(std::min({params_.max_vel_theta, std::sqrt(2.0 * params_.acc_lim_theta * std::abs(bearing)),
+                                std::abs(u.omega_rps) + dw}), bearing);
+    out.status = PlannerStatus::kRotatingToGoal;
+  } else {
+    v = std::min({kCreepSpeed, std::sqrt(2.0 * stopDeceleration() * std::max(0.0, d - 0.5 * params_.xy_goal_tolerance)),
+                  std::abs(u.v_mps) + params_.acc_lim_x * period});
+    w = std::clamp(2.0 * v * std::sin(bearing) / std::max(d, 1e-3), -dw, dw);
+    out.status = PlannerStatus::kStoppingAtGoal;
+  }
+  for (int k = 1; k <= 4; ++k) {
+    const double t = period * k;
+    if (!footprintFree({robot.x_m + v * t * std::cos(robot.yaw_rad), robot.y_m + v * t * std::sin(robot.yaw_rad),
+                        robot.yaw_rad + w * t}, field)) {
+      out.status = PlannerStatus::kNoValidTrajectory;
+      return out;
+    }
+  }
+  out.command = {v, w};
+  return out;
+}
+
+PlanningResult DwaPlanner::approachGoal(const Pose2D& robot, const BodyVelocity& u, const ObstacleField& field,
+                                        bool inside) {
   PlanningResult out;
   const double period = 1.0 / params_.controller_frequency;
-  if (std::abs(u.v_mps) > params_.trans_stopped_vel) {  // brake first, at the limits
-    const double v = std::copysign(std::max(0.0, std::abs(u.v_mps) - params_.acc_lim_x * period), u.v_mps);
-    const double w = std::copysign(std::max(0.0, std::abs(u.omega_rps) - params_.acc_lim_theta * period), u.omega_rps);
+  const Pose2D& goal = plan_[goal_index_];
+  if (std::abs(u.v_mps) > params_.trans_stopped_vel) {
+    if (inside) {  // within the tolerance: stop now, at the limits
+      const double v = std::copysign(std::max(0.0, std::abs(u.v_mps) - params_.acc_lim_x * period), u.v_mps);
+      const double w = std::copysign(std::max(0.0, std::abs(u.omega_rps) - params_.acc_lim_theta * period), u.omega_rps);
+      out.command = {v, w};
+      out.status = PlannerStatus::kStoppingAtGoal;
+      return out;
+    }
+    // From the braking point: brake at the stop deceleration, the turn rate running down at its
+    // limit, along the stop the trigger judged (brakingEnd); the footprint checked along it.
+    const double a = stopDeceleration(), dw = params_.acc_lim_theta * period;
+    const double v = std::max(0.0, u.v_mps - a * period);
+    const double w = std::copysign(std::max(0.0, std::abs(u.omega_rps) - dw), u.omega_rps);
+    Pose2D p = robot;
+    for (double vk = u.v_mps, wk = u.omega_rps; vk > 0.0;) {
+      vk = std::max(0.0, vk - a * period), wk = std::copysign(std::max(0.0, std::abs(wk) - dw), wk);
+      p = {p.x_m + vk * period * std::cos(p.yaw_rad + 0.5 * wk * period),
+           p.y_m + vk * period * std::sin(p.yaw_rad + 0.5 * wk * period), p.yaw_rad + wk * period};
+      if (!footprintFree(p, field)) {
+        out.status = PlannerStatus::kNoValidTrajectory;
+        return out;
+      }
+    }
     out.command = {v, w};
     out.status = PlannerStatus::kStoppingAtGoal;
     return out;
   }
+  if (!inside) return creepToGoal(robot, u, field);
   const double dyaw = wrapAngle(plan_[goal_index_].yaw_rad - robot.yaw_rad);
   if (std::abs(dyaw) <= params_.yaw_goal_tolerance) {
     goal_reached_ = true;
@@ -186,18 +293,11 @@ PlanningResult DwaPlanner::approachGoal(const Pose2D& robot, const BodyVelocity&
                        std::abs(u.omega_rps) + params_.acc_lim_theta * period});
   w = std::copysign(std::max(w, params_.min_vel_theta), dyaw);
   // The turn must be free: check the footprint at the yaws it sweeps through this period.
-  for (int k = 1; k <= 4; ++k) {
-    const double yaw = robot.yaw_rad + w * period * k / 4.0;
-    const float c = static_cast<float>(std::cos(yaw)), s = static_cast<float>(std::sin(yaw));
-    for (const FootprintCircle& fc : footprint_.circles) {
-      const float d = field.clearance(static_cast<float>(robot.x_m) + c * fc.x_m - s * fc.y_m,
-                                      static_cast<float>(robot.y_m) + s * fc.x_m + c * fc.y_m);
-      if (d < footprint_.radius_m) {
-        out.status = PlannerStatus::kNoValidTrajectory;
-        return out;
-      }
+  for (int k = 1; k <= 4; ++k)
+    if (!footprintFree({robot.x_m, robot.y_m, robot.yaw_rad + w * period * k / 4.0}, field)) {
+      out.status = PlannerStatus::kNoValidTrajectory;
+      return out;
     }
-  }
   out.command = {0.0, w};
   out.status = PlannerStatus::kRotatingToGoal;
   return out;
@@ -213,7 +313,19 @@ PlanningResult DwaPlanner::computeVelocity(const Pose2D& robot, const BodyVeloci
   const Pose2D& goal = plan_[goal_index_];
   const double to_goal = std::hypot(goal.x_m - robot.x_m, goal.y_m - robot.y_m);
   if (to_goal <= params_.xy_goal_tolerance && params_.latch_xy_goal_tolerance) latched_ = true;
-  if (to_goal <= params_.xy_goal_tolerance || latched_) return approachGoal(robot, velocity, field);
+  const bool inside = to_goal <= params_.xy_goal_tolerance || latched_;
+  // The braking point: braking from here at the stop deceleration ends inside the tolerance (as
+  // Rollouts::endAtGoal has it, straight on; here with the turn rate running down). Once braking
+  // it brakes on until it stands (no flicker at the tolerance's edge). A stop that ends off the
+  // goal leaves the SGV standing near it: creepToGoal.
+  const double v0 = velocity.v_mps;
+  braking_ = braking_ && v0 > params_.trans_stopped_vel;
+  if (!braking_ && context_.goal_is_final && v0 > params_.trans_stopped_vel && to_goal < kCreepRadius + v0 * v0) {
+    const Pose2D end = brakingEnd(robot, velocity);
+    braking_ = std::hypot(end.x_m - goal.x_m, end.y_m - goal.y_m) <= params_.xy_goal_tolerance;
+  }
+  const bool near_standing = context_.goal_is_final && std::abs(v0) <= params_.trans_stopped_vel && to_goal < kCreepRadius;
+  if (inside || braking_ || near_standing) return approachGoal(robot, velocity, field, inside);
   goal_reached_ = false;
 
   context_.robot = robot;
@@ -221,6 +333,15 @@ PlanningResult DwaPlanner::computeVelocity(const Pose2D& robot, const BodyVeloci
   context_.field = &field;
   generator_.generate(robot, velocity, rollouts_);
   for (const auto& c : critics_) c->prepare(context_);
+  // Trajectories that reach their braking point for the plan's goal end there (the SGV brakes to
+  // the goal from it): every critic scores them up to that point, so a fast approach is not judged
+  // by where it would be after the goal.
+  const double a_stop = stopDeceleration();
+  const double reach = rollouts_.arc_length.maxCoeff() + params_.max_vel_x * params_.max_vel_x / (2.0 * a_stop) +
+                       params_.xy_goal_tolerance;
+  if (context_.goal_is_final && to_goal <= reach)
+    rollouts_.endAtGoal(static_cast<float>(goal.x_m), static_cast<float>(goal.y_m),
+                        static_cast<float>(params_.xy_goal_tolerance), static_cast<float>(a_stop));
   for (const auto& c : critics_) c->score(rollouts_, rollouts_.cost);
   int best = -1;
   float best_cost = std::numeric_limits<float>::infinity();

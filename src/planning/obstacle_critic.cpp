@@ -44,7 +44,7 @@ void ObstacleCritic::score(const Rollouts& r, Eigen::Ref<Eigen::ArrayXf> cost) {
   const float two_a = 2.0f * static_cast<float>(params_.acc_lim_x);
   for (int b = 0; b < r.batch; ++b) {
     float worst = inf, arc = 0.0f, stop_room = inf;
-    for (int k = 1; k <= r.steps; ++k) {
+    for (int k = 1; k <= r.check_step[b]; ++k) {  // as far as the SGV will go (an arrival: its stop)
       const float c = clearanceAt(b, k);
       arc += std::abs(r.v(b, k - 1)) * r.dt;
       stop_room = std::min(stop_room, arc + std::max(c, 0.0f));
@@ -52,8 +52,8 @@ void ObstacleCritic::score(const Rollouts& r, Eigen::Ref<Eigen::ArrayXf> cost) {
       if (collides(worst)) break;  // collides (or leaves the window) at step k
     }
     clearance_[b] = worst;
-    const float v = r.v_sample[b];
-    const bool can_stop = v * v <= two_a * std::min(stop_room, r.arc_length[b]) + 1e-6f;  // V_a
+    const float v = r.v(b, r.end_step[b] - 1);  // the speed where it ends
+    const bool can_stop = v * v <= two_a * std::min(stop_room, arc) + 1e-6f;  // V_a
     if (collides(worst) || !can_stop) {
       cost[b] = inf;
     } else if (worst < params_.inflation_radius) {

@@ -22,10 +22,12 @@ float distanceToPolyline(const std::vector<Pose2D>& plan, float x, float y) {
 
 namespace {
 
-// The point `forward` ahead of each rollout's end pose (the end itself when forward = 0).
+// The point `forward` ahead of where each rollout comes to rest (the point itself when forward =
+// 0): its pose at the horizon, or for an arrival where its braking ends, heading as it arrives.
 inline void endPoint(const Rollouts& r, int b, double forward, float& x, float& y) {
-  x = r.x(b, r.steps) + static_cast<float>(forward) * r.cos_yaw(b, r.steps);
-  y = r.y(b, r.steps) + static_cast<float>(forward) * r.sin_yaw(b, r.steps);
+  const int k = r.end_step[b];
+  x = r.end_x[b] + static_cast<float>(forward) * r.cos_yaw(b, k);
+  y = r.end_y[b] + static_cast<float>(forward) * r.sin_yaw(b, k);
 }
 
 // dwa_local_planner switches its alignment terms off within forward_point_distance of the goal.

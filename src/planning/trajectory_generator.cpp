@@ -54,13 +54,14 @@ void TrajectoryGenerator::generate(const Pose2D& pose, const BodyVelocity& u0, R
       out.v_sample[k] = static_cast<float>(vs[i]);
       out.w_sample[k] = static_cast<float>(w);
     }
-  // Ramp: v and ω reach the sample together at constant acceleration, within the limits and not
-  // sooner than one period; then the sample is held.
+  // Ramps: v and ω each reach their sample at their own acceleration limit (the controller's
+  // reference approaches each on its own), not sooner than one period; then the sample is held.
   const float v0 = out.v0, w0 = out.w0;
   const auto dv = out.v_sample - v0, dw = out.w_sample - w0;
-  out.ramp_s = (dv.abs() / static_cast<float>(p.acc_lim_x)).max(dw.abs() / static_cast<float>(p.acc_lim_theta)).max(out.period);
-  out.v_accel = dv / out.ramp_s;
-  out.w_accel = dw / out.ramp_s;
+  out.ramp_v_s = (dv.abs() / static_cast<float>(p.acc_lim_x)).max(out.period);
+  out.ramp_w_s = (dw.abs() / static_cast<float>(p.acc_lim_theta)).max(out.period);
+  out.v_accel = dv / out.ramp_v_s;
+  out.w_accel = dw / out.ramp_w_s;
 
   out.x.col(0).setConstant(static_cast<float>(pose.x_m));
   out.y.col(0).setConstant(static_cast<float>(pose.y_m));
@@ -71,13 +72,14 @@ void TrajectoryGenerator::generate(const Pose2D& pose, const BodyVelocity& u0, R
   // (t²/2 before T, T t − T²/2 after), the mean is u0 + a (G(t1) − G(t0)) / dt.
   // G(t) = m (t − m/2) with m = min(t, T) covers both cases without a branch. Every expression in
   // this loop is branch-free, so Eigen vectorises it (sin and cos included).
-  const auto ramp = out.ramp_s;
+  const auto& ramp_v = out.ramp_v_s;
+  const auto& ramp_w = out.ramp_w_s;
   for (int k = 0; k < ns; ++k) {
     const float t0 = k * fdt, t1 = (k + 1) * fdt;
-    const auto m0 = ramp.min(t0), m1 = ramp.min(t1);
-    const auto reached = (m1 * (t1 - 0.5f * m1) - m0 * (t0 - 0.5f * m0)) / fdt;  // mean of min(t, T) over the step
-    out.v.col(k) = v0 + out.v_accel * reached;
-    out.w.col(k) = w0 + out.w_accel * reached;
+    // mean of min(t, T) over the step, for each ramp
+    const auto mv0 = ramp_v.min(t0), mv1 = ramp_v.min(t1), mw0 = ramp_w.min(t0), mw1 = ramp_w.min(t1);
+    out.v.col(k) = v0 + out.v_accel * ((mv1 * (t1 - 0.5f * mv1) - mv0 * (t0 - 0.5f * mv0)) / fdt);
+    out.w.col(k) = w0 + out.w_accel * ((mw1 * (t1 - 0.5f * mw1) - mw0 * (t0 - 0.5f * mw0)) / fdt);
     // Exact circular arc over the step: Δx = v/ω (sin(θ+ωdt) − sin θ), Δy = −v/ω (cos(θ+ωdt) − cos θ);
     // written with the chord so that ω → 0 needs no special case: chord = v dt sinc(ω dt / 2), with
     // sinc(x) = sin(x)/x by its series to x⁸: below 3e-8 relative for |x| ≤ 1 (|ω dt| ≤ 2 rad per
@@ -95,6 +97,11 @@ void TrajectoryGenerator::generate(const Pose2D& pose, const BodyVelocity& u0, R
   }
   out.cos_yaw = out.yaw.cos();
   out.sin_yaw = out.yaw.sin();
+  out.end_step.setConstant(ns);
+  out.check_step.setConstant(ns);
+  out.end_x = out.x.col(ns);
+  out.end_y = out.y.col(ns);
+  out.arrived = 0;
   out.cost.setZero();
 }
 

@@ -335,8 +335,10 @@ void SimNode::publishScan() {
 }
 
 int SimNode::spin() {
-  const auto wall_start = std::chrono::steady_clock::now();
-  const double sim_start = sim_->time();
+  // Pacing: simulated time from an anchor runs at most `rate` x wall time. Re-anchored when the
+  // rate changes or the simulator restarts (a reset puts its clock back to 0).
+  auto wall_anchor = std::chrono::steady_clock::now();
+  double sim_anchor = sim_->time(), rate = 0.0;
   std::uint64_t last_scan = sim_->scanSequence();
   try {
     while (ros::ok()) {
@@ -353,10 +355,17 @@ int SimNode::spin() {
         advanceStations();
         ros::spinOnce();
         waitForCommand();
-        if (realtime_factor_ > 0.0) {
-          const auto due = wall_start + std::chrono::duration<double>((sim_->time() - sim_start) / realtime_factor_);
-          std::this_thread::sleep_until(due);
+        // With command sync and no controller commanding (between goals, while move_base plans),
+        // time runs at most at real time, as a robot waits for its planners.
+        double want = realtime_factor_;
+        if (command_sync_ && !commands_flowing_) want = want > 0.0 ? std::min(want, 1.0) : 1.0;
+        if (want != rate || sim_->time() < sim_anchor) {
+          rate = want;
+          wall_anchor = std::chrono::steady_clock::now();
+          sim_anchor = sim_->time();
         }
+        if (rate > 0.0)
+          std::this_thread::sleep_until(wall_anchor + std::chrono::duration<double>((sim_->time() - sim_anchor) / rate));
       }
     }
   } catch (const SimulationDiverged& err) {

@@ -6,6 +6,7 @@
 
 #include "../support/test_config.hpp"
 #include "energy_dwa_local_planner/common/invalid_input.hpp"
+#include "energy_dwa_local_planner/dynamics/kinematics.hpp"
 #include "energy_dwa_local_planner/dynamics/load_composition.hpp"
 #include "energy_dwa_local_planner/planning/dwa_planner.hpp"
 #include "energy_dwa_local_planner/planning/grid_distance.hpp"
@@ -108,19 +109,89 @@ TEST(TrajectoryGenerator, WithoutDwaRampsAcrossTheHorizonAndCommandsOnePeriodAhe
     if (r.w_sample[b] == 0.0f && r.v_sample[b] == r.v_sample.maxCoeff()) full = b;
   ASSERT_GE(full, 0);
   const double t_ramp = p.max_vel_x / p.acc_lim_x;  // 0 → max at the limit
-  EXPECT_NEAR(r.ramp_s[full], t_ramp, 1e-6);
+  EXPECT_NEAR(r.ramp_v_s[full], t_ramp, 1e-6);
   EXPECT_NEAR(r.commandV(full), p.acc_lim_x * period, 1e-6);  // the profile one period ahead
   EXPECT_NEAR(r.arc_length[full], 0.5 * p.acc_lim_x * t_ramp * t_ramp + p.max_vel_x * (horizon - t_ramp), 1e-4);
   EXPECT_NEAR(r.x(full, r.steps), r.arc_length[full], 1e-4);
   // No ramp is quicker than one period or steeper than the limits.
-  EXPECT_GE(r.ramp_s.minCoeff(), period - 1e-6);
+  EXPECT_GE(r.ramp_v_s.minCoeff(), period - 1e-6);
+  EXPECT_GE(r.ramp_w_s.minCoeff(), period - 1e-6);
   EXPECT_LE(r.v_accel.abs().maxCoeff(), p.acc_lim_x + 1e-4);
   EXPECT_LE(r.w_accel.abs().maxCoeff(), p.acc_lim_theta + 1e-4);
   // With the dynamic window every ramp lasts exactly one period and the command is the sample.
   p.use_dwa = true;
   TrajectoryGenerator(p).generate({0, 0, 0}, {0.3, 0.1}, r);
-  EXPECT_NEAR(r.ramp_s.maxCoeff(), period, 1e-6);
+  EXPECT_NEAR(r.ramp_v_s.maxCoeff(), period, 1e-6);
+  EXPECT_NEAR(r.ramp_w_s.maxCoeff(), period, 1e-6);
   for (int b = 0; b < r.batch; b += 37) EXPECT_NEAR(r.commandV(b), r.v_sample[b], 1e-6);
+}
+
+// The velocity controller's reference approaches v and ω each at its own limit, so the rollouts
+// do too: a turn while accelerating from rest does not slow the acceleration down to the time the
+// turn rate needs (a coupled ramp would).
+TEST(TrajectoryGenerator, VAndOmegaRampEachAtItsOwnLimit) {
+  PlannerParams p = params();
+  p.use_dwa = false;
+  Rollouts r;
+  TrajectoryGenerator(p).generate({0, 0, 0}, {0.0, 0.0}, r);
+  const double period = 1.0 / p.controller_frequency;
+  int b = -1;
+  for (int k = 0; k < r.batch; ++k)
+    if (r.v_sample[k] == r.v_sample.maxCoeff() && r.w_sample[k] == r.w_sample.maxCoeff()) b = k;
+  ASSERT_GE(b, 0);
+  EXPECT_NEAR(r.ramp_v_s[b], p.max_vel_x / p.acc_lim_x, 1e-6);
+  EXPECT_NEAR(r.ramp_w_s[b], std::max(period, r.w_sample[b] / p.acc_lim_theta), 1e-6);
+  EXPECT_NEAR(r.commandV(b), p.acc_lim_x * period, 1e-6);     // full acceleration
+  EXPECT_NEAR(r.commandW(b), p.acc_lim_theta * period, 1e-6);  // and full yaw acceleration
+  // The velocity profile of every step is the mean of the two independent ramps over the step.
+  for (int k = 0; k < r.steps; k += 5) {
+    const double t0 = k * r.dt, t1 = t0 + r.dt;
+    const auto mean = [&](double a, double T) {  // mean of a·min(t, T) over [t0, t1]
+      const auto G = [&](double t) { const double m = std::min(t, T); return a * m * (t - 0.5 * m); };
+      return (G(t1) - G(t0)) / r.dt;
+    };
+    EXPECT_NEAR(r.v(b, k), mean(r.v_accel[b], r.ramp_v_s[b]), 1e-5);
+    EXPECT_NEAR(r.w(b, k), mean(r.w_accel[b], r.ramp_w_s[b]), 1e-5);
+  }
+}
+
+// The critic's 7-point integral of the two ramp phases and the hold equals a fine midpoint-rule
+// integral of the same power along the same velocity profile.
+TEST(EnergyCritic, IntegratesBothRampPhasesAndTheHold) {
+  PlannerParams p = params();
+  p.use_dwa = false;
+  p.energy_normalization = EnergyNormalization::kPerHorizon;
+  const PowerModel power(cfg().power_model, cfg().motor);
+  EnergyCritic critic(p, power, cfg().vehicle().drive, physics());
+  PlanningContext ctx;
+  ctx.load = composeLoads(cfg().vehicle("table2_sgv"), {BoxLoad{68, 0.4, 0.3, 0.25, 0.1, 0.2, 0.125}}).inertial;
+  critic.prepare(ctx);
+  Rollouts r;
+  TrajectoryGenerator(p).generate({0, 0, 0}, {0.3, -0.4}, r);
+  critic.score(r, r.cost);
+  auto reference = physics();
+  reference->setLoad(ctx.load);
+  const double horizon = r.steps * r.dt;
+  const double b_m = cfg().vehicle().drive.half_track_m;
+  for (int b = 0; b < r.batch; b += 53) {
+    // Where a wheel reverses on the way (v − bω changes sign), the power has a kink (Coulomb
+    // friction, clipping at zero) that the quadrature does not resolve exactly.
+    bool kink = false;
+    for (const double sgn : {1.0, -1.0})
+      kink |= (r.v0 + sgn * b_m * r.w0) * (r.v_sample[b] + sgn * b_m * r.w_sample[b]) < 0.0;
+    double e = 0.0;
+    const int n = 4000;
+    for (int i = 0; i < n; ++i) {
+      const double t = (i + 0.5) * horizon / n;
+      const float v = r.v0 + r.v_accel[b] * static_cast<float>(std::min<double>(t, r.ramp_v_s[b]));
+      const float w = r.w0 + r.w_accel[b] * static_cast<float>(std::min<double>(t, r.ramp_w_s[b]));
+      const float vd = t < r.ramp_v_s[b] ? r.v_accel[b] : 0.0f, wd = t < r.ramp_w_s[b] ? r.w_accel[b] : 0.0f;
+      float tr = 0, tl = 0;
+      reference->predict(1, {&v, &w, &vd, &wd}, &tr, &tl);
+      e += power.motorPowerW({tr, tl}, wheelSpeeds({v, w}, cfg().vehicle().drive)).sum() * horizon / n;
+    }
+    EXPECT_NEAR(critic.lastTerm()[b], e, (kink ? 0.01 : 0.002) * e + 0.05) << "v " << r.v_sample[b] << " w " << r.w_sample[b];
+  }
 }
 
 TEST(LocalGrid, AFaceSeenAtAGrazingAngleKeepsItsCells) {

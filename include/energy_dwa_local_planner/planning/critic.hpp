@@ -30,6 +30,11 @@ struct PlanningContext {
   // comes within goal_tolerance_m of it has arrived there.
   bool goal_is_final = false;
   double goal_tolerance_m = 0.1;
+  // The goal's yaw (the local goal's when final), its tolerance, and the turn in place that
+  // arriving along the plan's last stretch leaves (rad, ≥ 0).
+  double goal_yaw_rad = 0.0;
+  double yaw_tolerance_rad = 0.1;
+  double plan_arrival_turn_rad = 0.0;
   // Distances through free space to the local plan and to the local goal (dwa's path/goal grids).
   const GridDistance* path_distance = nullptr;
   const GridDistance* goal_distance = nullptr;

@@ -21,7 +21,7 @@ namespace edwa {
 
 enum class PlannerStatus {
   kFollowing,          // a DWA trajectory was chosen
-  kStoppingAtGoal,     // within the xy tolerance: braking before turning in place
+  kStoppingAtGoal,     // from the braking point, or within the xy tolerance: braking onto the goal
   kRotatingToGoal,     // turning in place to the goal's yaw
   kGoalReached,
   kNoValidTrajectory,  // every candidate collides or is rejected: the command is zero
@@ -57,6 +57,9 @@ class DwaPlanner {
   // One planning cycle; `view` must already be updated around the robot.
   PlanningResult computeVelocity(const Pose2D& robot, const BodyVelocity& velocity, const CostmapView& view);
   bool goalReached() const { return goal_reached_; }
+  // The deceleration of the stop at the goal (m/s²): the energy model's cheapest with the energy
+  // term on, acc_lim_x without.
+  double stopDeceleration() const;
 
   // New parameters (dynamic_reconfigure). Validates first; on InvalidInput nothing changes.
   void reconfigure(const PlannerParams& params);
@@ -75,7 +78,12 @@ class DwaPlanner {
  private:
   void buildCritics();
   bool updateLocalPlan(const Pose2D& robot, const ObstacleField& field);
-  PlanningResult approachGoal(const Pose2D& robot, const BodyVelocity& velocity, const ObstacleField& field);
+  // Near the goal: from the braking point brake onto it (inside = false), inside the tolerance
+  // stop, then turn in place to its yaw; standing near it outside the tolerance, creep onto it.
+  PlanningResult approachGoal(const Pose2D& robot, const BodyVelocity& velocity, const ObstacleField& field, bool inside);
+  PlanningResult creepToGoal(const Pose2D& robot, const BodyVelocity& velocity, const ObstacleField& field);
+  Pose2D brakingEnd(const Pose2D& robot, const BodyVelocity& velocity) const;
+  bool footprintFree(const Pose2D& pose, const ObstacleField& field) const;
 
   PlannerParams params_;
   VehicleSpec vehicle_;
@@ -92,6 +100,7 @@ class DwaPlanner {
   std::size_t closest_ = 0;
   std::size_t goal_index_ = 0;  // the goal in plan_ (followed by a short extension)
   bool latched_ = false, goal_reached_ = false;
+  bool braking_ = false;  // braking onto the goal from the braking point
 };
 
 }  // namespace edwa

@@ -7,8 +7,8 @@
 //        collision on their arc; applied by the obstacle critic, which knows the collisions.
 // vx_samples × vth_samples samples span the window (ω = 0 included whenever it is inside it);
 // each trajectory ramps from the current velocity to its sample at constant acceleration — v and ω
-// together, within the limits, over at least one control period — then holds it (Fox et al.),
-// integrated as circular arcs (exact once held). The planner commands the profile's velocity one
+// each at its own limit, over at least one control period, as the velocity controller's reference
+// follows a command — then holds it (Fox et al.), integrated as circular arcs (exact once held). The planner commands the profile's velocity one
 // period ahead, so the robot drives what was scored.
 #pragma once
 

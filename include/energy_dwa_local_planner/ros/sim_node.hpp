@@ -17,7 +17,7 @@
 // speed or load, and the simulation runs as fast as the slowest node allows; a controller that
 // needs time to pass before it commands again (move_base between a new goal and its plan) gets it
 // slowly. After 1 s of simulated time without a command (no goal, a recovery behaviour) time runs
-// freely until the next one.
+// at most at real time until the next one, as a robot waits for its planners.
 #pragma once
 
 #include <memory>
