@@ -63,7 +63,7 @@ void EnergyCritic::prepare(const PlanningContext& context) {
 
 void EnergyCritic::score(const Rollouts& r, Eigen::Ref<Eigen::ArrayXf> cost) {
   const int n = r.batch * kPer;
-  if (energy_.size() != r.batch) energy_.resize(r.batch), end_step_.resize(r.batch);
+  if (energy_.size() != r.batch) energy_.resize(r.batch), term_.resize(r.batch), end_step_.resize(r.batch);
   if (pv_.size() != n)
     for (Eigen::ArrayXf* a : {&pv_, &pw_, &pvd_, &pwd_, &tr_, &tl_}) a->resize(n);  // once per configuration
   // Where each rollout ends: where it can stop inside the goal tolerance, if it gets there while
@@ -121,6 +121,7 @@ void EnergyCritic::score(const Rollouts& r, Eigen::Ref<Eigen::ArrayXf> cost) {
         term = e / std::max(static_cast<double>(progress), kMinProgressM);
       }
     }
+    term_[b] = static_cast<float>(term);
     cost[b] += static_cast<float>(params_.energy_scale * term);
   }
 }

@@ -92,6 +92,7 @@ void EnergyDWAPlannerROS::initialize(std::string name, tf2_ros::Buffer* tf, cost
   local_plan_pub_ = pnh.advertise<nav_msgs::Path>("local_plan", 1);
   global_plan_pub_ = pnh.advertise<nav_msgs::Path>("global_plan", 1);
   markers_pub_ = pnh.advertise<visualization_msgs::MarkerArray>("candidates", 1);
+  footprint_pub_ = pnh.advertise<geometry_msgs::PolygonStamped>("footprint", 1);
   odom_.subscribe(nh, odom_topic);
   load_sub_ = nh.subscribe(load_topic, 2, &EnergyDWAPlannerROS::onLoadEstimate, this);
   reconfigure_ = std::make_unique<dynamic_reconfigure::Server<energy_dwa_local_planner::EnergyDWAPlannerConfig>>(
@@ -234,6 +235,8 @@ void EnergyDWAPlannerROS::publish(const PlanningResult& result) {
     local_plan_pub_.publish(ros_conv::chosenTrajectory(planner_->rollouts(), result.chosen, global_frame_, now));
   if (global_plan_pub_.getNumSubscribers() > 0)
     global_plan_pub_.publish(ros_conv::toPath(planner_->localPlan(), global_frame_, now));
+  if (footprint_pub_.getNumSubscribers() > 0)
+    footprint_pub_.publish(ros_conv::footprintPolygon(planner_->footprint(), costmap_ros_->getBaseFrameID(), now));
   if (markers_pub_.getNumSubscribers() == 0) return;
   // Candidates while DWA searches (also when all were rejected: that shows why); cleared once at
   // the goal, where the SGV only stops and turns.

@@ -2,8 +2,12 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <limits>
+#include <utility>
+#include <vector>
 
+#include "energy_dwa_local_planner/planning/energy_critic.hpp"
 #include "energy_dwa_local_planner/ros/conversions.hpp"
 
 namespace edwa::ros_conv {
@@ -37,43 +41,125 @@ nav_msgs::Path toPath(const std::vector<Pose2D>& poses, const std::string& frame
   return path;
 }
 
+std_msgs::ColorRGBA candidateColour(float t) {
+  t = std::clamp(t, 0.0f, 1.0f);
+  std_msgs::ColorRGBA c;
+  c.r = std::min(1.0f, 2.0f * t);           // green → yellow over the first half,
+  c.g = std::min(1.0f, 2.0f * (1.0f - t));  // yellow → red over the second
+  c.b = 0.0f;
+  c.a = 0.9f;
+  return c;
+}
+
+namespace {
+
+constexpr int kEveryNth = 4;              // candidates drawn: enough to see the fan, not a blur
+constexpr int kStepStride = 2;            // rollout steps per drawn segment: smooth, half the points
+constexpr double kLineWidthM = 0.03;
+constexpr double kLegendHeightM = 0.13;   // text height
+constexpr double kLegendBehindM = 2.1;    // legend centre behind base_link, along the heading: the
+                                          // way the SGV came is free, and no candidate reverses
+
+}  // namespace
+
 visualization_msgs::MarkerArray candidateMarkers(const DwaPlanner& planner, const std::string& frame,
                                                  const ros::Time& stamp) {
   const Rollouts& r = planner.rollouts();
   visualization_msgs::MarkerArray array;
-  const Critic* energy = planner.critic("energy");
+  if (r.batch == 0) return array;
+  const auto* energy = dynamic_cast<const EnergyCritic*>(planner.critic("energy"));
+  const EnergyNormalization norm = planner.params().energy_normalization;
+  int rejected = 0;
+  for (int b = 0; b < r.batch; ++b) rejected += std::isfinite(r.cost[b]) ? 0 : 1;
   for (int which = 0; which < 2; ++which) {
+    const Eigen::ArrayXf* values = which == 0 ? &r.cost : (energy ? &energy->lastNormalizedTerm() : nullptr);
+    if (!values || values->size() != r.batch) continue;
     visualization_msgs::Marker m;
     m.header.frame_id = frame;
     m.header.stamp = stamp;
     m.ns = which == 0 ? "cost" : "energy";
+    m.id = 0;
     m.type = visualization_msgs::Marker::LINE_LIST;
-    m.scale.x = 0.01;
+    m.scale.x = kLineWidthM;
     m.pose.orientation.w = 1.0;
-    const Eigen::ArrayXf* values = which == 0 ? &r.cost : (energy ? &energy->lastTerm() : nullptr);
-    if (!values || values->size() != r.batch) continue;
-    float lo = std::numeric_limits<float>::infinity(), hi = -lo;
+    // Coloured by rank among the cycle's admissible candidates: one dear outlier would otherwise
+    // paint all the rest green. The legend gives the values at green, yellow and red.
+    std::vector<float> sorted;
+    sorted.reserve(r.batch);
     for (int b = 0; b < r.batch; ++b)
-      if (std::isfinite(r.cost[b])) lo = std::min(lo, (*values)[b]), hi = std::max(hi, (*values)[b]);
-    for (int b = 0; b < r.batch; b += 4) {
-      std_msgs::ColorRGBA c;
-      c.a = 0.8f;
-      if (!std::isfinite(r.cost[b])) {
-        c.r = c.g = c.b = 0.5f;
-      } else {
-        const float t = hi > lo ? ((*values)[b] - lo) / (hi - lo) : 0.0f;
-        c.r = t, c.g = 1.0f - t, c.b = 0.0f;
+      if (std::isfinite(r.cost[b])) sorted.push_back((*values)[b]);
+    std::sort(sorted.begin(), sorted.end());
+    const auto rank = [&](float v) {
+      const auto at = std::lower_bound(sorted.begin(), sorted.end(), v) - sorted.begin();
+      return sorted.size() > 1 ? static_cast<float>(at) / static_cast<float>(sorted.size() - 1) : 0.0f;
+    };
+    const int shown = (r.batch + kEveryNth - 1) / kEveryNth;
+    const int segments = (r.steps + kStepStride - 1) / kStepStride;
+    m.points.reserve(2 * shown * segments);
+    m.colors.reserve(2 * shown * segments);
+    // Rejected candidates first, so the admissible ones are drawn over them.
+    for (const bool admissible : {false, true})
+      for (int b = 0; b < r.batch; b += kEveryNth) {
+        if (std::isfinite(r.cost[b]) != admissible) continue;
+        std_msgs::ColorRGBA c;
+        if (!admissible) {
+          c.r = c.g = c.b = kRejectedGrey;
+          c.a = 0.3f;
+        } else {
+          c = candidateColour(rank((*values)[b]));
+        }
+        for (int k = 0; k < r.steps; k += kStepStride) {
+          const int k1 = std::min(k + kStepStride, r.steps);
+          geometry_msgs::Point a, e;
+          a.x = r.x(b, k), a.y = r.y(b, k), e.x = r.x(b, k1), e.y = r.y(b, k1);
+          m.points.push_back(a), m.points.push_back(e);
+          m.colors.push_back(c), m.colors.push_back(c);
+        }
       }
-      for (int k = 0; k < r.steps; ++k) {
-        geometry_msgs::Point a, e;
-        a.x = r.x(b, k), a.y = r.y(b, k), e.x = r.x(b, k + 1), e.y = r.y(b, k + 1);
-        m.points.push_back(a), m.points.push_back(e);
-        m.colors.push_back(c), m.colors.push_back(c);
-      }
-    }
     array.markers.push_back(m);
+
+    // The legend: what green and red stand for in this cycle (the scale is the cycle's own range).
+    visualization_msgs::Marker text;
+    text.header = m.header;
+    text.ns = m.ns;
+    text.id = 1;
+    text.type = visualization_msgs::Marker::TEXT_VIEW_FACING;
+    text.scale.z = kLegendHeightM;
+    text.color.a = 1.0f;  // black: readable on the map's light free space
+    text.pose.orientation.w = 1.0;
+    text.pose.position.x = r.x(0, 0) - kLegendBehindM * std::cos(r.yaw(0, 0));
+    text.pose.position.y = r.y(0, 0) - kLegendBehindM * std::sin(r.yaw(0, 0)) - (which == 0 ? 0.65 : 0.0);
+    // "energy, to_goal (J)": the energy critic's term as the cost uses it (energy_normalization).
+    char what[64];
+    if (which == 0)
+      std::snprintf(what, sizeof what, "total cost");
+    else
+      std::snprintf(what, sizeof what, "energy, %s (%s)", toString(norm),
+                    norm == EnergyNormalization::kPerMetre ? "J/m" : "J");
+    char line[200];
+    if (!sorted.empty())
+      std::snprintf(line, sizeof line, "%s\n%.1f (green) %.1f (yellow) %.1f (red)\nrejected: %d of %d (grey)", what,
+                    sorted.front(), sorted[(sorted.size() - 1) / 2], sorted.back(), rejected, r.batch);
+    else
+      std::snprintf(line, sizeof line, "%s\nall %d candidates rejected (grey)", what, r.batch);
+    text.text = line;
+    array.markers.push_back(text);
   }
   return array;
+}
+
+geometry_msgs::PolygonStamped footprintPolygon(const Footprint& footprint, const std::string& base_frame,
+                                               const ros::Time& stamp) {
+  geometry_msgs::PolygonStamped poly;
+  poly.header.frame_id = base_frame;
+  poly.header.stamp = stamp;
+  const float a = 0.5f * footprint.length_m, b = 0.5f * footprint.width_m;
+  for (const auto& [x, y] : {std::pair{a, b}, std::pair{a, -b}, std::pair{-a, -b}, std::pair{-a, b}}) {
+    geometry_msgs::Point32 p;
+    p.x = x, p.y = y;
+    poly.polygon.points.push_back(p);
+  }
+  return poly;
 }
 
 }  // namespace edwa::ros_conv

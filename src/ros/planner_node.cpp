@@ -58,6 +58,8 @@ PlannerNode::PlannerNode(ros::NodeHandle& nh, ros::NodeHandle& pnh)
 
   cmd_pub_ = nh_.advertise<geometry_msgs::Twist>("cmd_vel", 5);
   local_plan_pub_ = pnh_.advertise<nav_msgs::Path>("local_plan", 2);
+  global_plan_pub_ = pnh_.advertise<nav_msgs::Path>("global_plan", 2);
+  footprint_pub_ = pnh_.advertise<geometry_msgs::PolygonStamped>("footprint", 2);
   markers_pub_ = pnh_.advertise<visualization_msgs::MarkerArray>("candidates", 2);
   map_sub_ = nh_.subscribe("map", 1, &PlannerNode::onMap, this);
   scan_sub_ = nh_.subscribe("scan", 5, &PlannerNode::onScan, this);
@@ -237,6 +239,8 @@ void PlannerNode::finish(bool success, const std::string& why) {
 }
 
 void PlannerNode::cycle(const ros::TimerEvent&) {
+  if (footprint_pub_.getNumSubscribers() > 0)  // also between goals: RViz shows where the SGV is
+    footprint_pub_.publish(ros_conv::footprintPolygon(planner_->footprint(), base_frame_, ros::Time::now()));
   if (!active_) return;
   const ros::Time now = ros::Time::now();
   const auto stale = [&](const ros::Time& t, double limit) { return t.isZero() || (now - t).toSec() > limit; };
@@ -285,6 +289,8 @@ void PlannerNode::publishDebug(const Pose2D&, const PlanningResult& result) {
   const ros::Time now = ros::Time::now();
   if (result.chosen >= 0 && local_plan_pub_.getNumSubscribers() > 0)
     local_plan_pub_.publish(ros_conv::chosenTrajectory(planner_->rollouts(), result.chosen, map_frame_, now));
+  if (global_plan_pub_.getNumSubscribers() > 0)  // the part of the plan the planner follows
+    global_plan_pub_.publish(ros_conv::toPath(planner_->localPlan(), map_frame_, now));
   if (markers_pub_.getNumSubscribers() > 0) markers_pub_.publish(ros_conv::candidateMarkers(*planner_, map_frame_, now));
 }
 

@@ -260,6 +260,31 @@ TEST(EnergyCritic, PrefersWhatThePhysicsSaysIsCheaper) {
   EXPECT_GT(e[faster], e[hold]);
 }
 
+TEST(EnergyCritic, NormalizedTermIsWhatTheCostAddsPerUnitEnergyScale) {
+  PlannerParams p = params();
+  EnergyCritic critic(p, PowerModel(cfg().power_model, cfg().motor), cfg().vehicle().drive, physics());
+  PlanningContext ctx;
+  ctx.load = cfg().vehicle().own;
+  critic.prepare(ctx);
+  TrajectoryGenerator gen(p);
+  Rollouts r;
+  gen.generate({0, 0, 0}, {0.4, 0.0}, r);
+  r.cost.setZero();
+  critic.score(r, r.cost);
+  const Eigen::ArrayXf& term = critic.lastNormalizedTerm();
+  ASSERT_EQ(term.size(), r.batch);
+  for (int b = 0; b < r.batch; ++b) {
+    ASSERT_TRUE(std::isfinite(term[b])) << b;
+    EXPECT_NEAR(r.cost[b], p.energy_scale * term[b], 1e-4f * std::max(1.0f, std::abs(r.cost[b]))) << b;
+  }
+  // per_horizon: the term is the rollout's energy itself.
+  p.energy_normalization = EnergyNormalization::kPerHorizon;
+  EnergyCritic horizon(p, PowerModel(cfg().power_model, cfg().motor), cfg().vehicle().drive, physics());
+  horizon.prepare(ctx);
+  horizon.score(r, r.cost);
+  for (int b = 0; b < r.batch; ++b) EXPECT_FLOAT_EQ(horizon.lastNormalizedTerm()[b], horizon.lastTerm()[b]) << b;
+}
+
 // Drives the planner's own commands (ideal tracking, 20 Hz) until the goal or `cycles`; returns
 // the lateral offset from the plan's line where the SGV passes `pass_x`.
 double passOffset(DwaPlanner& planner, CostmapView& view, Pose2D pose, double pass_x, double line_y, int cycles) {

@@ -1,8 +1,13 @@
 // The nav_core plugin's ROS-side helpers, tested without a ROS master and without nav_core or
 // costmap_2d: the plan into the costmap's frame, odometry, the load input, the costmap cell copy
 // and the RViz messages. (The plugin class itself needs nav_core and costmap_2d to build.)
+#include <algorithm>
+#include <array>
 #include <cmath>
+#include <cstdio>
 #include <limits>
+#include <string>
+#include <vector>
 
 #include <gtest/gtest.h>
 #include <tf2_ros/buffer.h>
@@ -221,7 +226,9 @@ TEST(PlannerDebug, LocalPlanAndCandidatesColouredByCostAndEnergy) {
   DwaPlanner planner(p, vehicle, sgv, makeTorquePredictor(p, vehicle, sgv));
   std::string why;
   ASSERT_TRUE(planner.setPlan({{2.0, 4.0, 0.0}, {6.0, 4.0, 0.0}}, &why)) << why;
-  OpenFloor floor;
+  OpenFloor floor;  // with a wall 0.7 m left of the path: sharp left turns are rejected
+  floor.f.lethal()(cv::Rect(40, 94, 120, 6)).setTo(255);
+  floor.f.recompute();
   const PlanningResult r = planner.computeVelocity({2.0, 4.0, 0.0}, {0.3, 0.0}, floor);
   ASSERT_EQ(r.status, PlannerStatus::kFollowing);
 
@@ -233,18 +240,109 @@ TEST(PlannerDebug, LocalPlanAndCandidatesColouredByCostAndEnergy) {
   EXPECT_TRUE(chosenTrajectory(planner.rollouts(), -1, "odom", ros::Time(5.0)).poses.empty());
   EXPECT_EQ(toPath(planner.localPlan(), "odom", ros::Time(5.0)).poses.size(), planner.localPlan().size());
 
+  const Rollouts& rollouts = planner.rollouts();
   const visualization_msgs::MarkerArray m = candidateMarkers(planner, "odom", ros::Time(5.0));
-  ASSERT_EQ(m.markers.size(), 2u);
-  EXPECT_EQ(m.markers[0].ns, "cost");
-  EXPECT_EQ(m.markers[1].ns, "energy");
-  for (const auto& marker : m.markers) {
-    EXPECT_EQ(marker.header.frame_id, "odom");
-    EXPECT_EQ(marker.type, visualization_msgs::Marker::LINE_LIST);
-    // Every 4th candidate, one segment (two points) per step, one colour per point.
-    const int shown = (planner.rollouts().batch + 3) / 4;
-    EXPECT_EQ(static_cast<int>(marker.points.size()), shown * 2 * planner.rollouts().steps);
-    EXPECT_EQ(marker.colors.size(), marker.points.size());
+  ASSERT_EQ(m.markers.size(), 4u);  // per namespace: the lines (id 0) and their legend (id 1)
+  const auto* energy = dynamic_cast<const EnergyCritic*>(planner.critic("energy"));
+  ASSERT_NE(energy, nullptr);
+  const Eigen::ArrayXf* terms[2] = {&rollouts.cost, &energy->lastNormalizedTerm()};
+  for (int which = 0; which < 2; ++which) {
+    const auto& lines = m.markers[2 * which];
+    const auto& legend = m.markers[2 * which + 1];
+    EXPECT_EQ(lines.ns, which == 0 ? "cost" : "energy");
+    EXPECT_EQ(legend.ns, lines.ns);
+    EXPECT_EQ(lines.id, 0);
+    EXPECT_EQ(legend.id, 1);
+    EXPECT_EQ(lines.header.frame_id, "odom");
+    EXPECT_EQ(legend.header.frame_id, "odom");
+    EXPECT_EQ(lines.type, visualization_msgs::Marker::LINE_LIST);
+    EXPECT_EQ(legend.type, visualization_msgs::Marker::TEXT_VIEW_FACING);
+    // Every 4th candidate, one segment (two points) per two steps, one colour per point.
+    const int shown = (rollouts.batch + 3) / 4, segments = (rollouts.steps + 1) / 2;
+    ASSERT_EQ(static_cast<int>(lines.points.size()), shown * 2 * segments);
+    ASSERT_EQ(lines.colors.size(), lines.points.size());
+    // Green at the cycle's cheapest admissible candidate, red at its dearest, grey if rejected.
+    const Eigen::ArrayXf& v = *terms[which];
+    std::vector<float> sorted;  // the admissible candidates' values
+    int rejected = 0;
+    for (int b = 0; b < rollouts.batch; ++b) {
+      if (std::isfinite(rollouts.cost[b])) sorted.push_back(v[b]);
+      else ++rejected;
+    }
+    std::sort(sorted.begin(), sorted.end());
+    ASSERT_GT(sorted.size(), 2u);
+    ASSERT_LT(sorted.front(), sorted.back());
+    ASSERT_GT(rejected, 0);
+    ASSERT_LT(rejected, rollouts.batch);
+    // Drawn: every 4th candidate, the rejected ones first (the admissible ones go over them).
+    std::vector<int> order;
+    for (const bool admissible : {false, true})
+      for (int b = 0; b < rollouts.batch; b += 4)
+        if (std::isfinite(rollouts.cost[b]) == admissible) order.push_back(b);
+    int drawn_grey = 0;
+    for (int i = 0; i < shown; ++i) {
+      const int b = order[i];
+      const std_msgs::ColorRGBA& c = lines.colors[2 * i * segments];
+      // The drawn candidate starts where the rollout does and ends where it ends.
+      EXPECT_FLOAT_EQ(lines.points[2 * i * segments].x, rollouts.x(b, 0));
+      EXPECT_FLOAT_EQ(lines.points[2 * (i + 1) * segments - 1].x, rollouts.x(b, rollouts.steps));
+      EXPECT_FLOAT_EQ(lines.points[2 * (i + 1) * segments - 1].y, rollouts.y(b, rollouts.steps));
+      if (!std::isfinite(rollouts.cost[b])) {
+        EXPECT_FLOAT_EQ(c.r, kRejectedGrey);
+        EXPECT_FLOAT_EQ(c.g, kRejectedGrey);
+        ++drawn_grey;
+        continue;
+      }
+      // By rank: the share of admissible candidates cheaper than this one.
+      const float below = static_cast<float>(std::count_if(sorted.begin(), sorted.end(), [&](float x) { return x < v[b]; }));
+      const std_msgs::ColorRGBA want = candidateColour(below / static_cast<float>(sorted.size() - 1));
+      EXPECT_FLOAT_EQ(c.r, want.r) << lines.ns << " candidate " << b;
+      EXPECT_FLOAT_EQ(c.g, want.g) << lines.ns << " candidate " << b;
+      EXPECT_EQ(c.b, 0.0f);
+    }
+    EXPECT_GT(drawn_grey, 0);
+    EXPECT_LT(drawn_grey, shown);
+    // The legend names the range the colours span and how many were rejected.
+    char range[128];
+    std::snprintf(range, sizeof range, "\n%.1f (green) %.1f (yellow) %.1f (red)\nrejected: %d of %d (grey)",
+                  sorted.front(), sorted[(sorted.size() - 1) / 2], sorted.back(), rejected, rollouts.batch);
+    EXPECT_NE(legend.text.find(range), std::string::npos) << legend.text;
+    // Behind the SGV (heading +x), clear of its 1.65 m body.
+    EXPECT_LT(legend.pose.position.x, 2.0 - 1.5);
+    EXPECT_GT(legend.pose.position.x, 2.0 - 3.0);
   }
+  EXPECT_EQ(m.markers[3].text.rfind("energy, to_goal (J)\n", 0), 0u) << m.markers[3].text;
+  EXPECT_EQ(m.markers[1].text.rfind("total cost\n", 0), 0u) << m.markers[1].text;
+}
+
+TEST(PlannerDebug, CandidateColoursRunGreenThroughYellowToRed) {
+  const auto rgb = [](float t) {
+    const std_msgs::ColorRGBA c = candidateColour(t);
+    return std::array<float, 3>{c.r, c.g, c.b};
+  };
+  EXPECT_EQ(rgb(0.0f), (std::array<float, 3>{0.0f, 1.0f, 0.0f}));
+  EXPECT_EQ(rgb(0.5f), (std::array<float, 3>{1.0f, 1.0f, 0.0f}));
+  EXPECT_EQ(rgb(1.0f), (std::array<float, 3>{1.0f, 0.0f, 0.0f}));
+  EXPECT_EQ(rgb(-1.0f), rgb(0.0f));  // clamped
+  EXPECT_EQ(rgb(2.0f), rgb(1.0f));
+  EXPECT_GT(candidateColour(0.25f).r, 0.0f);
+  EXPECT_LT(candidateColour(0.25f).r, 1.0f);
+}
+
+TEST(PlannerDebug, FootprintIsThePaddedBodyAroundBaseLink) {
+  const VehicleSpec& vehicle = test::shippedConfig().vehicle("table4_sgv");
+  const Footprint fp = Footprint::fromVehicle(vehicle, 0.02);
+  const geometry_msgs::PolygonStamped poly = footprintPolygon(fp, "base_link", ros::Time(3.0));
+  EXPECT_EQ(poly.header.frame_id, "base_link");
+  EXPECT_EQ(poly.header.stamp, ros::Time(3.0));
+  ASSERT_EQ(poly.polygon.points.size(), 4u);
+  float x0 = 1e9f, x1 = -1e9f, y0 = 1e9f, y1 = -1e9f;
+  for (const auto& p : poly.polygon.points)
+    x0 = std::min(x0, p.x), x1 = std::max(x1, p.x), y0 = std::min(y0, p.y), y1 = std::max(y1, p.y);
+  EXPECT_NEAR(x1 - x0, vehicle.body_length_m + 0.04, 1e-5);
+  EXPECT_NEAR(y1 - y0, vehicle.body_width_m + 0.04, 1e-5);
+  EXPECT_NEAR(x0 + x1, 0.0, 1e-6);
+  EXPECT_NEAR(y0 + y1, 0.0, 1e-6);
 }
 
 }  // namespace

@@ -38,6 +38,9 @@ class EnergyCritic final : public Critic {
   void prepare(const PlanningContext& context) override;
   void score(const Rollouts& r, Eigen::Ref<Eigen::ArrayXf> cost) override;
   const Eigen::ArrayXf& lastTerm() const override { return energy_; }  // J (before normalisation)
+  // What each candidate's cost got per unit of energy_scale: the term of energy_normalization
+  // (to_goal, per_horizon: J; per_metre: J/m). RViz colours the candidates by it.
+  const Eigen::ArrayXf& lastNormalizedTerm() const { return term_; }
   const TorquePredictor& predictor() const { return *predictor_; }
   std::unique_ptr<TorquePredictor> releasePredictor() { return std::move(predictor_); }
   int lastFallbacks() const { return fallbacks_; }
@@ -63,7 +66,7 @@ class EnergyCritic final : public Critic {
   float cruise_j_per_m_ = 0.0f;
   float accel_j_[kSpeedTable] = {};
   int arrived_ = 0;
-  Eigen::ArrayXf energy_;
+  Eigen::ArrayXf energy_, term_;
   Eigen::ArrayXi end_step_;  // step where each rollout ends (the goal, or the horizon)
   Eigen::ArrayXf pv_, pw_, pvd_, pwd_, tr_, tl_;  // evaluation points, batch × (ramp + 1)
   int fallbacks_ = 0;

@@ -15,7 +15,9 @@
 //             it is QUALITY_BAD, the energy critic assumes the unloaded SGV)
 // Publishes   ~/<name>/local_plan (nav_msgs/Path: the chosen trajectory), ~/<name>/global_plan
 //             (the part of the plan in the costmap), ~/<name>/candidates (MarkerArray: every 4th
-//             candidate coloured by cost, namespace "cost", and by energy, namespace "energy")
+//             candidate coloured by cost, namespace "cost", and by energy, namespace "energy",
+//             each with a legend), ~/<name>/footprint (geometry_msgs/PolygonStamped in the robot's
+//             frame: the body the planner checks collisions with); rviz/energy_dwa.rviz shows them
 //
 // Thread safety: move_base calls setPlan / computeVelocityCommands / isGoalReached from its
 // controller thread while odometry, load and reconfigure callbacks arrive on the spinner's; one
@@ -97,7 +99,7 @@ class EnergyDWAPlannerROS : public nav_core::BaseLocalPlanner {
 
   ros_conv::OdometryVelocity odom_;
   ros::Subscriber load_sub_;
-  ros::Publisher local_plan_pub_, global_plan_pub_, markers_pub_;
+  ros::Publisher local_plan_pub_, global_plan_pub_, markers_pub_, footprint_pub_;
   boost::recursive_mutex reconfigure_mutex_;  // the server's, so updateConfig() cannot deadlock
   std::unique_ptr<dynamic_reconfigure::Server<energy_dwa_local_planner::EnergyDWAPlannerConfig>> reconfigure_;
   bool reconfigure_ready_ = false;

@@ -1,14 +1,17 @@
 // What the planner shows in RViz, for both hosts (the nav_core plugin and planner_node): the
-// chosen trajectory as nav_msgs/Path and the candidates as a MarkerArray coloured by total cost
-// (namespace "cost") and by predicted energy (namespace "energy"). Messages only; the callers
-// decide when to publish.
+// chosen trajectory as nav_msgs/Path, the candidates as a MarkerArray coloured by total cost
+// (namespace "cost") and by predicted energy (namespace "energy"), each with a legend giving the
+// range its colours span, and the footprint the planner checks collisions with. Messages only;
+// the callers decide when to publish. rviz/*.rviz shows them (README, "Seeing it in RViz").
 #pragma once
 
 #include <string>
 #include <vector>
 
+#include <geometry_msgs/PolygonStamped.h>
 #include <nav_msgs/Path.h>
 #include <ros/time.h>
+#include <std_msgs/ColorRGBA.h>
 #include <visualization_msgs/MarkerArray.h>
 
 #include "energy_dwa_local_planner/common/pose2d.hpp"
@@ -20,9 +23,25 @@ namespace edwa::ros_conv {
 nav_msgs::Path chosenTrajectory(const Rollouts& rollouts, int chosen, const std::string& frame, const ros::Time& stamp);
 // Planar poses as a path (e.g. the planner's local plan).
 nav_msgs::Path toPath(const std::vector<Pose2D>& poses, const std::string& frame, const ros::Time& stamp);
-// Every 4th candidate as line segments, green (cheap) to red (dear), rejected ones grey; once by
-// total cost and once by the energy critic's term.
+
+// The colour of t in [0, 1] on the candidates' scale: green (0, the cheapest of the cycle) through
+// yellow to red (1, the dearest). Rejected candidates are kRejectedGrey.
+std_msgs::ColorRGBA candidateColour(float t);
+constexpr float kRejectedGrey = 0.55f;
+
+// For each namespace ("cost": the total cost of eq. 9; "energy": the energy critic's term as the
+// cost adds it, per energy_normalization — with to_goal the rollout's predicted electrical energy
+// plus the estimated energy from its end to the goal, minus that estimate from the start, J), id 0
+// is every 4th candidate as line segments (one per two rollout steps) coloured by its rank among
+// the cycle's admissible candidates (candidateColour(rank / (n - 1)): the cheapest green, the
+// median yellow, the dearest red), rejected ones grey underneath; id 1 is a text legend behind the
+// SGV with the values at green, yellow and red and the number rejected. All in `frame`.
 visualization_msgs::MarkerArray candidateMarkers(const DwaPlanner& planner, const std::string& frame,
                                                  const ros::Time& stamp);
+
+// The planner's footprint (the SGV's body plus footprint_padding, centred on base_link) as a
+// rectangle in `base_frame`.
+geometry_msgs::PolygonStamped footprintPolygon(const Footprint& footprint, const std::string& base_frame,
+                                               const ros::Time& stamp);
 
 }  // namespace edwa::ros_conv

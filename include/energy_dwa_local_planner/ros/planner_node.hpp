@@ -71,7 +71,7 @@ class PlannerNode {
   tf2_ros::Buffer tf_;
   tf2_ros::TransformListener tf_listener_;
   ros::Subscriber map_sub_, scan_sub_, odom_sub_, load_sub_, path_sub_, simple_goal_sub_;
-  ros::Publisher cmd_pub_, local_plan_pub_, markers_pub_;
+  ros::Publisher cmd_pub_, local_plan_pub_, global_plan_pub_, markers_pub_, footprint_pub_;
   ros::Timer timer_;
   actionlib::SimpleActionServer<move_base_msgs::MoveBaseAction> action_;
   std::unique_ptr<dynamic_reconfigure::Server<energy_dwa_local_planner::EnergyDWAPlannerConfig>> reconfigure_;
