@@ -28,6 +28,10 @@ if(nav_core_FOUND AND costmap_2d_FOUND)
     foreach(t move_base_energy_obstacle move_base_energy_corridor move_base_dwa_obstacle)
       add_rostest(test/ros/${t}.test DEPENDENCIES test_move_base energy_dwa_planner_ros sim_node estimator_node)
     endforeach()
+    # rviz/energy_dwa.rviz and rviz/move_base_dwa.rviz name what these stacks advertise (no RViz needed).
+    foreach(t rviz_move_base rviz_move_base_dwa)
+      add_rostest(test/ros/${t}.test DEPENDENCIES energy_dwa_planner_ros sim_node estimator_node)
+    endforeach()
   endif()
 else()
   message(STATUS "energy_dwa_local_planner: skipping the nav_core plugin EnergyDWAPlannerROS: nav_core and/or "

@@ -45,4 +45,6 @@ if(CATKIN_ENABLE_TESTING)
   target_link_libraries(test_demo_section edwa_ros GTest::gtest)
   add_dependencies(tests test_demo_section)
   add_rostest(test/ros/demo_section_a.test DEPENDENCIES test_demo_section mission_node)
+  # rviz/*.rviz and the launch files' rviz:=true (test/ros/rviz_config_topics.py; no RViz needed).
+  add_rostest(test/ros/rviz_planner_node.test DEPENDENCIES sim_node estimator_node planner_node)
 endif()

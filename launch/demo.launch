@@ -15,6 +15,7 @@
   <arg name="noise" default="1"/>
   <arg name="report_stem" default="$(find energy_dwa_local_planner)/report/mission_ros"/>
   <arg name="shutdown_when_done" default="true" doc="end the launch when mission_node is done"/>
+  <arg name="rviz" default="false" doc="also start RViz with rviz/planner_node.rviz (needs the rviz package: deps/debian-packages-rviz.txt)"/>
   <include file="$(find energy_dwa_local_planner)/launch/navigation.launch">
     <arg name="world" value="$(arg world)"/>
     <arg name="realtime_factor" value="$(arg realtime_factor)"/>
@@ -22,6 +23,7 @@
     <arg name="energy_predictor" value="$(arg energy_predictor)"/>
     <arg name="noise" value="$(arg noise)"/>
     <arg name="auto_stations" value="true"/>
+    <arg name="rviz" value="$(arg rviz)"/>
   </include>
   <node pkg="energy_dwa_local_planner" type="mission_node" name="mission_node" output="screen" required="$(arg shutdown_when_done)">
     <param name="world" value="$(arg world)"/>

@@ -14,6 +14,8 @@
   <arg name="sim" default="false" doc="also start sim_node and estimator_node"/>
   <arg name="world" default="obstacle" doc="with sim: obstacle | corridor | warehouse"/>
   <arg name="estimator" default="least_squares" doc="with sim: least_squares | mlp"/>
+  <arg name="rviz" default="false" doc="also start RViz with rviz_config (needs the rviz package: deps/debian-packages-rviz.txt)"/>
+  <arg name="rviz_config" default="$(find energy_dwa_local_planner)/rviz/energy_dwa.rviz"/>
 
   <group if="$(arg sim)">
     <include file="$(find energy_dwa_local_planner)/launch/sim.launch">
@@ -30,4 +32,5 @@
     <param name="EnergyDWAPlannerROS/odom_topic" value="$(arg odom_topic)"/>
     <param name="EnergyDWAPlannerROS/energy_scale" value="$(arg energy_scale)"/>
   </node>
+  <node if="$(arg rviz)" pkg="rviz" type="rviz" name="rviz" args="-d $(arg rviz_config)"/>
 </launch>

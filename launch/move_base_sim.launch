@@ -29,6 +29,9 @@
   <arg name="report_stem" default="" doc="with mission: write report_stem.json ('' = publish only)"/>
   <arg name="shutdown_when_done" default="true" doc="with mission: end the launch when mission_node is done"/>
   <arg name="move_base_log_level" default="" doc="a rosconsole config for move_base ('' = the default levels)"/>
+  <arg name="rviz" default="false" doc="also start RViz with rviz_config (needs the rviz package: deps/debian-packages-rviz.txt)"/>
+  <arg name="rviz_config" doc="rviz/energy_dwa.rviz for planner:=energy, rviz/move_base_dwa.rviz for planner:=dwa"
+       default="$(eval find('energy_dwa_local_planner') + '/rviz/' + ('energy_dwa' if planner == 'energy' else 'move_base_dwa') + '.rviz')"/>
 
   <param name="/use_sim_time" value="true"/>
   <node pkg="energy_dwa_local_planner" type="sim_node" name="sim_node" output="log" required="true">
@@ -63,4 +66,5 @@
     <param name="report_stem" value="$(arg report_stem)"/>
     <param name="planner_namespace" value="$(eval '/move_base/EnergyDWAPlannerROS' if planner == 'energy' else '/move_base/DWAPlannerROS')"/>
   </node>
+  <node if="$(arg rviz)" pkg="rviz" type="rviz" name="rviz" args="-d $(arg rviz_config)"/>
 </launch>

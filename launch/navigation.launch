@@ -10,6 +10,8 @@
   <arg name="estimator" default="least_squares"/>
   <arg name="noise" default="1"/>
   <arg name="auto_stations" default="true"/>
+  <arg name="rviz" default="false" doc="also start RViz with rviz_config (needs the rviz package: deps/debian-packages-rviz.txt)"/>
+  <arg name="rviz_config" default="$(find energy_dwa_local_planner)/rviz/planner_node.rviz"/>
   <include file="$(find energy_dwa_local_planner)/launch/sim.launch">
     <arg name="world" value="$(arg world)"/>
     <arg name="realtime_factor" value="$(arg realtime_factor)"/>
@@ -25,4 +27,5 @@
     <arg name="energy_scale" value="$(arg energy_scale)"/>
     <arg name="energy_predictor" value="$(arg energy_predictor)"/>
   </include>
+  <node if="$(arg rviz)" pkg="rviz" type="rviz" name="rviz" args="-d $(arg rviz_config)"/>
 </launch>
