@@ -11,7 +11,7 @@ export EDWA_ROOT := $(CURDIR)
 JOBS ?= $(shell nproc)
 export JOBS
 
-.PHONY: all deps build test demo bench clean help
+.PHONY: all deps build test demo bench rviz-screenshot clean help
 
 all: build
 
@@ -20,6 +20,7 @@ help:
 	@echo "make test   install what is missing, build, run every test (gtest and rostest)"
 	@echo "make bench  install what is missing, build, run every benchmark and refresh report/"
 	@echo "make build  install what is missing and build the catkin workspace in .build/"
+	@echo "make rviz-screenshot  install rviz and Xvfb, build, retake doc/rviz_move_base.png"
 	@echo "make clean  remove .build/"
 
 deps:
@@ -36,6 +37,10 @@ demo: build
 
 bench: build
 	@scripts/run_bench.sh
+
+# rviz and Xvfb come from their own list (deps/debian-packages-rviz.txt): nothing else needs them.
+rviz-screenshot: build
+	@scripts/rviz_screenshot.sh
 
 clean:
 	rm -rf .build

@@ -178,7 +178,7 @@ bool EnergyDWAPlannerROS::plan(geometry_msgs::Twist& cmd_vel) {
   view_->update(robot.x_m, robot.y_m);
   const PlanningResult result = planner_->computeVelocity(robot, velocity, *view_);
   last_status_ = result.status;
-  publish(result);
+  publish(robot, result);
   if (!result.ok()) {
     ROS_WARN_THROTTLE(1.0, "EnergyDWAPlannerROS: no command: %s (%d of %d candidates admissible)", toString(result.status),
                       result.admissible, planner_->rollouts().batch);
@@ -228,7 +228,7 @@ bool EnergyDWAPlannerROS::isGoalReached() {
   return false;
 }
 
-void EnergyDWAPlannerROS::publish(const PlanningResult& result) {
+void EnergyDWAPlannerROS::publish(const Pose2D& robot, const PlanningResult& result) {
   const ros::Time now = ros::Time::now();
   // Empty when nothing was chosen (at the goal, or blocked), so RViz clears the old one.
   if (local_plan_pub_.getNumSubscribers() > 0)
@@ -236,7 +236,9 @@ void EnergyDWAPlannerROS::publish(const PlanningResult& result) {
   if (global_plan_pub_.getNumSubscribers() > 0)
     global_plan_pub_.publish(ros_conv::toPath(planner_->localPlan(), global_frame_, now));
   if (footprint_pub_.getNumSubscribers() > 0)
-    footprint_pub_.publish(ros_conv::footprintPolygon(planner_->footprint(), costmap_ros_->getBaseFrameID(), now));
+    // Stamp 0: RViz draws it with the latest frame transform instead of waiting for one at `now`
+    // (the points are already where the planner planned from).
+    footprint_pub_.publish(ros_conv::footprintPolygon(planner_->footprint(), robot, global_frame_, ros::Time()));
   if (markers_pub_.getNumSubscribers() == 0) return;
   // Candidates while DWA searches (also when all were rejected: that shows why); cleared once at
   // the goal, where the SGV only stops and turns.

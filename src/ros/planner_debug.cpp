@@ -148,15 +148,17 @@ visualization_msgs::MarkerArray candidateMarkers(const DwaPlanner& planner, cons
   return array;
 }
 
-geometry_msgs::PolygonStamped footprintPolygon(const Footprint& footprint, const std::string& base_frame,
+geometry_msgs::PolygonStamped footprintPolygon(const Footprint& footprint, const Pose2D& robot, const std::string& frame,
                                                const ros::Time& stamp) {
   geometry_msgs::PolygonStamped poly;
-  poly.header.frame_id = base_frame;
+  poly.header.frame_id = frame;
   poly.header.stamp = stamp;
-  const float a = 0.5f * footprint.length_m, b = 0.5f * footprint.width_m;
+  const double a = 0.5 * footprint.length_m, b = 0.5 * footprint.width_m;
+  const double c = std::cos(robot.yaw_rad), s = std::sin(robot.yaw_rad);
   for (const auto& [x, y] : {std::pair{a, b}, std::pair{a, -b}, std::pair{-a, -b}, std::pair{-a, b}}) {
     geometry_msgs::Point32 p;
-    p.x = x, p.y = y;
+    p.x = static_cast<float>(robot.x_m + c * x - s * y);
+    p.y = static_cast<float>(robot.y_m + s * x + c * y);
     poly.polygon.points.push_back(p);
   }
   return poly;

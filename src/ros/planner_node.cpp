@@ -239,8 +239,9 @@ void PlannerNode::finish(bool success, const std::string& why) {
 }
 
 void PlannerNode::cycle(const ros::TimerEvent&) {
-  if (footprint_pub_.getNumSubscribers() > 0)  // also between goals: RViz shows where the SGV is
-    footprint_pub_.publish(ros_conv::footprintPolygon(planner_->footprint(), base_frame_, ros::Time::now()));
+  Pose2D here;  // the footprint also between goals: RViz shows where the SGV is
+  if (footprint_pub_.getNumSubscribers() > 0 && robotPose(here))
+    footprint_pub_.publish(ros_conv::footprintPolygon(planner_->footprint(), here, map_frame_, ros::Time()));  // latest tf
   if (!active_) return;
   const ros::Time now = ros::Time::now();
   const auto stale = [&](const ros::Time& t, double limit) { return t.isZero() || (now - t).toSec() > limit; };

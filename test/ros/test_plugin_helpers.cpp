@@ -329,20 +329,28 @@ TEST(PlannerDebug, CandidateColoursRunGreenThroughYellowToRed) {
   EXPECT_LT(candidateColour(0.25f).r, 1.0f);
 }
 
-TEST(PlannerDebug, FootprintIsThePaddedBodyAroundBaseLink) {
+TEST(PlannerDebug, FootprintIsThePaddedBodyAtThePlanningPose) {
   const VehicleSpec& vehicle = test::shippedConfig().vehicle("table4_sgv");
   const Footprint fp = Footprint::fromVehicle(vehicle, 0.02);
-  const geometry_msgs::PolygonStamped poly = footprintPolygon(fp, "base_link", ros::Time(3.0));
-  EXPECT_EQ(poly.header.frame_id, "base_link");
+  const double L = vehicle.body_length_m + 0.04, W = vehicle.body_width_m + 0.04;
+  // At the origin: the rectangle around base_link.
+  geometry_msgs::PolygonStamped poly = footprintPolygon(fp, {0.0, 0.0, 0.0}, "odom", ros::Time(3.0));
+  EXPECT_EQ(poly.header.frame_id, "odom");
   EXPECT_EQ(poly.header.stamp, ros::Time(3.0));
   ASSERT_EQ(poly.polygon.points.size(), 4u);
   float x0 = 1e9f, x1 = -1e9f, y0 = 1e9f, y1 = -1e9f;
   for (const auto& p : poly.polygon.points)
     x0 = std::min(x0, p.x), x1 = std::max(x1, p.x), y0 = std::min(y0, p.y), y1 = std::max(y1, p.y);
-  EXPECT_NEAR(x1 - x0, vehicle.body_length_m + 0.04, 1e-5);
-  EXPECT_NEAR(y1 - y0, vehicle.body_width_m + 0.04, 1e-5);
+  EXPECT_NEAR(x1 - x0, L, 1e-5);
+  EXPECT_NEAR(y1 - y0, W, 1e-5);
   EXPECT_NEAR(x0 + x1, 0.0, 1e-6);
   EXPECT_NEAR(y0 + y1, 0.0, 1e-6);
+  // At (5, 2) facing +y: the front-left corner is at (5 - W/2, 2 + L/2).
+  poly = footprintPolygon(fp, {5.0, 2.0, M_PI / 2}, "odom", ros::Time(3.0));
+  EXPECT_NEAR(poly.polygon.points[0].x, 5.0 - 0.5 * W, 1e-5);
+  EXPECT_NEAR(poly.polygon.points[0].y, 2.0 + 0.5 * L, 1e-5);
+  EXPECT_NEAR(poly.polygon.points[2].x, 5.0 + 0.5 * W, 1e-5);
+  EXPECT_NEAR(poly.polygon.points[2].y, 2.0 - 0.5 * L, 1e-5);
 }
 
 }  // namespace

@@ -16,8 +16,8 @@
 // Publishes   ~/<name>/local_plan (nav_msgs/Path: the chosen trajectory), ~/<name>/global_plan
 //             (the part of the plan in the costmap), ~/<name>/candidates (MarkerArray: every 4th
 //             candidate coloured by cost, namespace "cost", and by energy, namespace "energy",
-//             each with a legend), ~/<name>/footprint (geometry_msgs/PolygonStamped in the robot's
-//             frame: the body the planner checks collisions with); rviz/energy_dwa.rviz shows them
+//             each with a legend), ~/<name>/footprint (geometry_msgs/PolygonStamped: the body the
+//             planner checks collisions with, where it planned from); rviz/energy_dwa.rviz shows them
 //
 // Thread safety: move_base calls setPlan / computeVelocityCommands / isGoalReached from its
 // controller thread while odometry, load and reconfigure callbacks arrive on the spinner's; one
@@ -69,7 +69,7 @@ class EnergyDWAPlannerROS : public nav_core::BaseLocalPlanner {
   bool plan(geometry_msgs::Twist& cmd_vel);  // computeVelocityCommands' body; may throw
   bool followPlanFrame(std::string& why);
   bool rejectPlan(const std::string& why);
-  void publish(const PlanningResult& result);
+  void publish(const Pose2D& robot, const PlanningResult& result);
   void onLoadEstimate(const energy_dwa_local_planner::LoadEstimate::ConstPtr& msg);
   void onReconfigure(energy_dwa_local_planner::EnergyDWAPlannerConfig& config, uint32_t level);
   void applyLoad();

@@ -39,9 +39,10 @@ constexpr float kRejectedGrey = 0.55f;
 visualization_msgs::MarkerArray candidateMarkers(const DwaPlanner& planner, const std::string& frame,
                                                  const ros::Time& stamp);
 
-// The planner's footprint (the SGV's body plus footprint_padding, centred on base_link) as a
-// rectangle in `base_frame`.
-geometry_msgs::PolygonStamped footprintPolygon(const Footprint& footprint, const std::string& base_frame,
+// The planner's footprint (the SGV's body plus footprint_padding, centred on base_link) at
+// `robot`, the pose it planned from, as a rectangle in `frame` (the planner's, like the
+// candidates, so RViz draws both from the same pose).
+geometry_msgs::PolygonStamped footprintPolygon(const Footprint& footprint, const Pose2D& robot, const std::string& frame,
                                                const ros::Time& stamp);
 
 }  // namespace edwa::ros_conv
