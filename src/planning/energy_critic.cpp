@@ -118,7 +118,7 @@ void EnergyCritic::prepare(const PlanningContext& context) {
 
 void EnergyCritic::score(const Rollouts& r, Eigen::Ref<Eigen::ArrayXf> cost) {
   const int n = r.batch * kPer;
-  if (energy_.size() != r.batch) energy_.resize(r.batch);
+  if (energy_.size() != r.batch) energy_.resize(r.batch), term_.resize(r.batch);
   if (pv_.size() != n)
     for (Eigen::ArrayXf* a : {&pv_, &pw_, &pvd_, &pwd_, &tr_, &tl_}) a->resize(n);  // once per configuration
   // Each rollout is counted up to its end (Rollouts::end_step: the goal, or the horizon).
@@ -182,6 +182,7 @@ void EnergyCritic::score(const Rollouts& r, Eigen::Ref<Eigen::ArrayXf> cost) {
         term = e / std::max(static_cast<double>(progress), kMinProgressM);
       }
     }
+    term_[b] = static_cast<float>(term);
     cost[b] += static_cast<float>(params_.energy_scale * term);
   }
 }

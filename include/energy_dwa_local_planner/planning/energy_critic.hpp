@@ -46,6 +46,9 @@ class EnergyCritic final : public Critic {
   void prepare(const PlanningContext& context) override;
   void score(const Rollouts& r, Eigen::Ref<Eigen::ArrayXf> cost) override;
   const Eigen::ArrayXf& lastTerm() const override { return energy_; }  // J (before normalisation)
+  // What each candidate's cost got per unit of energy_scale: the term of energy_normalization
+  // (to_goal, per_horizon: J; per_metre: J/m). RViz colours the candidates by it.
+  const Eigen::ArrayXf& lastNormalizedTerm() const { return term_; }
   const TorquePredictor& predictor() const { return *predictor_; }
   std::unique_ptr<TorquePredictor> releasePredictor() { return std::move(predictor_); }
   int lastFallbacks() const { return fallbacks_; }
@@ -79,7 +82,7 @@ class EnergyCritic final : public Critic {
   bool goal_final_ = false;
   float goal_yaw_ = 0.0f, yaw_tol_ = 0.1f, plan_turn_j_ = 0.0f;
   double stop_decel_ = 1.0;
-  Eigen::ArrayXf energy_;
+  Eigen::ArrayXf energy_, term_;
   Eigen::ArrayXf pv_, pw_, pvd_, pwd_, tr_, tl_;  // evaluation points, batch × kPer
   int fallbacks_ = 0;
 };
