@@ -186,6 +186,7 @@ endif()
 # -----------------------------------------------------------------------------------------------
 # Further parts, one file each under cmake/ (keep one include line per part here).
 # -----------------------------------------------------------------------------------------------
+include(cmake/floor.cmake)
 include(cmake/learning.cmake)
 include(cmake/ros_nodes.cmake)
 include(cmake/lcm_sim.cmake)

@@ -1,0 +1,371 @@
+// energy_floor: per section of a world, the least energy the route allows the SGV with its true
+// load (the energy floor) and the least time, so each planner's run can be placed on an
+// energy-time plane against them (issue 12, item 2). Writes <out>/floor_<world>.{json,md};
+// scripts/floor.py reads the JSON.
+//
+// How: a hybrid-A* path search over (x, y, yaw, curvature, route gates passed) with clothoid
+// drives and turns on the spot, the planner's footprint against the known map plus the section's
+// unexpected obstacles, cost = the steady-state energy (or time) per metre the curvature allows;
+// then along the path found a dynamic programme over (path sample, speed) for the speed profile
+// of least energy (or time) under the planner's limits and the motors' torque limit, with the
+// core's inverse dynamics (eq. 6 + resistance) and power model (dc_motor: idle power, copper
+// loss, no regeneration). Details, and what the floor leaves out: floor/energy_floor.hpp.
+//
+// Not a strict lower bound: each figure is the energy of a feasible trajectory of the model found
+// on finite grids; --convergence refines the grids and reports how much lower it gets.
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <iostream>
+#include <sstream>
+#include <string>
+#include <thread>
+#include <vector>
+
+#include "energy_dwa_local_planner/common/invalid_input.hpp"
+#include "energy_dwa_local_planner/common/json_writer.hpp"
+#include "energy_dwa_local_planner/common/text_file.hpp"
+#include "energy_dwa_local_planner/common/tool_main.hpp"
+#include "energy_dwa_local_planner/floor/energy_floor.hpp"
+#include "energy_dwa_local_planner/mission/mission_runner.hpp"
+
+namespace edwa {
+namespace {
+
+void usage() {
+  std::cout <<
+      "usage: energy_floor [--world warehouse|lab|obstacle|corridor|PATH] [--section NAME[,NAME...]] [--config-dir DIR]\n"
+      "                    [--out-dir DIR] [--route waypoints|free] [--gate-radius M] [--lattice-scale F]\n"
+      "                    [--profile-scale F] [--convergence]\n"
+      "  --world          the world (a folder of worlds/ or a scenario.yaml; default warehouse)\n"
+      "  --section        only these sections (default: all)\n"
+      "  --config-dir     read DIR/sgv.yaml and DIR/planner.yaml (default: the package's config/)\n"
+      "  --out-dir        where floor_<world>.{json,md} go (default: the package's report/)\n"
+      "  --route          waypoints (default): pass every waypoint of the section's global path within the gate\n"
+      "                   radius, in order (the planners' route, any line through it); free: only its via points\n"
+      "  --gate-radius    the gates' radius in m (default: mission_bench's via handover, 1.5 m)\n"
+      "  --lattice-scale  the path search's resolutions times F (default 1; 0.5 is twice as fine and slower)\n"
+      "  --profile-scale  the speed profile's sample step and speed step times F (default 1)\n"
+      "  --convergence    also re-solve each section with the profile refined 2x and 4x on the same path, and with\n"
+      "                   the lattice refined 2x (slower: several times the default run), and report the change\n";
+}
+
+struct Refinement {
+  std::string what;
+  double energy_j = NAN, time_s = NAN, least_time_s = NAN, wall_s = NAN;
+  bool ok = false;
+};
+
+FloorOptions scaledProfile(FloorOptions o, double f) {
+  o.drive_step_m *= f;
+  o.profile.speed_levels = static_cast<int>(std::lround(o.profile.speed_levels / f));
+  return o;
+}
+
+// Every 4th sample of the floor path (and the last) as [x, y, v, t], for figures.
+void writePath(JsonWriter& js, const FloorProfile& p) {
+  js.key("path").beginArray();
+  for (std::size_t i = 0; i < p.samples.size(); ++i) {
+    if (i % 4 != 0 && i + 1 != p.samples.size()) continue;
+    const PathSample& s = p.samples[i];
+    js.beginArray()
+        .value(std::round(s.x_m * 1000) / 1000)
+        .value(std::round(s.y_m * 1000) / 1000)
+        .value(std::round(s.drive_v * p.profile.qdot[i] * 1000) / 1000)
+        .value(std::round(p.profile.t_s[i] * 100) / 100)
+        .endArray();
+  }
+  js.endArray();
+}
+
+void writeProfile(JsonWriter& js, const std::string& name, const FloorProfile& p, bool with_path) {
+  js.key(name).beginObject()
+      .field("energy_j", p.energy_j)
+      .field("time_s", p.time_s)
+      .field("length_m", p.length_m)
+      .field("j_per_m", p.length_m > 0 ? p.energy_j / p.length_m : NAN)
+      .field("turned_on_spot_rad", p.turned_on_spot_rad)
+      .field("stops", p.stops)
+      .field("max_speed_mps", p.max_speed_mps)
+      .field("max_torque_nm", p.profile.max_torque_nm)
+      .field("path_from", p.path_from)
+      .field("objective", toString(p.objective));
+  if (with_path) writePath(js, p);
+  js.endObject();
+}
+
+void writeSearch(JsonWriter& js, const std::string& name, const LatticeResult& r) {
+  js.key(name).beginObject()
+      .field("found", r.found)
+      .field("reason", r.reason)
+      .field("cost", r.cost)
+      .field("expansions", static_cast<std::uint64_t>(r.expansions))
+      .field("states", static_cast<std::uint64_t>(r.states))
+      .field("wall_s", r.wall_s)
+      .endObject();
+}
+
+std::string num(double x, int digits) {
+  if (!std::isfinite(x)) return "–";
+  char b[64];
+  std::snprintf(b, sizeof b, "%.*f", digits, x);
+  return b;
+}
+
+int run(int argc, char** argv) {
+  std::string world = "warehouse", out_dir = std::string(EDWA_SOURCE_DIR) + "/report", config_dir, only;
+  FloorOptions opt;
+  opt.gate_radius_m = MissionOptions{}.via_handover_m;
+  double lattice_scale = 1.0, profile_scale = 1.0;
+  bool convergence = false;
+  for (int i = 1; i < argc; ++i) {
+    const std::string a = argv[i];
+    const auto next = [&]() -> std::string {
+      if (i + 1 >= argc) throw InvalidInput(a, "missing", "a value");
+      return argv[++i];
+    };
+    const auto number = [&](const std::string& text) {
+      char* end = nullptr;
+      const double v = std::strtod(text.c_str(), &end);
+      if (end == text.c_str() || *end != '\0') throw InvalidInput(a, "'" + text + "'", "a number");
+      return v;
+    };
+    if (a == "--world") world = next();
+    else if (a == "--section") only = next();
+    else if (a == "--config-dir") config_dir = next();
+    else if (a == "--out-dir") out_dir = next();
+    else if (a == "--route") opt.route = parseRouteConstraint(next(), "--route");
+    else if (a == "--gate-radius") opt.gate_radius_m = number(next());
+    else if (a == "--lattice-scale") lattice_scale = number(next());
+    else if (a == "--profile-scale") profile_scale = number(next());
+    else if (a == "--convergence") convergence = true;
+    else if (a == "-h" || a == "--help") return usage(), 0;
+    else throw InvalidInput("argument", "'" + a + "'", "one of the options of --help");
+  }
+  requireInRange(lattice_scale, 0.1, 4.0, "--lattice-scale");
+  requireInRange(profile_scale, 0.05, 4.0, "--profile-scale");
+  opt.lattice = opt.lattice.scaled(lattice_scale);
+  opt = scaledProfile(opt, profile_scale);
+  const SgvConfig sgv = loadSgvConfig(config_dir.empty() ? defaultSgvConfigPath() : config_dir + "/sgv.yaml");
+  const PlannerParams planner = loadPlannerParams(config_dir.empty() ? defaultPlannerConfigPath() : config_dir + "/planner.yaml");
+  const Scenario sc = loadScenario(scenarioPath(world), sgv);
+  const EnergyFloor floor(sgv, planner, sc, opt);
+
+  std::vector<std::size_t> chosen;
+  if (only.empty()) {
+    for (std::size_t k = 0; k < sc.sections.size(); ++k) chosen.push_back(k);
+  } else {
+    std::stringstream ss(only);
+    for (std::string name; std::getline(ss, name, ',');) {
+      const Section& s = sc.section(name);  // InvalidInput lists the known names
+      chosen.push_back(static_cast<std::size_t>(&s - sc.sections.data()));
+    }
+  }
+  const auto say = [](const std::string& line) { std::fprintf(stderr, "%s\n", line.c_str()); };
+  const auto wall0 = std::chrono::steady_clock::now();
+  std::vector<SectionFloor> results;
+  std::vector<std::vector<Refinement>> refinements;
+  for (std::size_t n = 0; n < chosen.size(); ++n) {
+    const std::size_t k = chosen[n];
+    std::fprintf(stderr, "[%zu/%zu] %s section %s (%s -> %s)\n", n + 1, chosen.size(), sc.name.c_str(),
+                 sc.sections[k].name.c_str(), sc.sections[k].from.c_str(), sc.sections[k].to.c_str());
+    SectionFloor r = floor.solve(k, say);
+    std::printf("%-10s %s: floor %7.0f J %6.1f s %6.2f m (%5.1f J/m) | least time %6.1f s %7.0f J | %.1f s wall%s%s\n",
+                sc.name.c_str(), r.name.c_str(), r.floor.energy_j, r.floor.time_s, r.floor.length_m,
+                r.floor.length_m > 0 ? r.floor.energy_j / r.floor.length_m : 0.0, r.least_time.time_s,
+                r.least_time.energy_j, r.wall_s, r.ok ? "" : ": FAILED: ", r.reason.c_str());
+    std::fflush(stdout);
+    std::vector<Refinement> ref;
+    if (convergence && r.ok) {
+      const auto profileOnly = [&](double f) {
+        const EnergyFloor fine(sgv, planner, sc, scaledProfile(opt, f));
+        const auto t0 = std::chrono::steady_clock::now();
+        const FloorProfile e = fine.profile(k, r.floor.pieces, ProfileObjective::kEnergy);
+        const FloorProfile t = fine.profile(k, r.least_time.pieces, ProfileObjective::kTime);
+        Refinement x{"profile x" + num(1.0 / f, 0) + " (step " + num(fine.options().drive_step_m * 100, 2) + " cm, " +
+                         std::to_string(fine.options().profile.speed_levels) + " speeds), same paths",
+                     e.energy_j, e.time_s, t.time_s,
+                     std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count(), e.ok && t.ok};
+        return x;
+      };
+      ref.push_back({"as run", r.floor.energy_j, r.floor.time_s, r.least_time.time_s, r.wall_s, true});
+      ref.push_back(profileOnly(0.5));
+      ref.push_back(profileOnly(0.25));
+      FloorOptions fine = opt;
+      fine.lattice = opt.lattice.scaled(0.5);
+      std::fprintf(stderr, "  %s: lattice refined 2x\n", r.name.c_str());
+      const SectionFloor f = EnergyFloor(sgv, planner, sc, fine).solve(k, say);
+      ref.push_back({"lattice x2 (" + num(fine.lattice.xy_resolution_m * 100, 1) + " cm, " +
+                         num(fine.lattice.yaw_resolution_rad * 180 / M_PI, 1) + "°, " +
+                         num(fine.lattice.primitive_length_m, 2) + " m drives)",
+                     f.floor.energy_j, f.floor.time_s, f.least_time.time_s, f.wall_s, f.ok});
+      for (const Refinement& x : ref)
+        std::printf("    %-60s %8.1f J %7.2f s | least time %7.2f s | %6.1f s wall%s\n", x.what.c_str(), x.energy_j,
+                    x.time_s, x.least_time_s, x.wall_s, x.ok ? "" : " FAILED");
+    }
+    results.push_back(std::move(r));
+    refinements.push_back(std::move(ref));
+  }
+  const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - wall0).count();
+
+  // --- JSON
+  JsonWriter js;
+  const MotionLimits& L = floor.limits();
+  const Footprint fp = Footprint::fromVehicle(floor.vehicle(), planner.footprint_padding, opt.footprint_max_overshoot_m);
+  js.beginObject()
+      .field("world", sc.name)
+      .field("tool", "energy_floor")
+      .field("route", toString(opt.route))
+      .field("gate_radius_m", opt.gate_radius_m)
+      .field("power_model", toString(sgv.power_model))
+      .field("vehicle", sc.vehicle)
+      .key("limits").beginObject()
+      .field("max_vel_x", L.max_vel_x_mps).field("min_vel_x", planner.min_vel_x)
+      .field("max_vel_theta", L.max_vel_theta_rps).field("acc_lim_x", L.acc_lim_x_mps2)
+      .field("acc_lim_theta", L.acc_lim_theta_rps2).field("xy_goal_tolerance", planner.xy_goal_tolerance)
+      .field("yaw_goal_tolerance", planner.yaw_goal_tolerance).field("torque_limit_nm", L.torque_limit_nm)
+      .endObject()
+      .key("footprint").beginObject()
+      .field("length_m", static_cast<double>(fp.length_m)).field("width_m", static_cast<double>(fp.width_m))
+      .field("padding_m", planner.footprint_padding).field("circles", static_cast<int>(fp.circles.size()))
+      .field("overshoot_m", static_cast<double>(fp.overshoot_m))
+      .endObject()
+      .key("motor").beginObject()
+      .field("idle_power_w", sgv.motor.idle_power_w).field("winding_resistance_ohm", sgv.motor.winding_resistance_ohm)
+      .field("torque_constant_nm_per_a", sgv.motor.torque_constant_nm_per_a).field("regen_efficiency", sgv.motor.regen_efficiency)
+      .endObject()
+      .key("lattice").beginObject()
+      .field("xy_resolution_m", opt.lattice.xy_resolution_m).field("yaw_resolution_rad", opt.lattice.yaw_resolution_rad)
+      .field("primitive_length_m", opt.lattice.primitive_length_m)
+      .field("curvature_step_per_m", opt.lattice.curvature_step_per_m)
+      .field("curvature_levels", opt.lattice.curvature_levels).field("sample_step_m", opt.lattice.sample_step_m)
+      .field("heuristic_resolution_m", opt.lattice.heuristic_resolution_m)
+      .endObject()
+      .key("profile").beginObject()
+      .field("drive_step_m", opt.drive_step_m).field("speed_levels", opt.profile.speed_levels)
+      .endObject()
+      .key("sections").beginArray();
+  double tot_e = 0, tot_t = 0, tot_l = 0, tot_lt = 0, tot_lte = 0;
+  bool all_ok = true;
+  for (std::size_t n = 0; n < results.size(); ++n) {
+    const SectionFloor& r = results[n];
+    all_ok = all_ok && r.ok;
+    tot_e += r.floor.energy_j, tot_t += r.floor.time_s, tot_l += r.floor.length_m;
+    tot_lt += r.least_time.time_s, tot_lte += r.least_time.energy_j;
+    js.beginObject()
+        .field("section", r.name).field("from", r.from).field("to", r.to)
+        .field("ok", r.ok).field("reason", r.reason)
+        .key("start").beginArray().value(r.start.x_m).value(r.start.y_m).value(r.start.yaw_rad).endArray()
+        .key("goal").beginArray().value(r.goal.x_m).value(r.goal.y_m).value(r.goal.yaw_rad).endArray()
+        .field("gates", static_cast<std::uint64_t>(r.gates))
+        .key("load").beginObject()
+        .field("total_mass_kg", r.load.inertial.mass_kg).field("load_mass_kg", r.load.load_mass_kg)
+        .field("com_x_m", r.load.inertial.com_x_m).field("com_y_m", r.load.inertial.com_y_m)
+        .field("inertia_com_kgm2", r.load.inertial.inertia_com_kgm2)
+        .endObject()
+        .field("cruise_j_per_m", r.cruise_j_per_m);
+    writeProfile(js, "floor", r.floor, true);
+    writeProfile(js, "least_time", r.least_time, true);
+    js.key("search").beginObject();
+    writeSearch(js, "energy", r.energy_search);
+    writeSearch(js, "time", r.time_search);
+    js.endObject().field("wall_s", r.wall_s);
+    if (!refinements[n].empty()) {
+      js.key("convergence").beginArray();
+      for (const Refinement& x : refinements[n])
+        js.beginObject().field("what", x.what).field("ok", x.ok).field("energy_j", x.energy_j).field("time_s", x.time_s)
+            .field("least_time_s", x.least_time_s).field("wall_s", x.wall_s).endObject();
+      js.endArray();
+    }
+    js.endObject();
+  }
+  js.endArray()
+      .key("totals").beginObject()
+      .field("all_ok", all_ok).field("floor_energy_j", tot_e).field("floor_time_s", tot_t).field("floor_length_m", tot_l)
+      .field("least_time_s", tot_lt).field("least_time_energy_j", tot_lte)
+      .endObject()
+      .field("wall_s", wall)
+      .field("hardware_threads", static_cast<int>(std::thread::hardware_concurrency()))
+      .endObject();
+  const std::string stem = out_dir + "/floor_" + sc.name;
+  writeTextFile(stem + ".json", js.text(), "--out-dir");
+
+  // --- Markdown
+  std::ostringstream md;
+  md << "# Energy floor: " << sc.name << "\n\n"
+     << "Per section, the least energy the route allows the SGV with its true load (the floor) and the least time, "
+        "from `energy_floor` (" << (only.empty() ? "all sections" : "sections " + only) << ", "
+     << num(wall, 1) << " s wall on one core of a " << std::thread::hardware_concurrency()
+     << "-thread machine, possibly shared). Route: `" << toString(opt.route) << "`"
+     << (opt.route == RouteConstraint::kWaypoints
+             ? " (every waypoint of the section's global path passed within " + num(opt.gate_radius_m, 2) + " m, in order)"
+             : " (only the via points, within " + num(opt.gate_radius_m, 2) + " m)")
+     << ". Limits (config/planner.yaml): max_vel_x " << L.max_vel_x_mps << " m/s, min_vel_x " << planner.min_vel_x
+     << ", max_vel_theta " << L.max_vel_theta_rps << " rad/s, acc_lim_x " << L.acc_lim_x_mps2 << " m/s², acc_lim_theta "
+     << L.acc_lim_theta_rps2 << " rad/s², goal tolerance " << planner.xy_goal_tolerance << " m / "
+     << planner.yaw_goal_tolerance << " rad; torque limit " << L.torque_limit_nm << " N·m; power model `"
+     << toString(sgv.power_model) << "` (idle " << sgv.motor.idle_power_w << " W per motor, regeneration "
+     << sgv.motor.regen_efficiency << "); footprint " << num(fp.length_m, 2) << " × " << num(fp.width_m, 2)
+     << " m (body + footprint_padding " << planner.footprint_padding << " m).\n\n"
+     << "| section | from → to | mass kg | CoM_g x, y cm | floor J | floor s | floor m | floor J/m | cruise J/m | "
+        "least time s | its J | stops, turns on the spot | wall s |\n"
+     << "|---|---|---|---|---|---|---|---|---|---|---|---|---|\n";
+  for (const SectionFloor& r : results) {
+    md << "| " << r.name << (r.ok ? "" : " ⚠") << " | " << r.from << " → " << r.to << " | " << num(r.load.inertial.mass_kg, 1)
+       << " | " << num(100 * r.load.inertial.com_x_m, 1) << ", " << num(100 * r.load.inertial.com_y_m, 1) << " | "
+       << num(r.floor.energy_j, 0) << " | " << num(r.floor.time_s, 1) << " | " << num(r.floor.length_m, 2) << " | "
+       << num(r.floor.length_m > 0 ? r.floor.energy_j / r.floor.length_m : NAN, 1) << " | " << num(r.cruise_j_per_m, 1)
+       << " | " << num(r.least_time.time_s, 1) << " | " << num(r.least_time.energy_j, 0) << " | " << r.floor.stops << ", "
+       << num(r.floor.turned_on_spot_rad * 180 / M_PI, 0) << "° | " << num(r.wall_s, 1) << " |\n";
+  }
+  md << "| all | | | | " << num(tot_e, 0) << " | " << num(tot_t, 1) << " | " << num(tot_l, 2) << " | "
+     << num(tot_l > 0 ? tot_e / tot_l : NAN, 1) << " | | " << num(tot_lt, 1) << " | " << num(tot_lte, 0) << " | | "
+     << num(wall, 1) << " |\n\n";
+  for (const SectionFloor& r : results)
+    if (!r.ok) md << "- ⚠ section " << r.name << ": " << r.reason << "\n";
+  md << "Cruise J/m: steady and straight at max_vel_x with the section's load (what every metre costs at least). "
+        "Floor J/m above it: starting, stopping, turning.\n\n"
+        "How it is solved: a hybrid-A* search over (x, y, yaw, curvature, route gates passed), " +
+            num(opt.lattice.xy_resolution_m * 100, 1) + " cm × " + num(opt.lattice.yaw_resolution_rad * 180 / M_PI, 1) +
+            "° bins, clothoid drives of " + num(opt.lattice.primitive_length_m, 2) + " m between curvature levels " +
+            num(opt.lattice.curvature_step_per_m, 3) + " 1/m apart (up to " +
+            num(opt.lattice.curvature_levels * opt.lattice.curvature_step_per_m, 2) +
+            " 1/m) and turns on the spot, the footprint checked every " + num(opt.lattice.sample_step_m * 100, 0) +
+            " cm against the map plus the section's obstacles; cost = steady-state energy per metre at the speed the "
+            "curvature allows (max_vel_x, or max_vel_theta/|κ|), plus turns and stops. Along the path, a dynamic "
+            "programme over (path sample every " + num(opt.drive_step_m * 100, 1) + " cm, speed in " +
+            std::to_string(opt.profile.speed_levels) +
+            " levels) for the profile of least energy: the core's inverse dynamics (eq. 6 with the composed load, "
+            "rolling resistance from the static wheel and caster loads, drivetrain friction) and power model (idle "
+            "power, copper loss, no regeneration), within max_vel_x, max_vel_theta, acc_lim_x, acc_lim_theta and the "
+            "torque limit, from rest to rest. The same with time as the cost gives the least time; each path gets "
+            "both profiles, and the floor is the lower energy of the two paths.\n\n"
+            "What it leaves out: the lidar's late view of the unexpected obstacles (the floor knows them from the "
+            "start), the controller's tracking error, the wheels' spin inertia and ODE's contact compliance, the "
+            "planner's sampling and horizon, a joint optimum of path and speed (they are optimised one after the "
+            "other), and resolution: the floor is the energy of a feasible trajectory of the model on finite grids, "
+            "so the model's true minimum is at most this and lower by about what refining still gains "
+            "(`energy_floor --convergence`).\n";
+  bool any_ref = false;
+  for (const auto& ref : refinements) any_ref = any_ref || !ref.empty();
+  if (any_ref) {
+    md << "\n## Convergence\n\nThe floor (least energy, its time) and the least time as the grids are refined:\n\n"
+       << "| section | grid | floor J | change | floor s | least time s | wall s |\n|---|---|---|---|---|---|---|\n";
+    for (std::size_t n = 0; n < results.size(); ++n)
+      for (const Refinement& x : refinements[n]) {
+        const double base = refinements[n].front().energy_j;
+        md << "| " << results[n].name << " | " << x.what << (x.ok ? "" : " ⚠") << " | " << num(x.energy_j, 1) << " | "
+           << (&x == &refinements[n].front() ? std::string("–") : num(100 * (x.energy_j - base) / base, 2) + " %")
+           << " | " << num(x.time_s, 2) << " | " << num(x.least_time_s, 2) << " | " << num(x.wall_s, 1) << " |\n";
+      }
+  }
+  writeTextFile(stem + ".md", md.str(), "--out-dir");
+  std::printf("all sections: floor %.0f J %.1f s %.1f m | least time %.1f s %.0f J | %.1f s wall; wrote %s.json and %s.md\n",
+              tot_e, tot_t, tot_l, tot_lt, tot_lte, wall, stem.c_str(), stem.c_str());
+  return all_ok ? 0 : 1;
+}
+
+}  // namespace
+}  // namespace edwa
+
+int main(int argc, char** argv) { return edwa::runTool("energy_floor", edwa::run, argc, argv); }
