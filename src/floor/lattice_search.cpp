@@ -30,6 +30,7 @@ void LatticeParams::validate() const {
   for (int b : turn_bins)
     if (b < 1) throw InvalidInput(p + "turn_bins", std::to_string(b), "bin counts >= 1");
   requirePositive(heuristic_resolution_m, p + "heuristic_resolution_m");
+  requireInRange(heuristic_weight, 0.0, 1.0, p + "heuristic_weight");
   if (max_expansions < 1) throw InvalidInput(p + "max_expansions", "0", ">= 1");
   if (std::lround(2.0 * M_PI / yaw_resolution_rad) > 1000)
     throw InvalidInput(p + "yaw_resolution_rad", formatNumber(yaw_resolution_rad), "at most 1000 bins per turn");
@@ -169,7 +170,7 @@ LatticeResult searchLattice(const FloorMap& map, const RouteHeuristic& heuristic
       it->second.first = n.g;
     }
     nodes.push_back(n);
-    open.push({n.g + hd * cost.lower_per_m, static_cast<int>(nodes.size() - 1)});
+    open.push({n.g + p.heuristic_weight * hd * cost.lower_per_m, static_cast<int>(nodes.size() - 1)});
   };
   const auto offerGoal = [&](const Goal& candidate, const Pose2D& at) {
     if (candidate.cost >= goal.cost) return;

@@ -36,7 +36,7 @@ void usage() {
   std::cout <<
       "usage: energy_floor [--world warehouse|lab|obstacle|corridor|PATH] [--section NAME[,NAME...]] [--config-dir DIR]\n"
       "                    [--out-dir DIR] [--route waypoints|free] [--gate-radius M] [--lattice-scale F]\n"
-      "                    [--profile-scale F] [--convergence]\n"
+      "                    [--profile-scale F] [--convergence all|NAME[,NAME...]]\n"
       "  --world          the world (a folder of worlds/ or a scenario.yaml; default warehouse)\n"
       "  --section        only these sections (default: all)\n"
       "  --config-dir     read DIR/sgv.yaml and DIR/planner.yaml (default: the package's config/)\n"
@@ -46,8 +46,9 @@ void usage() {
       "  --gate-radius    the gates' radius in m (default: mission_bench's via handover, 1.5 m)\n"
       "  --lattice-scale  the path search's resolutions times F (default 1; 0.5 is twice as fine and slower)\n"
       "  --profile-scale  the speed profile's sample step and speed step times F (default 1)\n"
-      "  --convergence    also re-solve each section with the profile refined 2x and 4x on the same path, and with\n"
-      "                   the lattice refined 2x (slower: several times the default run), and report the change\n";
+      "  --convergence    also re-solve these sections (all: every one) with the profile refined 2x and 4x on the\n"
+      "                   same paths, and with the lattice refined 2x (slower: 5-20x the section's default run, and\n"
+      "                   up to ~1.5 GB on a lab loop), and report the change\n";
 }
 
 struct Refinement {
@@ -117,7 +118,7 @@ int run(int argc, char** argv) {
   FloorOptions opt;
   opt.gate_radius_m = MissionOptions{}.via_handover_m;
   double lattice_scale = 1.0, profile_scale = 1.0;
-  bool convergence = false;
+  std::string convergence;  // sections to refine: '', 'all' or a comma list
   for (int i = 1; i < argc; ++i) {
     const std::string a = argv[i];
     const auto next = [&]() -> std::string {
@@ -138,7 +139,7 @@ int run(int argc, char** argv) {
     else if (a == "--gate-radius") opt.gate_radius_m = number(next());
     else if (a == "--lattice-scale") lattice_scale = number(next());
     else if (a == "--profile-scale") profile_scale = number(next());
-    else if (a == "--convergence") convergence = true;
+    else if (a == "--convergence") convergence = next();
     else if (a == "-h" || a == "--help") return usage(), 0;
     else throw InvalidInput("argument", "'" + a + "'", "one of the options of --help");
   }
@@ -161,6 +162,10 @@ int run(int argc, char** argv) {
       chosen.push_back(static_cast<std::size_t>(&s - sc.sections.data()));
     }
   }
+  if (!convergence.empty() && convergence != "all") {
+    std::stringstream ss(convergence);
+    for (std::string name; std::getline(ss, name, ',');) sc.section(name);  // InvalidInput lists the known names
+  }
   const auto say = [](const std::string& line) { std::fprintf(stderr, "%s\n", line.c_str()); };
   const auto wall0 = std::chrono::steady_clock::now();
   std::vector<SectionFloor> results;
@@ -176,7 +181,8 @@ int run(int argc, char** argv) {
                 r.least_time.energy_j, r.wall_s, r.ok ? "" : ": FAILED: ", r.reason.c_str());
     std::fflush(stdout);
     std::vector<Refinement> ref;
-    if (convergence && r.ok) {
+    const bool refine = convergence == "all" || ("," + convergence + ",").find("," + r.name + ",") != std::string::npos;
+    if (refine && r.ok) {
       const auto profileOnly = [&](double f) {
         const EnergyFloor fine(sgv, planner, sc, scaledProfile(opt, f));
         const auto t0 = std::chrono::steady_clock::now();
@@ -207,6 +213,8 @@ int run(int argc, char** argv) {
     refinements.push_back(std::move(ref));
   }
   const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - wall0).count();
+  double floor_wall = 0.0;  // the floor itself, without the convergence study
+  for (const SectionFloor& r : results) floor_wall += r.wall_s;
 
   // --- JSON
   JsonWriter js;
@@ -270,13 +278,6 @@ int run(int argc, char** argv) {
     writeSearch(js, "energy", r.energy_search);
     writeSearch(js, "time", r.time_search);
     js.endObject().field("wall_s", r.wall_s);
-    if (!refinements[n].empty()) {
-      js.key("convergence").beginArray();
-      for (const Refinement& x : refinements[n])
-        js.beginObject().field("what", x.what).field("ok", x.ok).field("energy_j", x.energy_j).field("time_s", x.time_s)
-            .field("least_time_s", x.least_time_s).field("wall_s", x.wall_s).endObject();
-      js.endArray();
-    }
     js.endObject();
   }
   js.endArray()
@@ -284,6 +285,7 @@ int run(int argc, char** argv) {
       .field("all_ok", all_ok).field("floor_energy_j", tot_e).field("floor_time_s", tot_t).field("floor_length_m", tot_l)
       .field("least_time_s", tot_lt).field("least_time_energy_j", tot_lte)
       .endObject()
+      .field("floor_wall_s", floor_wall)
       .field("wall_s", wall)
       .field("hardware_threads", static_cast<int>(std::thread::hardware_concurrency()))
       .endObject();
@@ -295,7 +297,7 @@ int run(int argc, char** argv) {
   md << "# Energy floor: " << sc.name << "\n\n"
      << "Per section, the least energy the route allows the SGV with its true load (the floor) and the least time, "
         "from `energy_floor` (" << (only.empty() ? "all sections" : "sections " + only) << ", "
-     << num(wall, 1) << " s wall on one core of a " << std::thread::hardware_concurrency()
+     << num(floor_wall, 1) << " s wall on one core of a " << std::thread::hardware_concurrency()
      << "-thread machine, possibly shared). Route: `" << toString(opt.route) << "`"
      << (opt.route == RouteConstraint::kWaypoints
              ? " (every waypoint of the section's global path passed within " + num(opt.gate_radius_m, 2) + " m, in order)"
@@ -320,7 +322,7 @@ int run(int argc, char** argv) {
   }
   md << "| all | | | | " << num(tot_e, 0) << " | " << num(tot_t, 1) << " | " << num(tot_l, 2) << " | "
      << num(tot_l > 0 ? tot_e / tot_l : NAN, 1) << " | | " << num(tot_lt, 1) << " | " << num(tot_lte, 0) << " | | "
-     << num(wall, 1) << " |\n\n";
+     << num(floor_wall, 1) << " |\n\n";
   for (const SectionFloor& r : results)
     if (!r.ok) md << "- ⚠ section " << r.name << ": " << r.reason << "\n";
   md << "Cruise J/m: steady and straight at max_vel_x with the section's load (what every metre costs at least). "
@@ -346,22 +348,45 @@ int run(int argc, char** argv) {
             "other), and resolution: the floor is the energy of a feasible trajectory of the model on finite grids, "
             "so the model's true minimum is at most this and lower by about what refining still gains "
             "(`energy_floor --convergence`).\n";
-  bool any_ref = false;
-  for (const auto& ref : refinements) any_ref = any_ref || !ref.empty();
-  if (any_ref) {
-    md << "\n## Convergence\n\nThe floor (least energy, its time) and the least time as the grids are refined:\n\n"
-       << "| section | grid | floor J | change | floor s | least time s | wall s |\n|---|---|---|---|---|---|---|\n";
-    for (std::size_t n = 0; n < results.size(); ++n)
-      for (const Refinement& x : refinements[n]) {
-        const double base = refinements[n].front().energy_j;
-        md << "| " << results[n].name << " | " << x.what << (x.ok ? "" : " ⚠") << " | " << num(x.energy_j, 1) << " | "
-           << (&x == &refinements[n].front() ? std::string("–") : num(100 * (x.energy_j - base) / base, 2) + " %")
-           << " | " << num(x.time_s, 2) << " | " << num(x.least_time_s, 2) << " | " << num(x.wall_s, 1) << " |\n";
-      }
-  }
+  md << "\n![floor paths](floor_" << sc.name << "_paths.png)\n\n(The figure: `scripts/floor.py --floor floor_" << sc.name
+     << ".json --paths floor_" << sc.name << "_paths.png`; the grid convergence: `floor_" << sc.name
+     << "_convergence.md`, from `energy_floor --convergence`.)\n";
   writeTextFile(stem + ".md", md.str(), "--out-dir");
   std::printf("all sections: floor %.0f J %.1f s %.1f m | least time %.1f s %.0f J | %.1f s wall; wrote %s.json and %s.md\n",
               tot_e, tot_t, tot_l, tot_lt, tot_lte, wall, stem.c_str(), stem.c_str());
+
+  // --- The convergence study, in its own report (a run without it leaves the last one be).
+  bool any_ref = false;
+  for (const auto& ref : refinements) any_ref = any_ref || !ref.empty();
+  if (!any_ref) return all_ok ? 0 : 1;
+  JsonWriter cj;
+  cj.beginObject().field("world", sc.name).field("tool", "energy_floor --convergence").key("sections").beginArray();
+  std::ostringstream cm;
+  cm << "# Energy floor: " << sc.name << ", grid convergence\n\n"
+     << "The floor (least energy, and its time) and the least time of each section as the grids are refined: the speed "
+        "profile's sample step and speed step halved and quartered on the same paths, and the path search's lattice "
+        "(cells, yaw bins, drive length, curvature step) halved. Every figure is the energy of a feasible trajectory "
+        "of the model, so the model's least energy is at most the lowest of them; how much each refinement still gains "
+        "says how far above that minimum the default run lies. Wall times on a "
+     << std::thread::hardware_concurrency() << "-thread machine, possibly shared.\n\n"
+     << "| section | grid | floor J | change vs as run | floor s | least time s | wall s |\n|---|---|---|---|---|---|---|\n";
+  for (std::size_t n = 0; n < results.size(); ++n) {
+    if (refinements[n].empty()) continue;
+    cj.beginObject().field("section", results[n].name).key("runs").beginArray();
+    const double base = refinements[n].front().energy_j;
+    for (const Refinement& x : refinements[n]) {
+      cj.beginObject().field("what", x.what).field("ok", x.ok).field("energy_j", x.energy_j).field("time_s", x.time_s)
+          .field("least_time_s", x.least_time_s).field("wall_s", x.wall_s).endObject();
+      cm << "| " << results[n].name << " | " << x.what << (x.ok ? "" : " ⚠") << " | " << num(x.energy_j, 1) << " | "
+         << (&x == &refinements[n].front() ? std::string("–") : num(100 * (x.energy_j - base) / base, 2) + " %")
+         << " | " << num(x.time_s, 2) << " | " << num(x.least_time_s, 2) << " | " << num(x.wall_s, 1) << " |\n";
+    }
+    cj.endArray().endObject();
+  }
+  cj.endArray().endObject();
+  writeTextFile(stem + "_convergence.json", cj.text(), "--out-dir");
+  writeTextFile(stem + "_convergence.md", cm.str(), "--out-dir");
+  std::printf("wrote %s_convergence.json and %s_convergence.md\n", stem.c_str(), stem.c_str());
   return all_ok ? 0 : 1;
 }
 

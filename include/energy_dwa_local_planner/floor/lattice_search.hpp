@@ -39,6 +39,12 @@ struct LatticeParams {
   double turn_check_step_rad = 0.05;        // collision checks along a turn on the spot
   std::vector<int> turn_bins = {9, 18, 27, 36};  // turns on the spot: 45°, 90°, 135°, 180° (either way)
   double heuristic_resolution_m = 0.1;
+  // The heuristic's factor on the RouteHeuristic's grid distance. The 16-connected grid's distance
+  // is up to 2.75 % above the Euclidean one between the grid's directions, so 1 / 1.0275 makes the
+  // heuristic a lower bound and the search optimal for its lattice on paths at any angle; but it
+  // expands 20-50 times as many states (obstacle world: 1 300 → 31 000) for 0.1 J less. 1 (the
+  // default) can cost up to 2.75 % of a slanted stretch; the convergence study measures the whole.
+  double heuristic_weight = 1.0;
   std::size_t max_expansions = 6000000;
 
   // Throws InvalidInput naming floor.lattice.<field>.
