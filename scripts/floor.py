@@ -124,7 +124,7 @@ def plot_energy_time(out: pathlib.Path, floor: Mapping, runs: Mapping[str, Mappi
     for ax in list(axes.flat)[len(panels):]:
         ax.axis("off")
     handles, labels = axes.flat[0].get_legend_handles_labels()
-    fig.legend(handles, labels, loc="lower center", ncol=min(6, len(labels)), fontsize=8, frameon=False)
+    fig.legend(handles, labels, loc="lower center", ncol=len(labels), fontsize=8, frameon=False)
     fig.suptitle(title, fontsize=10)
     fig.tight_layout(rect=(0, 0.06, 1, 0.96))
     fig.savefig(out, dpi=110)
@@ -146,7 +146,10 @@ def plot_floor_paths(out: pathlib.Path, floor: Mapping, scenario_path: pathlib.P
     panels = secs if overlap else [None]
     cols = min(3, len(panels))
     rows = (len(panels) + cols - 1) // cols
-    fig, axes = plt.subplots(rows, cols, figsize=(6 * cols if overlap else 11, 4.6 * rows if overlap else 7.5), squeeze=False)
+    panel_w = 5.2 if overlap else 10.0
+    panel_h = panel_w * img.shape[0] / img.shape[1] + 0.5
+    fig, axes = plt.subplots(rows, cols, figsize=(panel_w * cols + 1.2, panel_h * rows + 0.4), squeeze=False,
+                             layout="constrained")
     vmax = floor["limits"]["max_vel_x"]
     for ax, panel in zip(axes.flat, panels):
         h, w = img.shape
@@ -174,9 +177,9 @@ def plot_floor_paths(out: pathlib.Path, floor: Mapping, scenario_path: pathlib.P
     for ax in list(axes.flat)[len(panels):]:
         ax.axis("off")
     if secs:
-        fig.colorbar(sc_, ax=axes.ravel().tolist(), shrink=0.6, label="floor speed v [m/s]")
+        fig.colorbar(sc_, ax=axes.ravel().tolist(), shrink=0.8, label="floor speed v [m/s]")
     fig.suptitle(f"{floor['world']}: energy-floor paths (dotted: the global path's waypoints)", fontsize=10)
-    fig.savefig(out, dpi=110, bbox_inches="tight")
+    fig.savefig(out, dpi=110)
     plt.close(fig)
     return out
 
@@ -202,24 +205,28 @@ def share_table(floor: Mapping, mission: Mapping, baseline: str = "E0", variant:
     clean runs, and the share of the avoidable energy the variant avoids."""
     per, _ = mission_points(mission)
     fl = sections_by_name(floor)
-    lines = [f"| section | floor J | floor s | least time s | {baseline} J | {variant} J | avoidable in {baseline} | "
-             f"share of avoidable energy {variant} avoids |", "|---|---|---|---|---|---|---|---|"]
-    sums = [0.0, 0.0, 0.0]
+    lines = [f"| section | floor J (s, m) | least time s (J) | {baseline} J (s) | {variant} J (s) | avoidable in {baseline} | "
+             f"share of avoidable energy {variant} avoids |", "|---|---|---|---|---|---|---|"]
+    sums = [0.0] * 8
     complete = True
     for name, s in fl.items():
         e_f = s["floor"]["energy_j"]
-        e_b = mean([p[1] for p in per.get(baseline, {}).get(name, [])])
-        e_v = mean([p[1] for p in per.get(variant, {}).get(name, [])])
+        b, v = per.get(baseline, {}).get(name, []), per.get(variant, {}).get(name, [])
+        e_b, t_b = mean([p[1] for p in b]), mean([p[0] for p in b])
+        e_v, t_v = mean([p[1] for p in v]), mean([p[0] for p in v])
         complete = complete and not (math.isnan(e_b) or math.isnan(e_v))
-        for i, x in enumerate((e_f, e_b, e_v)):
-            sums[i] += x
-        lines.append(f"| {name} | {e_f:.0f} | {s['floor']['time_s']:.1f} | {s['least_time']['time_s']:.1f} | "
-                     f"{fmt(e_b, 0)} | {fmt(e_v, 0)} | {pct(avoidable_fraction(e_b, e_f))} | "
-                     f"{pct(avoided_share(e_b, e_v, e_f))} |")
-    if complete:
-        lines.append(f"| all | {sums[0]:.0f} | {sum(s['floor']['time_s'] for s in fl.values()):.1f} | "
-                     f"{sum(s['least_time']['time_s'] for s in fl.values()):.1f} | {sums[1]:.0f} | {sums[2]:.0f} | "
-                     f"{pct(avoidable_fraction(sums[1], sums[0]))} | {pct(avoided_share(sums[1], sums[2], sums[0]))} |")
+        row = (e_f, s["floor"]["time_s"], s["floor"]["length_m"], s["least_time"]["time_s"], s["least_time"]["energy_j"],
+               e_b, e_v, t_b + t_v)
+        sums = [a + x for a, x in zip(sums, row)]
+        lines.append(f"| {name} | {e_f:.0f} ({s['floor']['time_s']:.1f} s, {s['floor']['length_m']:.1f} m) | "
+                     f"{s['least_time']['time_s']:.1f} ({s['least_time']['energy_j']:.0f} J) | {fmt(e_b, 0)} ({fmt(t_b, 1)}) | "
+                     f"{fmt(e_v, 0)} ({fmt(t_v, 1)}) | {pct(avoidable_fraction(e_b, e_f))} | {pct(avoided_share(e_b, e_v, e_f))} |")
+    if complete and len(fl) > 1:
+        t_b = sum(mean([p[0] for p in per[baseline][n]]) for n in fl)
+        t_v = sum(mean([p[0] for p in per[variant][n]]) for n in fl)
+        lines.append(f"| all | {sums[0]:.0f} ({sums[1]:.1f} s, {sums[2]:.1f} m) | {sums[3]:.1f} ({sums[4]:.0f} J) | "
+                     f"{sums[5]:.0f} ({t_b:.1f}) | {sums[6]:.0f} ({t_v:.1f}) | {pct(avoidable_fraction(sums[5], sums[0]))} | "
+                     f"{pct(avoided_share(sums[5], sums[6], sums[0]))} |")
     return lines
 
 

@@ -25,6 +25,8 @@ import numpy as np  # noqa: E402
 import yaml  # noqa: E402
 from PIL import Image  # noqa: E402
 
+import floor as energy_floor  # noqa: E402  (scripts/floor.py)
+
 ROOT = pathlib.Path(__file__).resolve().parent.parent
 COLOURS = {"E0": "tab:red", "E": "tab:blue", "E-nominal": "tab:orange", "E-oracle": "tab:green",
            "E-mlp": "tab:purple", "E-mlp-nominal": "tab:brown", "E-mlp-oracle": "tab:olive"}
@@ -380,18 +382,57 @@ def figures(stem: pathlib.Path, world: str, section: str | None, data: dict) -> 
     return out
 
 
+def floor_section(stem: pathlib.Path, data: dict, with_figure: bool) -> str:
+    """The runs against the energy floor (issue 12): per section the floor, E0, E and the share of
+    the avoidable energy E avoids, and the energy-time plane (<stem>_energy_time.png). '' when
+    energy_floor has not written <stem's folder>/floor_<world>.json."""
+    path = energy_floor.floor_path(data["world"], stem.parent)
+    variants = by_variant(data["runs"])
+    if not path.exists() or "E0" not in variants or "E" not in variants:
+        return ""
+    fl = energy_floor.load_floor(path)
+    lines = ["", "## Against the energy floor", "",
+             f"The floor (`{path.name}`, from `energy_floor --world {data['world']}`): per section the least energy the "
+             "route allows the SGV with its true load, and the least time (each with its own profile), from the core's "
+             "models, within the planner's limits. E0, E: mean over the clean runs. Avoidable in E0: "
+             "(E0 − floor) / E0. Share E avoids: (E0 − E) / (E0 − floor), 100 % at the floor. The floor is the energy of "
+             "a feasible trajectory found on finite grids (see the floor's report for its convergence), and it knows "
+             "the unexpected obstacles from the start.", ""]
+    lines += energy_floor.share_table(fl, data, "E0", "E")
+    if with_figure:
+        per, tot = energy_floor.mission_points(data)
+        png = energy_floor.plot_energy_time(pathlib.Path(str(stem) + "_energy_time.png"), fl, per,
+                                            f"{data['world']}: each variant's clean runs against the energy floor "
+                                            "(star) and the least time (diamond)", tot)
+        lines += ["", f"![{png.stem}]({png.name})"]
+    return "\n".join(lines) + "\n"
+
+
+def kept_figures(stem: pathlib.Path) -> list[pathlib.Path]:
+    """The figures() PNGs that exist beside the stem, in figures()' order."""
+    pngs = [pathlib.Path(str(stem) + f"_{name}.png") for name in ("paths", "velocities", "power")]
+    missing = [p.name for p in pngs if not p.exists()]
+    if missing:
+        raise FileNotFoundError(f"--keep-figures: {', '.join(missing)} not found beside {stem}")
+    return pngs
+
+
 def main() -> int:
     ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
     ap.add_argument("--stem", type=pathlib.Path, default=ROOT / "report" / "mission", help="mission_bench's output stem")
     ap.add_argument("--section", default=None, help="only this section in the velocity and power figures "
                     "(default: all; lab: attempt1, as the paper's Figs 14-15)")
     ap.add_argument("--no-figures", action="store_true")
+    ap.add_argument("--keep-figures", action="store_true",
+                    help="link the path, velocity and power figures already drawn beside the JSON instead of drawing "
+                         "them (for a run whose trace is gone: the trace is not committed)")
     args = ap.parse_args()
     data = load_runs(args.stem)
     paper_all = json.load(open(ROOT / "reference" / "paper_tables.json"))
     paper = paper_all["table2_simulation_mission"] if data["world"] == "warehouse" else (
         paper_all["table3_experiments"] if data["world"] == "lab" else {})
     md = table(data, paper)
+    md += floor_section(args.stem, data, not args.no_figures)
     if data["world"] == "lab" and "E" in by_variant(data["runs"]) and "E0" in by_variant(data["runs"]):
         _, side = lab_table(by_variant(data["runs"]), data["repeat"], paper)
         def finite(x):  # NaN (no clean run) as null: strict JSON
@@ -402,7 +443,10 @@ def main() -> int:
             return None if isinstance(x, float) and math.isnan(x) else x
         with open(str(args.stem) + "_table3.json", "w") as f:
             json.dump(finite(side), f, indent=1, allow_nan=False)
-    if not args.no_figures:
+    if args.keep_figures:
+        for p in kept_figures(args.stem):
+            md += f"\n![{p.stem}]({p.name})\n"
+    elif not args.no_figures:
         for p in figures(args.stem, data["world"], args.section or ("attempt1" if data["world"] == "lab" else None), data):
             md += f"\n![{p.stem}]({p.name})\n"
     with open(args.stem.with_suffix(".md"), "w") as f:

@@ -3,6 +3,8 @@
 #   sim_bench        simulator speed and route energy            report/sim_bench.{json,md}
 #   estimator_bench  load estimation accuracy (LS and MLP)       report/estimator.{json,md}
 #   planner_bench    planning cycle time over the mission        report/planner_bench.{json,md}
+#   energy_floor     the least energy and time of every section report/floor_<world>.{json,md} + paths figure
+#                    of the four worlds, with grid convergence    (before the missions: their reports compare)
 #   mission_bench    the warehouse mission, all variants         report/mission.{json,md} + figures
 #                    the lab (Table 3), E0 and E, LAB_REPEAT     report/mission_lab.{json,md} + figures
 #                    repetitions (default 3; the paper's 28 take about 45 min here)
@@ -17,6 +19,12 @@ run "$bin/sim_bench" --out-dir "$out"
 run "$bin/estimator_bench" --out-dir "$out"
 run "$bin/mlp_bench"   # prints only
 run "$bin/planner_bench" --out-dir "$out"
+# The lab's loops are the slow ones to refine (~2 min and ~1.3 GB each): its first attempt only.
+for spec in warehouse:all lab:attempt1 obstacle:all corridor:all; do
+  world=${spec%%:*}
+  run "$bin/energy_floor" --world "$world" --convergence "${spec#*:}" --out-dir "$out" 2>"$out/floor_${world}_progress.log"
+  run "$PYTHON" "$EDWA_ROOT/scripts/floor.py" --floor "$out/floor_$world.json" --paths "$out/floor_${world}_paths.png"
+done
 run "$bin/mission_bench" --variants "${MISSION_VARIANTS:-E0,E,E-nominal,E-oracle,E-mlp}" --out-dir "$out" 2>"$out/mission_progress.log"
 run "$PYTHON" "$EDWA_ROOT/scripts/mission_report.py" --stem "$out/mission"
 run "$bin/mission_bench" --world lab --variants E0,E --repeat "${LAB_REPEAT:-3}" --out-dir "$out" 2>"$out/mission_lab_progress.log"
