@@ -33,7 +33,7 @@ find_package(PkgConfig REQUIRED)
 pkg_check_modules(ODE REQUIRED IMPORTED_TARGET ode)
 
 add_message_files(DIRECTORY msg FILES BoxLoad.msg LoadChanged.msg LoadEstimate.msg MissionSection.msg SgvPower.msg)
-add_service_files(DIRECTORY srv FILES GetGroundTruth.srv SetLoads.srv)
+add_service_files(DIRECTORY srv FILES GetGroundTruth.srv SetLoads.srv SetSection.srv)
 generate_messages(DEPENDENCIES std_msgs geometry_msgs)
 generate_dynamic_reconfigure_options(cfg/EnergyDWAPlanner.cfg)
 

@@ -357,7 +357,24 @@ def main() -> int:
     ap.add_argument("-j", "--jobs", type=int, default=1, help="runs at once, each with its own ROS master (default 1)")
     ap.add_argument("--port", type=int, default=11600, help="first ROS master port (default 11600)")
     ap.add_argument("--out-dir", type=pathlib.Path, default=ROOT / "report")
+    ap.add_argument("--variant", action="append", default=[], metavar="NAME=PLANNER:YAML",
+                    help="an extra variant: NAME=energy:{EnergyDWAPlannerROS: {path_distance_bias: 16}} "
+                         "(planner energy or dwa, then the overrides as flow YAML); may repeat; add NAME to --variants")
     args = ap.parse_args()
+    import yaml
+
+    for spec in args.variant:
+        name, _, rest = spec.partition("=")
+        planner, _, text = rest.partition(":")
+        if not name or planner not in ("energy", "dwa"):
+            ap.error(f"--variant {spec!r}: expected NAME=energy:YAML or NAME=dwa:YAML")
+        try:
+            overrides = yaml.safe_load(text) or {}
+        except yaml.YAMLError as err:
+            ap.error(f"--variant {spec!r}: the overrides are not YAML: {err}")
+        if not isinstance(overrides, dict):
+            ap.error(f"--variant {spec!r}: the overrides must be a mapping, got {overrides!r}")
+        VARIANTS[name] = {"planner": planner, "overrides": overrides}
     variants = [v.strip() for v in args.variants.split(",") if v.strip()]
     bad = [v for v in variants if v not in VARIANTS]
     if bad:

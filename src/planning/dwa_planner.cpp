@@ -15,7 +15,8 @@ namespace {
 constexpr double kCreepRadius = 1.0;
 constexpr double kCreepAim = 0.15;
 constexpr double kCreepSpeed = 0.3;
-constexpr double kGridMargin = 0.1;  // m beyond the footprint's reach that the grids keep clear, at least
+constexpr double kGridMargin = 0.1;  // m beyond the footprint's reach that the grids keep clear
+constexpr double kCommandLeadS = 0.25;  // s at the limits: how far the command may lead the measured velocity
 }
 
 const char* toString(PlannerStatus s) {
@@ -162,13 +163,17 @@ bool DwaPlanner::updateLocalPlan(const Pose2D& robot, const ObstacleField& field
   // Distances through free space: cells closer to an obstacle than the footprint reaches sideways
   // (its circles' cover) plus a margin are walls, so plan points under an unexpected obstacle are
   // not seeds and the goal distance runs round it along a line the SGV can actually drive.
-  // The margin is also what the obstacle critic's V_a needs to let the SGV pass at max_vel_x
-  // (a clearance of v²/2a less the first step's run), so the shortest way round an obstacle or a
-  // corner is one it can drive at full speed.
-  const double vmax = params_.max_vel_x, step_run = vmax * params_.stepDt();
-  const double margin = std::max(kGridMargin, vmax * vmax / (2.0 * params_.acc_lim_x) - step_run);
-  const double wall = 0.5 * footprint_.width_m + footprint_.overshoot_m + margin;
-  if (path_grid_.compute(field, local_plan_, wall) == 0) return false;
+  // Nearer than what the obstacle critic's V_a needs to let the SGV pass at max_vel_x (a
+  // clearance of v²/2a less the first step's run), the way costs as much more as V_a slows it
+  // there (taken in the middle of that band, where it allows v = √(2a(c + run))), so the
+  // shortest way round an obstacle or a corner keeps the clearance to pass at full speed where
+  // there is room, and still goes through where there is not.
+  const double wall = 0.5 * footprint_.width_m + footprint_.overshoot_m + kGridMargin;
+  const double vmax = params_.max_vel_x, run = vmax * params_.stepDt(), a = params_.acc_lim_x;
+  const double speed_margin = std::max(kGridMargin, vmax * vmax / (2.0 * a) - run);
+  const double near = wall - kGridMargin + speed_margin;
+  const double near_factor = std::max(1.0, vmax / std::sqrt(2.0 * a * (0.5 * (kGridMargin + speed_margin) + run)));
+  if (path_grid_.compute(field, local_plan_, wall, near, near_factor) == 0) return false;
   // The local goal: the last plan point in the window that the SGV can stand on. The plan is
   // blocked when a point before it cannot be stood on (an obstacle the plan does not know).
   std::size_t g = goal_in_local;
@@ -180,7 +185,7 @@ bool DwaPlanner::updateLocalPlan(const Pose2D& robot, const ObstacleField& field
   for (std::size_t i = 0; i + 1 < g && !context_.plan_blocked; ++i)
     context_.plan_blocked = !path_grid_.free(local_plan_[i].x_m, local_plan_[i].y_m);
   goal_cell_.assign(1, context_.local_goal);  // capacity reserved in setPlan
-  goal_grid_.compute(field, goal_cell_, wall);
+  goal_grid_.compute(field, goal_cell_, wall, near, near_factor);
   context_.local_plan = &local_plan_;
   context_.path_distance = &path_grid_;
   context_.goal_distance = &goal_grid_;
@@ -303,7 +308,26 @@ PlanningResult DwaPlanner::approachGoal(const Pose2D& robot, const BodyVelocity&
   return out;
 }
 
-PlanningResult DwaPlanner::computeVelocity(const Pose2D& robot, const BodyVelocity& velocity, const CostmapView& view) {
+PlanningResult DwaPlanner::computeVelocity(const Pose2D& robot, const BodyVelocity& measured, const CostmapView& view) {
+  // Plan from the velocity the SGV is commanded to: its velocity controller's reference follows
+  // the last command and the measured velocity lags behind it. Planning from the measured one
+  // re-commands what is already under way, and the SGV accelerates (and brakes) at a fraction of
+  // the limits. Within kCommandLeadS of the limits of the measured velocity, so a robot that does
+  // not follow (blocked, slipping, a host that sent nothing) is planned from where it is.
+  BodyVelocity velocity = measured;
+  if (have_command_) {
+    const double lead_v = params_.acc_lim_x * kCommandLeadS, lead_w = params_.acc_lim_theta * kCommandLeadS;
+    velocity.v_mps = std::clamp(last_command_.v_mps, measured.v_mps - lead_v, measured.v_mps + lead_v);
+    velocity.omega_rps = std::clamp(last_command_.omega_rps, measured.omega_rps - lead_w, measured.omega_rps + lead_w);
+  }
+  const PlanningResult out = plan(robot, velocity, measured, view);
+  last_command_ = out.ok() ? out.command : BodyVelocity{};
+  have_command_ = true;
+  return out;
+}
+
+PlanningResult DwaPlanner::plan(const Pose2D& robot, const BodyVelocity& velocity, const BodyVelocity& measured,
+                                const CostmapView& view) {
   PlanningResult out;
   const ObstacleField& field = view.field();
   if (!updateLocalPlan(robot, field)) {
@@ -325,7 +349,13 @@ PlanningResult DwaPlanner::computeVelocity(const Pose2D& robot, const BodyVeloci
     braking_ = std::hypot(end.x_m - goal.x_m, end.y_m - goal.y_m) <= params_.xy_goal_tolerance;
   }
   const bool near_standing = context_.goal_is_final && std::abs(v0) <= params_.trans_stopped_vel && to_goal < kCreepRadius;
-  if (inside || braking_ || near_standing) return approachGoal(robot, velocity, field, inside);
+  if (inside || braking_ || near_standing) {
+    // Stopping and turning at the goal go from the slower of the commanded and the measured
+    // velocity: a stop never commands more than the SGV has, and it turns only once it stands.
+    const auto slower = [](double a, double b) { return a * b <= 0.0 ? 0.0 : std::abs(a) < std::abs(b) ? a : b; };
+    return approachGoal(robot, {slower(velocity.v_mps, measured.v_mps), slower(velocity.omega_rps, measured.omega_rps)},
+                        field, inside);
+  }
   goal_reached_ = false;
 
   context_.robot = robot;

@@ -11,10 +11,11 @@ constexpr int kCoarsen = 2;
 
 bool GridDistance::free(double x_m, double y_m) const {
   int i, j;
-  return index(x_m, y_m, i, j) && passable_[static_cast<std::size_t>(j) * width_ + i] == 2;
+  return index(x_m, y_m, i, j) && passable_[static_cast<std::size_t>(j) * width_ + i] >= 2;
 }
 
-int GridDistance::compute(const ObstacleField& field, const std::vector<Pose2D>& points, double wall_clearance_m) {
+int GridDistance::compute(const ObstacleField& field, const std::vector<Pose2D>& points, double wall_clearance_m,
+                          double near_clearance_m, double near_factor) {
   // On cells of kCoarsen × kCoarsen field cells (4× fewer): the grids shape costs, they need not
   // resolve 5 cm; a coarse cell is passable when all its fine cells are.
   const int fw = field.width(), fh = field.height();
@@ -33,15 +34,16 @@ int GridDistance::compute(const ObstacleField& field, const std::vector<Pose2D>&
   origin_x_ = static_cast<float>(field.originX()), origin_y_ = static_cast<float>(field.originY());
   unreachable_ = 4.0f * (w + h) * res_;
   constexpr int kInf = 1 << 30;
-  const float wall = static_cast<float>(wall_clearance_m);
+  const float wall = static_cast<float>(wall_clearance_m), near = static_cast<float>(near_clearance_m);
   const cv::Mat& clearance = field.distance();
-  std::fill(passable_.begin(), passable_.end(), std::uint8_t{2});
+  std::fill(passable_.begin(), passable_.end(), std::uint8_t{3});
   for (int fj = 0; fj < fh; ++fj) {
     const float* row = clearance.ptr<float>(fj);
     std::uint8_t* out = &passable_[static_cast<std::size_t>(fj / kCoarsen) * w];
     for (int fi = 0; fi < fw; ++fi) {
       std::uint8_t& o = out[fi / kCoarsen];
-      o = std::min<std::uint8_t>(o, row[fi] <= 0.0f ? 0 : (row[fi] >= wall ? 2 : 1));  // 0: lethal
+      const float c = row[fi];
+      o = std::min<std::uint8_t>(o, c <= 0.0f ? 0 : c < wall ? 1 : c < near ? 2 : 3);
     }
   }
   std::fill(steps_.begin(), steps_.end(), kInf);
@@ -51,7 +53,7 @@ int GridDistance::compute(const ObstacleField& field, const std::vector<Pose2D>&
     int i, j;
     if (!index(p.x_m, p.y_m, i, j)) continue;
     const int c = j * w + i;
-    if (passable_[static_cast<std::size_t>(c)] != 2 || steps_[static_cast<std::size_t>(c)] == 0) continue;
+    if (passable_[static_cast<std::size_t>(c)] < 2 || steps_[static_cast<std::size_t>(c)] == 0) continue;
     steps_[static_cast<std::size_t>(c)] = 0;
     pushCell(c, 0);
     ++seeds;
@@ -61,6 +63,10 @@ int GridDistance::compute(const ObstacleField& field, const std::vector<Pose2D>&
   static constexpr int kDi[8] = {1, -1, 0, 0, 1, 1, -1, -1};
   static constexpr int kDj[8] = {0, 0, 1, -1, 1, -1, 1, -1};
   static constexpr int kW[8] = {5, 5, 5, 5, 7, 7, 7, 7};
+  // Edge weights by the passability of the cell entered: soft wall, near, free.
+  const double f = std::clamp(near_factor, 1.0, static_cast<double>(kSoftWallFactor));
+  const int weight[4][2] = {{0, 0}, {5 * kSoftWallFactor, 7 * kSoftWallFactor},
+                            {static_cast<int>(std::lround(5 * f)), static_cast<int>(std::lround(7 * f))}, {5, 7}};
   std::size_t pending = static_cast<std::size_t>(seeds);  // cells in the buckets
   for (int d = 0; pending > 0; ++d) {
     int& head = head_[d % kBuckets];
@@ -74,7 +80,7 @@ int GridDistance::compute(const ObstacleField& field, const std::vector<Pose2D>&
         if (ni < 0 || nj < 0 || ni >= w || nj >= h) continue;
         const std::size_t nc = static_cast<std::size_t>(nj) * w + ni;
         if (passable_[nc] == 0) continue;
-        const int nd = d + kW[e] * (passable_[nc] == 2 ? 1 : kSoftWallFactor);
+        const int nd = d + weight[passable_[nc]][kW[e] == 7];
         if (nd < steps_[nc]) {
           if (steps_[nc] != kInf) unlinkCell(static_cast<int>(nc), steps_[nc]);  // reached sooner
           else ++pending;

@@ -6,6 +6,9 @@
 #include <actionlib/client/simple_action_client.h>
 #include <move_base_msgs/MoveBaseAction.h>
 
+#include <std_srvs/Empty.h>
+
+#include "energy_dwa_local_planner/SetSection.h"
 #include "energy_dwa_local_planner/common/invalid_input.hpp"
 #include "energy_dwa_local_planner/mission/mission_report.hpp"
 #include "energy_dwa_local_planner/ros/conversions.hpp"
@@ -223,6 +226,19 @@ int MissionNode::run() {
   int failed = 0;
   for (std::size_t k = 0; k < static_cast<std::size_t>(sections_) && ros::ok(); ++k) {
     energy_dwa_local_planner::MissionSection r = driveSection(k);
+    // After a failure the SGV is not where the next section starts: put it there (sim_node's
+    // sgv/set_section) and clear move_base's costmaps of what it saw, so the rest goes on.
+    if (!r.success && k + 1 < static_cast<std::size_t>(sections_)) {
+      energy_dwa_local_planner::SetSection set;
+      set.request.section = scenario_.sections[k + 1].name;
+      std_srvs::Empty clear;
+      if (ros::service::call("sgv/set_section", set) && set.response.success) {
+        ros::service::call("move_base/clear_costmaps", clear);
+        r.reason += "; section " + set.request.section + " was started from its start after a reset";
+        ROS_WARN("mission_node: section %s failed; the SGV was put at the start of section %s", r.section.c_str(),
+                 set.request.section.c_str());
+      }
+    }
     r.header.stamp = ros::Time::now();
     result_pub_.publish(r);
     results.push_back(r);

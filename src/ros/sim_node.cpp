@@ -83,6 +83,7 @@ SimNode::SimNode(ros::NodeHandle& nh, ros::NodeHandle& pnh) : nh_(nh), pnh_(pnh)
   set_loads_srv_ = nh_.advertiseService("sgv/set_loads", &SimNode::onSetLoads, this);
   reset_srv_ = nh_.advertiseService("sgv/reset", &SimNode::onReset, this);
   truth_srv_ = nh_.advertiseService("sgv/get_ground_truth", &SimNode::onGroundTruth, this);
+  set_section_srv_ = nh_.advertiseService("sgv/set_section", &SimNode::onSetSection, this);
 
   publishMap();
   publishStaticTransforms();
@@ -95,16 +96,33 @@ SimNode::SimNode(ros::NodeHandle& nh, ros::NodeHandle& pnh) : nh_(nh), pnh_(pnh)
 
 SimNode::~SimNode() = default;
 
-void SimNode::restart() {
+void SimNode::restart() { restartAt(0); }
+
+void SimNode::restartAt(std::size_t k) {
   // ROS time must not run backwards: the simulator's clock restarts at 0, ours carries on.
   time_offset_s_ += sim_->time();
-  sim_->reset(scenario_.start);
+  sim_->reset(scenario_.sectionStart(k));
   last_command_s_ = -1.0;
   commands_flowing_ = false;
-  section_index_ = 0;
+  section_index_ = k;
   stopped_since_s_ = -1.0;
-  enterSection(0);
+  enterSection(k);
   publishClock();
+}
+
+bool SimNode::onSetSection(energy_dwa_local_planner::SetSection::Request& req,
+                           energy_dwa_local_planner::SetSection::Response& res) {
+  for (std::size_t k = 0; k < scenario_.sections.size(); ++k)
+    if (scenario_.sections[k].name == req.section) {
+      restartAt(k);
+      res.success = true;
+      res.message = "at the start of section " + req.section;
+      return true;
+    }
+  res.success = false;
+  res.message = "no section '" + req.section + "' in world '" + scenario_.name + "'";
+  ROS_WARN("sim_node: set_section rejected: %s", res.message.c_str());
+  return true;
 }
 
 void SimNode::enterSection(std::size_t k) {

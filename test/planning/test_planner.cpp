@@ -410,13 +410,40 @@ TEST(DwaPlanner, AHeavyEnergyWeightStillStartsCruisesAndArrives) {
     // From rest it moves off.
     PlanningResult r = planner.computeVelocity({1.0, 3.0, 0.0}, {0.0, 0.0}, floor);
     EXPECT_GT(r.command.v_mps, 0.04) << "use_dwa " << use_dwa;
-    // Cruising on a straight plan it holds its speed.
-    r = planner.computeVelocity({4.0, 3.0, 0.0}, {p.max_vel_x, 0.0}, floor);
+    // Cruising on a straight plan it holds its speed (a planner that has been commanding it).
+    DwaPlanner cruising(p, cfg().vehicle("table2_sgv"), cfg(), physics());
+    cruising.setLoad(planner.load(), true);
+    ASSERT_TRUE(cruising.setPlan(straightPlan(1.0, 9.0, 3.0), nullptr));
+    for (int c = 0; c < 3; ++c) r = cruising.computeVelocity({4.0 + 0.04 * c, 3.0, 0.0}, {p.max_vel_x, 0.0}, floor);
     EXPECT_GE(r.command.v_mps, p.max_vel_x - 1e-6) << "use_dwa " << use_dwa;
     // And it drives all the way to the goal.
     passOffset(planner, floor, {1.0, 3.0, 0.0}, 5.0, 3.0, 400);
     EXPECT_TRUE(planner.goalReached()) << "use_dwa " << use_dwa;
   }
+}
+
+// The velocity controller's reference follows the command and the measured velocity lags it
+// (here a first-order lag of 0.3 s). Planning from the command, the SGV still accelerates at the
+// limit: from rest to max_vel_x in about max_vel_x / acc_lim_x. (Planning from the lagging
+// measurement each cycle re-commanded what was under way: about 0.17 m/s² here.)
+TEST(DwaPlanner, AcceleratesAtTheLimitThoughTheMeasuredVelocityLags) {
+  Floor floor(20, 6);
+  PlannerParams p = params();
+  DwaPlanner planner(p, cfg().vehicle("table2_sgv"), cfg(), physics());
+  ASSERT_TRUE(planner.setPlan(straightPlan(1.0, 18.0, 3.0), nullptr));
+  Pose2D pose{1.0, 3.0, 0.0};
+  BodyVelocity measured{0.0, 0.0};
+  const double dt = 1.0 / p.controller_frequency, tau = 0.3;
+  double t_cruise = -1.0;
+  for (int c = 0; c < 60 && t_cruise < 0.0; ++c) {
+    const PlanningResult r = planner.computeVelocity(pose, measured, floor);
+    ASSERT_TRUE(r.ok()) << toString(r.status);
+    if (r.command.v_mps >= p.max_vel_x - 1e-6) t_cruise = (c + 1) * dt;
+    measured.v_mps += (r.command.v_mps - measured.v_mps) * dt / tau;
+    pose.x_m += measured.v_mps * dt;
+  }
+  ASSERT_GT(t_cruise, 0.0) << "did not command max_vel_x within 3 s";
+  EXPECT_LT(t_cruise, 1.5 * p.max_vel_x / p.acc_lim_x);
 }
 
 // Braking, noise or a late lidar mark can leave the SGV standing with its padded footprint

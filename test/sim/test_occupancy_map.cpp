@@ -148,13 +148,17 @@ TEST(Scenario, LabCarriesTable3LoadSets) {
   }
   ASSERT_EQ(lab.obstacles.size(), 2u);
   for (const Obstacle& o : lab.obstacles) EXPECT_TRUE(o.sections.empty());  // on every attempt
-  // Waypoints 1 (right side) and 2 (left side) are passed without stopping: via points.
+  // Waypoints 1 (right side) and 2 (left side) are passed without stopping: via points; so are
+  // the route points r1-r3 (top aisle, right side, middle aisle again) that keep a shortest-path
+  // global planner on the figure of eight.
+  const double via[5][2] = {{12.55, 2.4}, {1.45, 6.0}, {9.275, 8.6}, {12.55, 6.0}, {4.725, 5.0}};
   for (const Section& s : lab.sections) {
-    ASSERT_EQ(s.via.size(), 2u) << s.name;
-    EXPECT_NEAR(s.waypoints[s.via[0]].x_m, 12.55, 1e-9);
-    EXPECT_NEAR(s.waypoints[s.via[0]].y_m, 2.4, 1e-9);
-    EXPECT_NEAR(s.waypoints[s.via[1]].x_m, 1.45, 1e-9);
-    EXPECT_NEAR(s.waypoints[s.via[1]].y_m, 6.0, 1e-9);
+    ASSERT_EQ(s.via.size(), 5u) << s.name;
+    for (int i = 0; i < 5; ++i) {
+      EXPECT_NEAR(s.waypoints[s.via[i]].x_m, via[i][0], 1e-9) << s.name << " via " << i;
+      EXPECT_NEAR(s.waypoints[s.via[i]].y_m, via[i][1], 1e-9) << s.name << " via " << i;
+    }
+    for (int i = 1; i < 5; ++i) EXPECT_GT(s.via[i], s.via[i - 1]);  // in route order
   }
 }
 

@@ -54,8 +54,9 @@ class DwaPlanner {
   const InertialParams& load() const { return context_.load; }
   bool loadEstimated() const { return context_.load_estimated; }
 
-  // One planning cycle; `view` must already be updated around the robot.
-  PlanningResult computeVelocity(const Pose2D& robot, const BodyVelocity& velocity, const CostmapView& view);
+  // One planning cycle; `view` must already be updated around the robot. `measured` is the
+  // odometry's velocity; the host sends the result's command (zero when !ok()).
+  PlanningResult computeVelocity(const Pose2D& robot, const BodyVelocity& measured, const CostmapView& view);
   bool goalReached() const { return goal_reached_; }
   // The deceleration of the stop at the goal (m/s²): the energy model's cheapest with the energy
   // term on, acc_lim_x without.
@@ -77,6 +78,8 @@ class DwaPlanner {
 
  private:
   void buildCritics();
+  // The cycle from the commanded velocity (`velocity`), with the measured one for stopping.
+  PlanningResult plan(const Pose2D& robot, const BodyVelocity& velocity, const BodyVelocity& measured, const CostmapView& view);
   bool updateLocalPlan(const Pose2D& robot, const ObstacleField& field);
   // Near the goal: from the braking point brake onto it (inside = false), inside the tolerance
   // stop, then turn in place to its yaw; standing near it outside the tolerance, creep onto it.
@@ -101,6 +104,8 @@ class DwaPlanner {
   std::size_t goal_index_ = 0;  // the goal in plan_ (followed by a short extension)
   bool latched_ = false, goal_reached_ = false;
   bool braking_ = false;  // braking onto the goal from the braking point
+  BodyVelocity last_command_;  // what the last cycle commanded (zero when it had nothing valid)
+  bool have_command_ = false;
 };
 
 }  // namespace edwa

@@ -25,8 +25,11 @@ namespace edwa {
 class GridDistance {
  public:
   // Seeds: the cells of `points` (in the field's window) that are free. wall_clearance_m: cells
-  // closer than this to a lethal cell are soft walls (see above). Returns the number of seeds used.
-  int compute(const ObstacleField& field, const std::vector<Pose2D>& points, double wall_clearance_m);
+  // closer than this to a lethal cell are soft walls (see above). Cells closer than
+  // near_clearance_m (but not soft walls) cost near_factor (≥ 1) times as much: where the SGV must
+  // pass slower, the way takes longer. Returns the number of seeds used.
+  int compute(const ObstacleField& field, const std::vector<Pose2D>& points, double wall_clearance_m,
+              double near_clearance_m = 0.0, double near_factor = 1.0);
   // Distance (m) at a point, interpolated bilinearly between cell centres so that moves smaller
   // than a cell still count; `unreachable` outside the window or where no path leads.
   float at(float x_m, float y_m) const {
@@ -65,7 +68,8 @@ class GridDistance {
   float unreachable_ = 1e3f;
   std::vector<float> dist_;
   std::vector<int> steps_;  // chamfer distance in fifths of a cell
-  std::vector<std::uint8_t> passable_;  // 0 obstacle, 1 closer than the wall clearance, 2 free
+  // 0 obstacle, 1 closer than the wall clearance (soft wall), 2 closer than the near clearance, 3 free
+  std::vector<std::uint8_t> passable_;
   static constexpr int kSoftWallFactor = 10;
   static constexpr int kBuckets = 128;  // > the largest edge weight, 7 × kSoftWallFactor
   int head_[kBuckets] = {};        // first cell of each bucket's list, −1 when empty

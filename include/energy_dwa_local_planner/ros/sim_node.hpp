@@ -7,7 +7,8 @@
 //             encoders, map → odom from ground truth), /tf_static (base_link → laser), scan,
 //             joint_states (wheel_right_joint, wheel_left_joint: rad, rad/s, N·m), map (latched),
 //             sgv/power (SgvPower), sgv/load_changed (LoadChanged, latched), sgv/ground_truth
-// Services    sgv/set_loads (SetLoads), sgv/reset (std_srvs/Trigger), sgv/get_ground_truth
+// Services    sgv/set_loads (SetLoads), sgv/reset (std_srvs/Trigger), sgv/get_ground_truth,
+//             sgv/set_section (SetSection: the SGV at rest at a section's start, with its loads)
 //
 // Command sync (~command_sync, for tests and benchmarks): while a controller is sending commands,
 // simulated time does not run more than ~command_period_s (its control period) past the last
@@ -31,6 +32,7 @@
 
 #include "energy_dwa_local_planner/GetGroundTruth.h"
 #include "energy_dwa_local_planner/SetLoads.h"
+#include "energy_dwa_local_planner/SetSection.h"
 #include "energy_dwa_local_planner/sim/sgv_simulator.hpp"
 
 namespace edwa {
@@ -51,6 +53,8 @@ class SimNode {
   void waitForCommand();
   bool onSetLoads(energy_dwa_local_planner::SetLoads::Request& req, energy_dwa_local_planner::SetLoads::Response& res);
   bool onReset(std_srvs::Trigger::Request& req, std_srvs::Trigger::Response& res);
+  bool onSetSection(energy_dwa_local_planner::SetSection::Request& req, energy_dwa_local_planner::SetSection::Response& res);
+  void restartAt(std::size_t section);
   bool onGroundTruth(energy_dwa_local_planner::GetGroundTruth::Request& req,
                      energy_dwa_local_planner::GetGroundTruth::Response& res);
   ros::Time now() const;
@@ -84,7 +88,7 @@ class SimNode {
 
   ros::Publisher clock_pub_, odom_pub_, joints_pub_, scan_pub_, power_pub_, truth_pub_, loads_pub_, map_pub_;
   ros::Subscriber cmd_sub_;
-  ros::ServiceServer set_loads_srv_, reset_srv_, truth_srv_;
+  ros::ServiceServer set_loads_srv_, reset_srv_, truth_srv_, set_section_srv_;
   tf2_ros::TransformBroadcaster tf_;
   tf2_ros::StaticTransformBroadcaster static_tf_;
 };
