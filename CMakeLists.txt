@@ -73,6 +73,7 @@ add_library(edwa_core
   src/dynamics/vehicle_spec.cpp
   src/energy/battery.cpp
   src/energy/power_model.cpp
+  src/energy/energy_breakdown.cpp
   src/sgv_config.cpp
 )
 target_include_directories(edwa_core PUBLIC
@@ -169,6 +170,7 @@ edwa_core_gtest(test_energy test/energy/test_energy.cpp)
 edwa_core_gtest(test_sgv_config test/common/test_sgv_config.cpp)
 edwa_core_gtest(test_occupancy_map test/sim/test_occupancy_map.cpp)
 edwa_core_gtest(test_simulator test/sim/test_simulator.cpp)
+edwa_core_gtest(test_energy_breakdown test/sim/test_energy_breakdown.cpp)
 edwa_core_gtest(test_least_squares_estimator test/estimation/test_least_squares_estimator.cpp)
 edwa_core_gtest(test_planner test/planning/test_planner.cpp)
 edwa_core_gtest(test_mission_runner test/mission/test_mission_runner.cpp)
@@ -177,6 +179,7 @@ if(CATKIN_ENABLE_TESTING)
   target_link_libraries(test_occupancy_map edwa_sim opencv_imgcodecs)
   target_include_directories(test_occupancy_map SYSTEM PRIVATE ${OpenCV_INCLUDE_DIRS})
   target_link_libraries(test_simulator edwa_sim)
+  target_link_libraries(test_energy_breakdown edwa_sim)
   target_link_libraries(test_least_squares_estimator edwa_estimation)
   target_link_libraries(test_planner edwa_planning)
   target_link_libraries(test_mission_runner edwa_mission)

@@ -29,11 +29,19 @@ PowerModel::PowerModel(PowerModelKind kind, const MotorParams& motor) : kind_(ki
   motor_.validate();
 }
 
-double PowerModel::motorPowerW(double torque_nm, double wheel_speed_rps) const {
+MotorPowerParts PowerModel::motorPowerParts(double torque_nm, double wheel_speed_rps) const {
+  MotorPowerParts p;
+  if (kind_ == PowerModelKind::kPaper) return p;
   const double current = currentA(torque_nm);
-  if (kind_ == PowerModelKind::kPaper) return motor_.paper_voltage_v * std::abs(current);  // eqs 10-11
-  const double power = torque_nm * wheel_speed_rps +
-                       motor_.winding_resistance_ohm * current * current + motor_.idle_power_w;
+  p.shaft_w = torque_nm * wheel_speed_rps;
+  p.copper_w = motor_.winding_resistance_ohm * current * current;
+  p.idle_w = motor_.idle_power_w;
+  return p;
+}
+
+double PowerModel::motorPowerW(double torque_nm, double wheel_speed_rps) const {
+  if (kind_ == PowerModelKind::kPaper) return motor_.paper_voltage_v * std::abs(currentA(torque_nm));  // eqs 10-11
+  const double power = motorPowerParts(torque_nm, wheel_speed_rps).rawW();  // τ φ̇ + R i² + P_idle
   return power >= 0.0 ? power : motor_.regen_efficiency * power;
 }
 

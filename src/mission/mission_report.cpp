@@ -5,6 +5,37 @@
 
 namespace edwa {
 
+void writeEnergyBreakdown(JsonWriter& js, const EnergyBreakdown& b) {
+  js.beginObject()
+      .field("itemised", b.itemised)
+      .field("total_j", b.total_j)
+      .field("idle_j", b.idle_j.sum())
+      .field("copper_j", b.copper_j.sum())
+      .field("drivetrain_j", b.drivetrain_j.sum())
+      .field("wheel_rolling_j", b.wheel_rolling_j.sum())
+      .field("caster_rolling_j", b.caster_rolling_j)
+      .field("braking_j", b.braking_j.sum())
+      .field("kinetic_j", b.kinetic_j)
+      .field("residual_j", b.residual_j)
+      .field("turning_j", b.turning_j)
+      .field("shaft_work_j", b.shaft_work_j.sum());
+  const auto motor = [&](const char* name, double WheelPair::*side) {
+    js.key(name)
+        .beginObject()
+        .field("electrical_j", b.electrical_j.*side)
+        .field("idle_j", b.idle_j.*side)
+        .field("copper_j", b.copper_j.*side)
+        .field("braking_j", b.braking_j.*side)
+        .field("shaft_work_j", b.shaft_work_j.*side)
+        .field("drivetrain_j", b.drivetrain_j.*side)
+        .field("wheel_rolling_j", b.wheel_rolling_j.*side)
+        .endObject();
+  };
+  motor("right", &WheelPair::right);
+  motor("left", &WheelPair::left);
+  js.endObject();
+}
+
 MissionReportWriter::MissionReportWriter(const std::string& stem, const Scenario& scenario, double energy_scale,
                                          int repeat, const std::string& power_model)
     : stem_(stem), scenario_(scenario), trace_(stem + "_trace.csv") {
@@ -35,7 +66,7 @@ void MissionReportWriter::add(const MissionResult& m, bool with_trace) {
       .field("planner_cycle_median_ms", m.planner_cycle_median_ms)
       .key("sections")
       .beginArray();
-  for (const SectionResult& r : m.sections)
+  for (const SectionResult& r : m.sections) {
     js_.beginObject()
         .field("section", r.name)
         .field("from", r.from)
@@ -56,11 +87,14 @@ void MissionReportWriter::add(const MissionResult& m, bool with_trace) {
         .field("energy_j", r.energy_j)
         .field("energy_right_j", r.energy_right_j)
         .field("energy_left_j", r.energy_left_j)
-        .field("dod_end", r.dod_end)
+        .key("breakdown");
+    writeEnergyBreakdown(js_, r.breakdown);
+    js_.field("dod_end", r.dod_end)
         .field("collisions", r.collisions)
         .field("success", r.success)
         .field("reason", r.reason)
         .endObject();
+  }
   js_.endArray().endObject();
 }
 

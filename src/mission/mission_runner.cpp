@@ -174,6 +174,7 @@ MissionResult MissionRunner::run(const MissionVariant& variant, std::uint64_t se
     grid.clearObstacles();
     const double t0 = sim.time(), e0 = sim.power().total_energy_j;
     const WheelPair m0 = sim.power().energy_j;
+    const EnergyBreakdown b0 = sim.energyBreakdown();
     const int c0 = sim.collisions().events;
     const double timeout = options_.section_timeout_factor * r.route_length_m / 0.5 + 20.0;
     Pose2D last = sim.groundTruth().pose;
@@ -255,6 +256,7 @@ MissionResult MissionRunner::run(const MissionVariant& variant, std::uint64_t se
     const PowerReadout p = sim.power();
     r.energy_j = p.total_energy_j - e0;
     r.energy_right_j = p.energy_j.right - m0.right, r.energy_left_j = p.energy_j.left - m0.left;
+    r.breakdown = sim.energyBreakdown() - b0;
     r.dod_end = p.depth_of_discharge;
     r.collisions = sim.collisions().events - c0;
     if (r.collisions > 0) {

@@ -57,6 +57,7 @@ struct SgvSimulator::Ode {
   double touch_pos[2] = {0.0, 0.0};
   std::array<dJointFeedback, kFeedbackPool> feedback{};
   std::array<int, kFeedbackPool> feedback_owner{};  // 0, 1: wheels; 2 + i: caster i
+  std::array<std::array<double, 3>, kFeedbackPool> feedback_pos{};  // the contact point (energy breakdown)
   int feedback_used = 0;
 };
 
@@ -115,6 +116,7 @@ void nearCallback(void* data, dGeomID a, dGeomID b) {
         for (std::size_t c = 0; c < ode->caster_geoms.size(); ++c)
           if (ode->caster_geoms[c] == a) owner = 2 + static_cast<int>(c);
       dJointSetFeedback(j, &ode->feedback[ode->feedback_used]);
+      ode->feedback_pos[ode->feedback_used] = {contact[i].geom.pos[0], contact[i].geom.pos[1], contact[i].geom.pos[2]};
       ode->feedback_owner[ode->feedback_used++] = owner;
     }
   }
@@ -340,6 +342,8 @@ void SgvSimulator::reset(const Pose2D& pose) {
   odometry_ = {};
   collisions_ = {};
   energy_.reset();
+  breakdown_ = {};
+  breakdown_.itemised = power_model_.kind() == PowerModelKind::kDcMotor;
   battery_ = Battery(sgv_.battery);
   scan_ = {};
   scan_sequence_ = 0;
@@ -477,6 +481,16 @@ void SgvSimulator::controlTick(double dt) {
 void SgvSimulator::step() {
   Ode& o = *ode_;
   const double h = params_.physics.step_s;
+  // Energy breakdown: the state before the step (kinetic energy, each wheel's centre and spin).
+  const bool itemise = breakdown_.itemised;
+  const double kinetic_before_j = itemise ? kineticEnergyJ() : 0.0;
+  std::array<std::array<double, 3>, 2> wheel_pos{}, wheel_spin{};
+  for (int k = 0; k < 2 && itemise; ++k) {
+    const dReal* c = dBodyGetPosition(o.wheel[k]);
+    const dReal* w = dBodyGetAngularVel(o.wheel[k]);
+    wheel_pos[k] = {c[0], c[1], c[2]};
+    wheel_spin[k] = {w[0], w[1], w[2]};
+  }
 
   // Motors: saturated torque on each hinge, minus drivetrain friction at that wheel.
   const double limit = sgv_.motor.torque_limit_nm;
@@ -488,6 +502,7 @@ void SgvSimulator::step() {
     (k == 0 ? phi.right : phi.left) = rate;
     const double friction = res.coulomb_nm * smoothSign(rate, res.wheel_speed_smoothing_rps) + res.viscous_nm_s_per_rad * rate;
     dJointAddHingeTorque(o.hinge[k], (k == 0 ? applied_torque_.right : applied_torque_.left) - friction);
+    if (itemise) (k == 0 ? breakdown_.drivetrain_j.right : breakdown_.drivetrain_j.left) += friction * rate * h;
   }
   // Caster drag: C_rr,c N against each caster's contact-point velocity (last step's N).
   for (std::size_t c = 0; c < o.caster_geoms.size(); ++c) {
@@ -499,11 +514,13 @@ void SgvSimulator::step() {
     const double eps = res.caster_speed_smoothing_mps;
     const double scale = -res.caster_rolling_coeff * o.caster_normal_n[c] / std::sqrt(vel[0] * vel[0] + vel[1] * vel[1] + eps * eps);
     dBodyAddForceAtPos(o.chassis, scale * vel[0], scale * vel[1], 0.0, pos[0], pos[1], pos[2]);
+    if (itemise) breakdown_.caster_rolling_j -= scale * (vel[0] * vel[0] + vel[1] * vel[1]) * h;  // −F·v h
   }
   // Energy over this step (power from the held torque and this step's wheel speeds).
   last_power_w_ = power_model_.motorPowerW(applied_torque_, phi);
   energy_.add(last_power_w_, h);
   battery_.draw(last_power_w_.sum() * h);
+  addMotorStep(power_model_, applied_torque_, phi, last_power_w_, h, breakdown_);
 
   o.touching = false;
   o.feedback_used = 0;
@@ -522,7 +539,23 @@ void SgvSimulator::step() {
     if (owner == 0) wheel_normal_n_.right += fz;
     else if (owner == 1) wheel_normal_n_.left += fz;
     else o.caster_normal_n[static_cast<std::size_t>(owner - 2)] += fz;
+    if (itemise && owner < 2) {
+      // Rolling friction of the wheel's ground contact: the contact's torque about the contact
+      // point, t1 − (p − c) × f1, times the wheel's mean angular velocity over the step.
+      const dJointFeedback& fb = o.feedback[i];
+      const std::array<double, 3>& p = o.feedback_pos[i];
+      const std::array<double, 3>& c = wheel_pos[owner];
+      const double arm[3] = {p[0] - c[0], p[1] - c[1], p[2] - c[2]};
+      const double t_roll[3] = {fb.t1[0] - (arm[1] * fb.f1[2] - arm[2] * fb.f1[1]),
+                                fb.t1[1] - (arm[2] * fb.f1[0] - arm[0] * fb.f1[2]),
+                                fb.t1[2] - (arm[0] * fb.f1[1] - arm[1] * fb.f1[0])};
+      const dReal* w = dBodyGetAngularVel(o.wheel[owner]);
+      const double power_w = 0.5 * (t_roll[0] * (w[0] + wheel_spin[owner][0]) + t_roll[1] * (w[1] + wheel_spin[owner][1]) +
+                                    t_roll[2] * (w[2] + wheel_spin[owner][2]));
+      (owner == 0 ? breakdown_.wheel_rolling_j.right : breakdown_.wheel_rolling_j.left) -= power_w * h;
+    }
   }
+  if (itemise) breakdown_.kinetic_j += kineticEnergyJ() - kinetic_before_j;
   dJointGroupEmpty(o.contact_group);
   for (int k = 0; k < 2; ++k) (k == 0 ? true_wheel_angle_.right : true_wheel_angle_.left) += dJointGetHingeAngleRate(o.hinge[k]) * h;
 
@@ -600,6 +633,31 @@ GroundTruth SgvSimulator::groundTruth() const {
   g.pitch_rad = std::asin(std::clamp(-r[8], -1.0, 1.0));
   g.roll_rad = std::atan2(r[9], r[10]);
   return g;
+}
+
+double SgvSimulator::kineticEnergyJ() const {
+  const Ode& o = *ode_;
+  double sum = 0.0;
+  for (const dBodyID body : {o.chassis, o.wheel[0], o.wheel[1]}) {
+    dMass m;
+    dBodyGetMass(body, &m);  // about the body's CoM, in its own frame
+    const dReal* v = dBodyGetLinearVel(body);
+    const dReal* w_world = dBodyGetAngularVel(body);
+    dVector3 w;
+    dBodyVectorFromWorld(body, w_world[0], w_world[1], w_world[2], w);
+    double spin = 0.0;
+    for (int i = 0; i < 3; ++i) spin += w[i] * (m.I[4 * i] * w[0] + m.I[4 * i + 1] * w[1] + m.I[4 * i + 2] * w[2]);
+    sum += 0.5 * m.mass * (v[0] * v[0] + v[1] * v[1] + v[2] * v[2]) + 0.5 * spin;
+  }
+  return sum;
+}
+
+EnergyBreakdown SgvSimulator::energyBreakdown() const {
+  EnergyBreakdown b = breakdown_;
+  b.electrical_j = energy_.perMotorJ();
+  b.total_j = energy_.totalJ();
+  b.residual_j = b.total_j - b.namedSumJ();
+  return b;
 }
 
 PowerReadout SgvSimulator::power() const {

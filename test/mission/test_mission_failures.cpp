@@ -151,6 +151,10 @@ TEST(MissionReportWriter, WritesEveryRunAndSectionAsValidJson) {
   s.name = "a", s.from = "P0", s.to = "P1", s.energy_j = 1234.5, s.success = false;
   s.reason = "no valid trajectory for 10 s\nthen gave up";
   s.est_mass_kg = std::nan("");
+  s.breakdown.idle_j = {100.0, 100.5};
+  s.breakdown.caster_rolling_j = 300.25;
+  s.breakdown.turning_j = 40.0;
+  s.breakdown.total_j = 1234.5;
   run.sections = {s, s};
   run.trace.push_back({0.1f, 1.0f, 2.0f, 0.5f, 0.0f, 10.0f, 11.0f, 0});
   const std::string stem = ::testing::TempDir() + "edwa_report_test";
@@ -172,6 +176,16 @@ TEST(MissionReportWriter, WritesEveryRunAndSectionAsValidJson) {
   EXPECT_FALSE(sec["success"].as<bool>());
   EXPECT_EQ(sec["reason"].as<std::string>(), s.reason);
   EXPECT_TRUE(sec["est_mass_kg"].IsNull());
+  const YAML::Node bd = sec["breakdown"];
+  EXPECT_TRUE(bd["itemised"].as<bool>());
+  EXPECT_DOUBLE_EQ(bd["total_j"].as<double>(), 1234.5);
+  EXPECT_DOUBLE_EQ(bd["idle_j"].as<double>(), 200.5);
+  EXPECT_DOUBLE_EQ(bd["right"]["idle_j"].as<double>(), 100.0);
+  EXPECT_DOUBLE_EQ(bd["left"]["idle_j"].as<double>(), 100.5);
+  EXPECT_DOUBLE_EQ(bd["caster_rolling_j"].as<double>(), 300.25);
+  EXPECT_DOUBLE_EQ(bd["turning_j"].as<double>(), 40.0);
+  for (const char* key : {"copper_j", "drivetrain_j", "wheel_rolling_j", "braking_j", "kinetic_j", "residual_j", "shaft_work_j"})
+    EXPECT_TRUE(bd[key].IsDefined()) << key;
   EXPECT_DOUBLE_EQ(doc["wall_s"].as<double>(), 12.5);
   std::ifstream trace(stem + "_trace.csv");
   std::string header, line;

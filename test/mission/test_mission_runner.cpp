@@ -144,6 +144,26 @@ TEST_F(MissionRunnerTest, ABlockedSectionFailsWithItsReasonAndTheRunGoesOn) {
   EXPECT_EQ(first_->failedSections(), 1);
 }
 
+// Every section carries the simulator's energy breakdown over that section: its total is the
+// section's energy and the named buckets add up to it within 0.5 % (a loop of DWA driving, with
+// turns and a stop at the station).
+TEST_F(MissionRunnerTest, EachSectionsBreakdownAddsUpToItsEnergy) {
+  for (const SectionResult& r : first_->sections) {
+    if (r.energy_j <= 0.0) continue;
+    const EnergyBreakdown& b = r.breakdown;
+    EXPECT_TRUE(b.itemised);
+    EXPECT_NEAR(b.total_j, r.energy_j, 1e-9 * r.energy_j) << r.name;
+    EXPECT_NEAR(b.electrical_j.right, r.energy_right_j, 1e-9 * r.energy_j) << r.name;
+    EXPECT_LT(std::abs(b.residual_j), 0.005 * b.total_j) << r.name << ": residual " << b.residual_j << " J of " << b.total_j;
+    EXPECT_GT(b.idle_j.sum(), 0.0) << r.name;
+  }
+  const EnergyBreakdown& loop = first_->sections[0].breakdown;
+  EXPECT_NEAR(loop.idle_j.sum(), 2 * test::shippedConfig().motor.idle_power_w * first_->sections[0].time_s, 1.0);
+  EXPECT_GT(loop.turningShare(), 0.01);  // a loop turns through 360°
+  EXPECT_GT(loop.wheel_rolling_j.sum(), 0.0);
+  EXPECT_GT(loop.caster_rolling_j, 0.0);
+}
+
 TEST_F(MissionRunnerTest, TheSameSeedGivesTheSameMission) {
   ASSERT_EQ(first_->sections.size(), again_->sections.size());
   for (std::size_t k = 0; k < first_->sections.size(); ++k) {

@@ -30,6 +30,14 @@ struct MotorParams {
   void validate(const std::string& prefix = "motor") const;
 };
 
+// The dc_motor model's terms before clipping (all 0 under `paper`, which has no such terms).
+struct MotorPowerParts {
+  double shaft_w = 0.0;   // τ φ̇, mechanical power into the wheel (negative while braking)
+  double copper_w = 0.0;  // R i²
+  double idle_w = 0.0;    // P_idle
+  double rawW() const { return shaft_w + copper_w + idle_w; }
+};
+
 class PowerModel {
  public:
   PowerModel(PowerModelKind kind, const MotorParams& motor);
@@ -40,6 +48,8 @@ class PowerModel {
   double currentA(double torque_nm) const { return torque_nm / motor_.torque_constant_nm_per_a; }
   // Power drawn from the battery by one motor (negative = returned to it).
   double motorPowerW(double torque_nm, double wheel_speed_rps) const;
+  // dc_motor: its three terms, whose sum motorPowerW clips (energy_breakdown.hpp splits by them).
+  MotorPowerParts motorPowerParts(double torque_nm, double wheel_speed_rps) const;
   WheelPair motorPowerW(const WheelPair& torque_nm, const WheelPair& wheel_speed_rps) const {
     return {motorPowerW(torque_nm.right, wheel_speed_rps.right),
             motorPowerW(torque_nm.left, wheel_speed_rps.left)};

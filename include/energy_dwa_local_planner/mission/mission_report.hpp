@@ -3,6 +3,17 @@
 //   <stem>.json        {world, energy_scale, repeat, power_model, runs: [{variant, ..., sections: [...]}], wall_s}
 //   <stem>_trace.csv   variant,section,t_s,x_m,y_m,v_mps,omega_rps,power_right_w,power_left_w (10 Hz)
 // The JSON is written by close(); the trace as runs are added.
+//
+// Each section carries "breakdown", where its energy_j went (energy/energy_breakdown.hpp has the
+// exact definitions), in J over the section:
+//   "breakdown": {"itemised": true,          false under the paper power model (buckets 0)
+//                 "total_j",                  = the section's energy_j
+//                 "idle_j", "copper_j", "drivetrain_j", "wheel_rolling_j", "caster_rolling_j",
+//                 "braking_j", "kinetic_j", "residual_j",     the buckets: they sum to total_j
+//                 "turning_j",                the share spent turning (a part of total_j, cross-cutting)
+//                 "shaft_work_j",             the motors' mechanical work (not a bucket)
+//                 "right": {...}, "left": {...}}  per motor: electrical_j, idle_j, copper_j,
+//                                             braking_j, shaft_work_j, drivetrain_j, wheel_rolling_j
 #pragma once
 
 #include <fstream>
@@ -12,6 +23,9 @@
 #include "energy_dwa_local_planner/mission/mission_runner.hpp"
 
 namespace edwa {
+
+// Writes `b` as the "breakdown" object above (the value only: call after key("breakdown")).
+void writeEnergyBreakdown(JsonWriter& js, const EnergyBreakdown& b);
 
 class MissionReportWriter {
  public:

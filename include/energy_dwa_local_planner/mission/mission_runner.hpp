@@ -12,6 +12,7 @@
 #include <vector>
 
 #include "energy_dwa_local_planner/dynamics/load_composition.hpp"
+#include "energy_dwa_local_planner/energy/energy_breakdown.hpp"
 #include "energy_dwa_local_planner/estimation/estimation_session.hpp"
 #include "energy_dwa_local_planner/estimation/least_squares_estimator.hpp"
 #include "energy_dwa_local_planner/planning/local_grid.hpp"
@@ -42,6 +43,7 @@ struct SectionResult {
   double est_time_s = 0;                         // motion time until the estimate
   double time_s = 0, distance_m = 0, energy_j = 0;
   double energy_right_j = 0, energy_left_j = 0;
+  EnergyBreakdown breakdown;                     // where energy_j went (the simulator's, over the section)
   double dod_end = 0;                            // battery depth of discharge at the section's end
   int collisions = 0;
   bool success = false;

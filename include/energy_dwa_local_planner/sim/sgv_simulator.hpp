@@ -23,6 +23,7 @@
 #include "energy_dwa_local_planner/dynamics/body_motion.hpp"
 #include "energy_dwa_local_planner/dynamics/load_composition.hpp"
 #include "energy_dwa_local_planner/energy/battery.hpp"
+#include "energy_dwa_local_planner/energy/energy_breakdown.hpp"
 #include "energy_dwa_local_planner/energy/energy_meter.hpp"
 #include "energy_dwa_local_planner/energy/power_model.hpp"
 #include "energy_dwa_local_planner/sgv_config.hpp"
@@ -116,6 +117,10 @@ class SgvSimulator {
   const WheelReadout& wheels() const { return wheels_; }
   const Odometry& odometry() const { return odometry_; }
   PowerReadout power() const;
+  // Where the electrical energy since the last reset went: idle, copper, drivetrain friction,
+  // wheel and caster rolling, braking, kinetic energy, the measured residual and the share spent
+  // turning (definitions in energy/energy_breakdown.hpp). total_j = power().total_energy_j.
+  EnergyBreakdown energyBreakdown() const;
   const CollisionReadout& collisions() const { return collisions_; }
   const std::vector<BoxLoad>& loads() const { return loads_; }
   const LoadedVehicle& loadedVehicle() const { return loaded_; }
@@ -146,6 +151,7 @@ class SgvSimulator {
   void checkFinite() const;
   Pose2D basePose() const;
   BodyVelocity baseVelocity() const;
+  double kineticEnergyJ() const;  // chassis with loads and both wheels, 3-D
 
   SgvConfig sgv_;
   SimParams params_;
@@ -157,6 +163,7 @@ class SgvSimulator {
   std::unique_ptr<Lidar> lidar_;
   PowerModel power_model_;
   EnergyMeter energy_;
+  EnergyBreakdown breakdown_;  // accumulated each step; residual and totals filled by energyBreakdown()
   Battery battery_;
   std::mt19937_64 rng_;
   unsigned long ode_seed_ = 0;
