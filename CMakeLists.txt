@@ -32,7 +32,7 @@ find_package(octomap REQUIRED)
 find_package(PkgConfig REQUIRED)
 pkg_check_modules(ODE REQUIRED IMPORTED_TARGET ode)
 
-add_message_files(DIRECTORY msg FILES BoxLoad.msg LoadChanged.msg LoadEstimate.msg MissionSection.msg SgvPower.msg)
+add_message_files(DIRECTORY msg FILES BoxLoad.msg EnergyBreakdown.msg LoadChanged.msg LoadEstimate.msg MissionSection.msg SgvPower.msg)
 add_service_files(DIRECTORY srv FILES GetGroundTruth.srv SetLoads.srv)
 generate_messages(DEPENDENCIES std_msgs geometry_msgs)
 generate_dynamic_reconfigure_options(cfg/EnergyDWAPlanner.cfg)

@@ -12,6 +12,7 @@ endif()
 # sources): ${EDWA_LCM_GEN_DIR}/edwa_lcm/<type>.hpp. Re-run when a .lcm file changes.
 set(EDWA_LCM_TYPES
   box_load_t
+  energy_breakdown_t
   laser_scan_t
   load_changed_t
   load_set_t

@@ -18,6 +18,7 @@ float64 route_length_m      # the scenario's waypoint polyline
 float64 energy_j            # both motors
 float64 energy_right_j
 float64 energy_left_j
+EnergyBreakdown breakdown   # where energy_j went over the section (the simulator's ground truth)
 float64 dod_end             # battery depth of discharge at the section's end
 int32 collisions
 bool success

@@ -9,3 +9,4 @@ float64 energy_left_j
 float64 total_energy_j
 float64 state_of_charge    # 0..1
 float64 depth_of_discharge # 1 - state_of_charge
+EnergyBreakdown breakdown  # where total_energy_j went, since the last reset

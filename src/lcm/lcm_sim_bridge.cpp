@@ -237,6 +237,28 @@ void LcmSimBridge::publishPower(std::int64_t utime) {
   m.total_energy_j = p.total_energy_j;
   m.state_of_charge = p.state_of_charge;
   m.depth_of_discharge = p.depth_of_discharge;
+  const EnergyBreakdown b = sim_.energyBreakdown();
+  edwa_lcm::energy_breakdown_t& e = m.breakdown;
+  e.itemised = b.itemised;
+  e.total_j = b.total_j;
+  e.idle_j = b.idle_j.sum();
+  e.copper_j = b.copper_j.sum();
+  e.drivetrain_j = b.drivetrain_j.sum();
+  e.wheel_rolling_j = b.wheel_rolling_j.sum();
+  e.caster_rolling_j = b.caster_rolling_j;
+  e.braking_j = b.braking_j.sum();
+  e.kinetic_j = b.kinetic_j;
+  e.residual_j = b.residual_j;
+  e.turning_j = b.turning_j;
+  e.shaft_work_j = b.shaft_work_j.sum();
+  const auto pair = [](const WheelPair& w, double out[2]) { out[0] = w.right, out[1] = w.left; };
+  pair(b.electrical_j, e.electrical_j);
+  pair(b.idle_j, e.motor_idle_j);
+  pair(b.copper_j, e.motor_copper_j);
+  pair(b.drivetrain_j, e.motor_drivetrain_j);
+  pair(b.wheel_rolling_j, e.motor_wheel_rolling_j);
+  pair(b.braking_j, e.motor_braking_j);
+  pair(b.shaft_work_j, e.motor_shaft_work_j);
   publish(options_.channels.power, m, counters_.power);
 }
 

@@ -45,6 +45,48 @@ energy_dwa_local_planner::BoxLoad toMsg(const BoxLoad& load) {
   return m;
 }
 
+energy_dwa_local_planner::EnergyBreakdown toMsg(const EnergyBreakdown& b) {
+  energy_dwa_local_planner::EnergyBreakdown m;
+  m.itemised = b.itemised;
+  m.total_j = b.total_j;
+  m.idle_j = b.idle_j.sum();
+  m.copper_j = b.copper_j.sum();
+  m.drivetrain_j = b.drivetrain_j.sum();
+  m.wheel_rolling_j = b.wheel_rolling_j.sum();
+  m.caster_rolling_j = b.caster_rolling_j;
+  m.braking_j = b.braking_j.sum();
+  m.kinetic_j = b.kinetic_j;
+  m.residual_j = b.residual_j;
+  m.turning_j = b.turning_j;
+  m.shaft_work_j = b.shaft_work_j.sum();
+  m.electrical_right_j = b.electrical_j.right, m.electrical_left_j = b.electrical_j.left;
+  m.idle_right_j = b.idle_j.right, m.idle_left_j = b.idle_j.left;
+  m.copper_right_j = b.copper_j.right, m.copper_left_j = b.copper_j.left;
+  m.drivetrain_right_j = b.drivetrain_j.right, m.drivetrain_left_j = b.drivetrain_j.left;
+  m.wheel_rolling_right_j = b.wheel_rolling_j.right, m.wheel_rolling_left_j = b.wheel_rolling_j.left;
+  m.braking_right_j = b.braking_j.right, m.braking_left_j = b.braking_j.left;
+  m.shaft_work_right_j = b.shaft_work_j.right, m.shaft_work_left_j = b.shaft_work_j.left;
+  return m;
+}
+
+EnergyBreakdown fromMsg(const energy_dwa_local_planner::EnergyBreakdown& m) {
+  EnergyBreakdown b;
+  b.itemised = m.itemised;
+  b.total_j = m.total_j;
+  b.electrical_j = {m.electrical_right_j, m.electrical_left_j};
+  b.idle_j = {m.idle_right_j, m.idle_left_j};
+  b.copper_j = {m.copper_right_j, m.copper_left_j};
+  b.drivetrain_j = {m.drivetrain_right_j, m.drivetrain_left_j};
+  b.wheel_rolling_j = {m.wheel_rolling_right_j, m.wheel_rolling_left_j};
+  b.braking_j = {m.braking_right_j, m.braking_left_j};
+  b.shaft_work_j = {m.shaft_work_right_j, m.shaft_work_left_j};
+  b.caster_rolling_j = m.caster_rolling_j;
+  b.kinetic_j = m.kinetic_j;
+  b.residual_j = m.residual_j;
+  b.turning_j = m.turning_j;
+  return b;
+}
+
 geometry_msgs::Pose toPose(const Pose2D& p) {
   geometry_msgs::Pose out;
   out.position.x = p.x_m;

@@ -39,6 +39,7 @@ SectionResult toSectionResult(const energy_dwa_local_planner::MissionSection& m)
   r.energy_j = m.energy_j;
   r.energy_right_j = m.energy_right_j;
   r.energy_left_j = m.energy_left_j;
+  r.breakdown = ros_conv::fromMsg(m.breakdown);
   r.dod_end = m.dod_end;
   r.collisions = m.collisions;
   r.success = m.success;
@@ -188,6 +189,7 @@ energy_dwa_local_planner::MissionSection MissionNode::driveSection(std::size_t k
     out.dod_end = power_.depth_of_discharge;
   }
   out.energy_j = gt.total_energy_j - gt0.total_energy_j;
+  out.breakdown = ros_conv::toMsg(ros_conv::fromMsg(gt.breakdown) - ros_conv::fromMsg(gt0.breakdown));
   out.collisions = gt.collisions - gt0.collisions;
   const bool at_goal = std::hypot(gt.pose.x - s.goal.x_m, gt.pose.y - s.goal.y_m) < 0.35;
   if (!done) {

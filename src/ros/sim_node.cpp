@@ -165,6 +165,7 @@ bool SimNode::onGroundTruth(energy_dwa_local_planner::GetGroundTruth::Request&,
   res.section = sim_->section();
   res.collisions = sim_->collisions().events;
   res.total_energy_j = sim_->power().total_energy_j;
+  res.breakdown = ros_conv::toMsg(sim_->energyBreakdown());
   return true;
 }
 
@@ -307,6 +308,7 @@ void SimNode::publishPower() {
   msg.total_energy_j = p.total_energy_j;
   msg.state_of_charge = p.state_of_charge;
   msg.depth_of_discharge = p.depth_of_discharge;
+  msg.breakdown = ros_conv::toMsg(sim_->energyBreakdown());
   power_pub_.publish(msg);
 }
 

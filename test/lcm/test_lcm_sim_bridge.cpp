@@ -147,7 +147,7 @@ class LcmSimBridgeTest : public ::testing::Test {
 TEST(LcmTypes, AreGeneratedIntoTheBuildTreeNotTheSources) {
   const std::string gen = EDWA_LCM_GEN_DIR;
   EXPECT_EQ(0u, gen.rfind(EDWA_BINARY_DIR, 0)) << gen;
-  for (const char* type : {"box_load_t", "laser_scan_t", "load_changed_t", "load_set_t", "power_t", "sgv_state_t",
+  for (const char* type : {"box_load_t", "energy_breakdown_t", "laser_scan_t", "load_changed_t", "load_set_t", "power_t", "sgv_state_t",
                            "velocity_command_t", "wheel_torques_t"}) {
     EXPECT_TRUE(fileExists(gen + "/edwa_lcm/" + type + ".hpp")) << type;
     EXPECT_FALSE(fileExists(test::sourcePath(std::string("lcm/") + type + ".hpp"))) << type;
@@ -182,6 +182,15 @@ TEST_F(LcmSimBridgeTest, PublishesStateTorquesPowerAndScanAtTheirRates) {
   EXPECT_GT(inbox_.powers.back().total_energy_j, 0.0);  // idle power of the enabled drives
   EXPECT_NEAR(inbox_.powers.back().total_energy_j,
               inbox_.powers.back().right_energy_j + inbox_.powers.back().left_energy_j, 1e-9);
+  const edwa_lcm::energy_breakdown_t& bd = inbox_.powers.back().breakdown;  // the simulator's, decoded
+  const EnergyBreakdown sb = sim_->energyBreakdown();
+  EXPECT_TRUE(bd.itemised);
+  EXPECT_EQ(bd.total_j, inbox_.powers.back().total_energy_j);
+  EXPECT_EQ(bd.idle_j, sb.idle_j.sum());
+  EXPECT_EQ(bd.motor_idle_j[0], sb.idle_j.right);
+  EXPECT_EQ(bd.caster_rolling_j, sb.caster_rolling_j);
+  EXPECT_EQ(bd.residual_j, sb.residual_j);
+  EXPECT_NEAR(bd.idle_j, 2 * cfg().motor.idle_power_w * 1.0, 1e-6);  // standing: idle for 1 s
   EXPECT_DOUBLE_EQ(cfg().motor.torque_limit_nm, inbox_.torques.back().torque_limit_nm);
   EXPECT_GT(inbox_.torques.back().right_normal_force_n, 100.0);  // it stands on its wheels
   for (std::size_t k = 0; k < inbox_.scans.size(); ++k) EXPECT_EQ(static_cast<std::int64_t>(k + 1), inbox_.scans[k].seq);

@@ -33,6 +33,15 @@ TEST(Demo, SectionAEndToEndSucceedsWithoutCollisionAndLogsItsEnergy) {
   // the warehouse with config/sgv.yaml's dc_motor model, much of it copper losses).
   EXPECT_GT(result.energy_j, 0.0);
   EXPECT_NEAR(result.energy_right_j + result.energy_left_j, result.energy_j, 0.01 * result.energy_j + 1.0);
+  // Where it went: the simulator's breakdown over the section adds up to its energy within 0.5 %.
+  const energy_dwa_local_planner::EnergyBreakdown& b = result.breakdown;
+  EXPECT_TRUE(b.itemised);
+  EXPECT_NEAR(b.total_j, result.energy_j, 1e-6 * result.energy_j);
+  const double named = b.idle_j + b.copper_j + b.drivetrain_j + b.wheel_rolling_j + b.caster_rolling_j + b.braking_j + b.kinetic_j;
+  EXPECT_LT(std::abs(b.total_j - named), 0.005 * b.total_j) << "residual " << b.total_j - named << " J";
+  EXPECT_GT(b.idle_j, 0.0);
+  EXPECT_GT(b.caster_rolling_j, 0.0);
+  EXPECT_GT(b.turning_j, 0.0);
   ASSERT_GT(result.distance_m, 0.0);
   EXPECT_GT(result.energy_j / result.distance_m, 20.0);
   EXPECT_LT(result.energy_j / result.distance_m, 250.0);
@@ -51,6 +60,7 @@ TEST(Demo, SectionAEndToEndSucceedsWithoutCollisionAndLogsItsEnergy) {
     if (json.empty()) ros::WallDuration(0.2).sleep();
   }
   EXPECT_NE(json.find("\"section\": \"a\""), std::string::npos) << stem << ".json: " << json;
+  EXPECT_NE(json.find("\"caster_rolling_j\""), std::string::npos) << stem << ".json: " << json;
   std::printf("section a: %.1f s, %.1f m of %.1f m, %.0f J (%.0f right, %.0f left), mass %.1f kg (estimated %.1f)\n",
               result.time_s, result.distance_m, result.route_length_m, result.energy_j, result.energy_right_j,
               result.energy_left_j, result.total_mass_kg, result.est_mass_kg);

@@ -79,6 +79,7 @@ class SimNodeTest : public ::testing::Test {
                                                                    [this](const energy_dwa_local_planner::SgvPower::ConstPtr& m) {
                                                                      counts.add("power");
                                                                      EXPECT_GE(m->total_energy_j, 0.0);
+                                                                     EXPECT_EQ(m->breakdown.total_j, m->total_energy_j);
                                                                    }));
     subs.push_back(nh.subscribe<rosgraph_msgs::Clock>("/clock", 1000, [this](const rosgraph_msgs::Clock::ConstPtr&) {
       counts.add("clock");
@@ -132,6 +133,38 @@ TEST_F(SimNodeTest, TfAgreesWithOdomAndGroundTruth) {
   EXPECT_NEAR(m.transform.translation.x, truth.pose.pose.position.x, 1e-6);
   EXPECT_NEAR(m.transform.translation.y, truth.pose.pose.position.y, 1e-6);
   ASSERT_TRUE(buffer.canTransform("base_link", "laser", ros::Time(0), ros::Duration(5.0), &error)) << error;
+}
+
+// The energy breakdown through the ground-truth service: in step with its total, the named buckets
+// add up to it within 0.5 %, and over an interval of driving (the difference of two calls) the
+// idle draw is 2 × 10 W of simulated time.
+TEST_F(SimNodeTest, GroundTruthCarriesTheEnergyBreakdown) {
+  ros::ServiceClient truth = nh.serviceClient<energy_dwa_local_planner::GetGroundTruth>("sgv/get_ground_truth");
+  ASSERT_TRUE(truth.waitForExistence(ros::Duration(10.0)));
+  ros::Publisher pub = nh.advertise<geometry_msgs::Twist>("cmd_vel", 1);
+  energy_dwa_local_planner::GetGroundTruth a, b;
+  ASSERT_TRUE(truth.call(a));
+  geometry_msgs::Twist cmd;
+  cmd.linear.x = 0.4;
+  cmd.angular.z = 0.3;
+  for (int i = 0; i < 40; ++i) {
+    pub.publish(cmd);
+    spinFor(0.05);
+  }
+  ASSERT_TRUE(truth.call(b));
+  for (const auto* r : {&a.response, &b.response}) {
+    EXPECT_TRUE(r->breakdown.itemised);
+    EXPECT_EQ(r->breakdown.total_j, r->total_energy_j);
+    EXPECT_NEAR(r->breakdown.electrical_right_j + r->breakdown.electrical_left_j, r->total_energy_j, 1e-9 * r->total_energy_j);
+  }
+  const edwa::EnergyBreakdown d =
+      edwa::ros_conv::fromMsg(b.response.breakdown) - edwa::ros_conv::fromMsg(a.response.breakdown);
+  EXPECT_NEAR(d.total_j, b.response.total_energy_j - a.response.total_energy_j, 1e-9 * b.response.total_energy_j);
+  EXPECT_GT(d.total_j, 0.0);
+  EXPECT_LT(std::abs(d.total_j - d.namedSumJ()), 0.005 * d.total_j);
+  EXPECT_NEAR(d.idle_j.sum(), 20.0 * (b.response.sim_time_s - a.response.sim_time_s), 0.05);
+  EXPECT_GT(d.caster_rolling_j, 0.0);
+  EXPECT_GT(d.turning_j, 0.0);  // it turned
 }
 
 TEST_F(SimNodeTest, SetLoadsChangesThePublishedTotalMass) {

@@ -2,7 +2,8 @@
 // planner_node or move_base) and reports each like mission_bench does (issue 7 item 5). For each
 // section it waits until the simulator has entered it (sim_node's auto_stations sets the section's
 // loads at its station), sends the section's goal to the MoveBase action, follows the ground truth
-// at 10 Hz until the result, and publishes one MissionSection. At the end it writes
+// at 10 Hz until the result, and publishes one MissionSection (with the simulator's energy
+// breakdown over the section: the difference of two sgv/get_ground_truth calls). At the end it writes
 // <report_stem>.json and <report_stem>_trace.csv in mission_bench's format, so
 // scripts/mission_report.py renders either.
 //

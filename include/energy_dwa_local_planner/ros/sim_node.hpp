@@ -8,6 +8,11 @@
 //             joint_states (wheel_right_joint, wheel_left_joint: rad, rad/s, N·m), map (latched),
 //             sgv/power (SgvPower), sgv/load_changed (LoadChanged, latched), sgv/ground_truth
 // Services    sgv/set_loads (SetLoads), sgv/reset (std_srvs/Trigger), sgv/get_ground_truth
+// Energy breakdown: sgv/power and sgv/get_ground_truth both carry `breakdown` (EnergyBreakdown.msg,
+//             SgvSimulator::energyBreakdown(): idle, copper, drivetrain, wheel and caster rolling,
+//             braking, kinetic, residual, turning; J since the last reset). The service's is in
+//             step with its total_energy_j, so the difference of two calls is an interval's breakdown
+//             (what mission_node reports per section).
 //
 // Command sync (~command_sync, for tests and benchmarks): while a controller is sending commands,
 // simulated time does not run more than ~command_period_s (its control period) past the last
