@@ -2,9 +2,11 @@
 """Tables and figures of a mission benchmark run (mission_bench's JSON and trace).
 
 Writes <stem>.md (our Table 2 or 3 beside the paper's; for the lab also <stem>_table3.json, the
-Table 3 side by side per attempt), and PNGs: the paths over the map
-(Fig. 10 / 13), the velocities (Fig. 11 / 14) and the motor power (Fig. 12 / 15), and prints the
-table. Usage: mission_report.py [--stem report/mission] [--section a]   (lab: --stem report/mission_lab)
+Table 3 side by side per attempt; the energy breakdown per variant and per section), and PNGs: the
+paths over the map (Fig. 10 / 13), the velocities (Fig. 11 / 14), the motor power (Fig. 12 / 15)
+and the energy breakdown as stacked bars (<stem>_energy_breakdown.png), and prints the tables.
+Reads mission_bench's and mission_node's JSON alike. Usage:
+mission_report.py [--stem report/mission] [--section a]   (lab: --stem report/mission_lab)
 """
 from __future__ import annotations
 
@@ -136,6 +138,8 @@ def table(data: dict, paper: dict) -> str:
             lines += lab_table(runs, repeat, paper)[0]
         else:
             lines += section_table(runs, repeat, paper)
+    lines.append("")
+    lines += breakdown_table(data)
     problems = [(r["variant"], r["seed"], s["section"], s["reason"]) for r in data["runs"] for s in r["sections"] if s["reason"]]
     if problems:
         lines.append("")
@@ -254,6 +258,160 @@ def lab_table(runs: dict, repeat: int, paper: dict) -> tuple[list[str], dict]:
                              "saving_pct": None if math.isnan(tot_sav) else tot_sav, "every_run_clean": complete},
                     "paper": t}
     return lines, out
+
+
+# The energy breakdown's buckets (energy/energy_breakdown.hpp): they add up to the section's energy.
+BUCKETS = [("idle_j", "idle", "#9e9e9e"), ("copper_j", "copper R i²", "#e6550d"),
+           ("drivetrain_j", "drivetrain friction", "#756bb1"), ("wheel_rolling_j", "wheel rolling", "#3182bd"),
+           ("caster_rolling_j", "caster rolling", "#9ecae1"), ("braking_j", "braking (no regen)", "#d62728"),
+           ("kinetic_j", "kinetic (left moving)", "#fdd0a2"), ("residual_j", "residual", "#000000")]
+
+
+def has_breakdown(data: dict) -> bool:
+    return all("breakdown" in s for r in data["runs"] for s in r["sections"])
+
+
+def itemised(data: dict) -> bool:
+    return all(s["breakdown"]["itemised"] for r in data["runs"] for s in r["sections"])
+
+
+def mean_breakdown(rows: list[dict]) -> dict[str, float] | None:
+    """The breakdown averaged over the clean rows (sections or run totals); None if none is clean."""
+    good = [r["breakdown"] for r in rows if clean(r)]
+    if not good:
+        return None
+    keys = [k for k, _, _ in BUCKETS] + ["total_j", "turning_j"]
+    return {k: statistics.fmean(b[k] for b in good) for k in keys}
+
+
+def run_breakdown(run: dict) -> dict:
+    """A run's totals with its breakdown summed over the sections."""
+    keys = [k for k, _, _ in BUCKETS] + ["total_j", "turning_j"]
+    out = dict(totals(run), seed=run["seed"])
+    out["breakdown"] = {k: sum(s["breakdown"][k] for s in run["sections"]) for k in keys}
+    return out
+
+
+def breakdown_rows(data: dict) -> tuple[list[tuple[str, dict]], list[tuple[str, str, dict]]]:
+    """Per variant the mission's mean breakdown, and per section and variant the section's (clean runs only)."""
+    runs = by_variant(data["runs"])
+    totals_rows, section_rows = [], []
+    for v, rs in runs.items():
+        m = mean_breakdown([run_breakdown(r) for r in rs])
+        if m:
+            totals_rows.append((v, m))
+    first = next(iter(runs.values()))[0]["sections"]
+    for k, sec in enumerate(first):
+        for v, rs in runs.items():
+            m = mean_breakdown(section_runs(rs, k))
+            if m:
+                section_rows.append((sec["section"], v, m))
+    return totals_rows, section_rows
+
+
+def breakdown_table(data: dict) -> list[str]:
+    """Where the energy goes: the breakdown per variant (J and % of the total) and per section and variant (J)."""
+    if not has_breakdown(data):
+        return ["Energy breakdown: not in this report (written before the breakdown existed)."]
+    if not itemised(data):
+        return [f"Energy breakdown: not itemised under the `{data['power_model']}` power model (only dc_motor's "
+                "P = τφ̇ + R i² + P_idle splits into losses; energy/energy_breakdown.hpp)."]
+    totals_rows, section_rows = breakdown_rows(data)
+    repeat = data["repeat"]
+    names = [n for _, n, _ in BUCKETS]
+    lines = ["## Where the energy goes", "",
+             "The simulator splits each motor's electrical energy, from its ground truth, into the buckets below "
+             "(exact definitions in `include/energy_dwa_local_planner/energy/energy_breakdown.hpp`); they add up to the "
+             "energy of the section. *Kinetic*: energy still in the motion at the section's end. *Residual*: what the "
+             "vehicle's energy balance does not close (contact compliance, wheel slip, integration). *Turning*: the part "
+             "of the total the motors drew beyond the same translational torque and wheel speed on both wheels "
+             "(the differential mode: yaw moment × ω plus the copper loss of the differential torque); it cuts "
+             "across the buckets. " + (f"Means over the clean runs of {repeat} repetitions. " if repeat > 1 else "") +
+             "Whole mission, J (% of the total):", "",
+             "| variant | energy J | " + " | ".join(names) + " | turning |",
+             "|---|---|" + "---|" * (len(names) + 1)]
+    for v, m in totals_rows:
+        cells = [f"{m[k]:.0f} ({100 * m[k] / m['total_j']:.1f} %)" for k, _, _ in BUCKETS]
+        lines.append(f"| {v} | {m['total_j']:.0f} | " + " | ".join(cells) +
+                     f" | {m['turning_j']:.0f} ({100 * m['turning_j'] / m['total_j']:.1f} %) |")
+    lines += ["", "Per section and variant, J (turning: J and % of the section's energy):", "",
+              "| section | variant | energy J | " + " | ".join(names) + " | turning |",
+              "|---|---|---|" + "---|" * (len(names) + 1)]
+    for sec, v, m in section_rows:
+        digits = {"residual_j": 2, "kinetic_j": 1}
+        cells = [f"{m[k]:.{digits.get(k, 0)}f}" for k, _, _ in BUCKETS]
+        lines.append(f"| {sec} | {v} | {m['total_j']:.0f} | " + " | ".join(cells) +
+                     f" | {m['turning_j']:.0f} ({100 * m['turning_j'] / m['total_j']:.1f} %) |")
+    worst = max((abs(m["residual_j"]) / m["total_j"] for _, _, m in section_rows), default=0.0)
+    lines += ["", f"Largest residual of any section: {100 * worst:.3f} % of its energy."]
+    return lines
+
+
+def breakdown_figure(stem: pathlib.Path, data: dict) -> pathlib.Path | None:
+    """Stacked bars of the breakdown: the whole mission per variant, and per section and variant; below,
+    the turning share."""
+    if not has_breakdown(data) or not itemised(data):
+        return None
+    totals_rows, section_rows = breakdown_rows(data)
+    variants = [v for v, _ in totals_rows]
+    sections = list(dict.fromkeys(s for s, _, _ in section_rows))
+    fig = plt.figure(figsize=(15, 7.8))
+    grid = fig.add_gridspec(2, 2, width_ratios=[1, 4.2], height_ratios=[3.2, 1], wspace=0.12, hspace=0.08)
+    ax_t, ax_s = fig.add_subplot(grid[0, 0]), fig.add_subplot(grid[0, 1])
+    ax_tt, ax_st = fig.add_subplot(grid[1, 0], sharex=ax_t), fig.add_subplot(grid[1, 1], sharex=ax_s)
+
+    def stack(ax, xs: list[float], ms: list[dict], width: float, legend: bool) -> None:
+        bottom = np.zeros(len(xs))
+        for key, name, colour in BUCKETS:
+            h = np.array([max(0.0, m[key]) for m in ms])  # kinetic and residual may be a hair below 0
+            ax.bar(xs, h, width, bottom=bottom, color=colour, edgecolor="white", linewidth=0.3,
+                   label=name if legend else None)
+            bottom += h
+
+    xs_t = list(range(len(totals_rows)))
+    stack(ax_t, xs_t, [m for _, m in totals_rows], 0.7, False)
+    for x, (_, m) in zip(xs_t, totals_rows):
+        ax_t.text(x, m["total_j"], f"{m['total_j']:.0f}", ha="center", va="bottom", fontsize=7)
+    ax_t.set_ylabel("energy [J]")
+    ax_t.set_title("whole mission", fontsize=10)
+    ax_tt.bar(xs_t, [100 * m["turning_j"] / m["total_j"] for _, m in totals_rows],
+              color=[COLOURS.get(v, "gray") for v in variants], width=0.7)
+    ax_tt.set_xticks(xs_t, variants, rotation=45, ha="right", fontsize=8)
+    ax_tt.set_ylabel("turning [%]")
+    plt.setp(ax_t.get_xticklabels(), visible=False)
+
+    n = len(variants)
+    width = 0.8 / n
+    xs, ms, colours, labels = [], [], [], []
+    for i, sec in enumerate(sections):
+        for j, v in enumerate(variants):
+            m = next((m for s, vv, m in section_rows if s == sec and vv == v), None)
+            if m is None:
+                continue
+            xs.append(i + (j - (n - 1) / 2) * width)
+            ms.append(m)
+            colours.append(COLOURS.get(v, "gray"))
+            labels.append(v)
+    stack(ax_s, xs, ms, width * 0.9, True)
+    ax_s.set_title("per section (bars left to right: " + ", ".join(variants) + ")", fontsize=10)
+    ax_s.legend(loc="upper left", ncol=4, fontsize=8, framealpha=0.9)
+    ax_s.set_ylim(0, 1.25 * max(m["total_j"] for m in ms))
+    plt.setp(ax_s.get_xticklabels(), visible=False)
+    ax_st.bar(xs, [100 * m["turning_j"] / m["total_j"] for m in ms], width * 0.9, color=colours)
+    ax_st.set_xticks(range(len(sections)), sections)
+    ax_st.set_xlabel("section" if data["world"] != "lab" else "attempt")
+    for v in variants:
+        ax_st.bar([0], [0], color=COLOURS.get(v, "gray"), label=v)
+    ax_st.legend(loc="upper right", ncol=len(variants), fontsize=7)
+    for ax in (ax_t, ax_s, ax_tt, ax_st):
+        ax.grid(axis="y", alpha=0.3)
+    reps = f", mean of the clean runs of {data['repeat']} repetitions" if data["repeat"] > 1 else ""
+    fig.suptitle(f"{data['world']}: where the energy goes (stacked: the buckets add up to the energy; "
+                 f"below: the share spent turning){reps}", fontsize=11)
+    path = pathlib.Path(str(stem) + "_energy_breakdown.png")
+    fig.savefig(path, dpi=110, bbox_inches="tight")
+    plt.close(fig)
+    return path
 
 
 def read_trace(stem: pathlib.Path) -> dict[str, dict[str, np.ndarray]]:
@@ -404,6 +562,9 @@ def main() -> int:
             json.dump(finite(side), f, indent=1, allow_nan=False)
     if not args.no_figures:
         for p in figures(args.stem, data["world"], args.section or ("attempt1" if data["world"] == "lab" else None), data):
+            md += f"\n![{p.stem}]({p.name})\n"
+        p = breakdown_figure(args.stem, data)
+        if p:
             md += f"\n![{p.stem}]({p.name})\n"
     with open(args.stem.with_suffix(".md"), "w") as f:
         f.write(md)
