@@ -372,6 +372,7 @@ def breakdown_figure(stem: pathlib.Path, data: dict) -> pathlib.Path | None:
     stack(ax_t, xs_t, [m for _, m in totals_rows], 0.7, False)
     for x, (_, m) in zip(xs_t, totals_rows):
         ax_t.text(x, m["total_j"], f"{m['total_j']:.0f}", ha="center", va="bottom", fontsize=7)
+    ax_t.set_xlim(-0.6, max(len(xs_t), 3) - 0.4)  # a lone variant's bar stays a bar
     ax_t.set_ylabel("energy [J]")
     ax_t.set_title("whole mission", fontsize=10)
     ax_tt.bar(xs_t, [100 * m["turning_j"] / m["total_j"] for _, m in totals_rows],
@@ -543,7 +544,9 @@ def main() -> int:
     ap.add_argument("--stem", type=pathlib.Path, default=ROOT / "report" / "mission", help="mission_bench's output stem")
     ap.add_argument("--section", default=None, help="only this section in the velocity and power figures "
                     "(default: all; lab: attempt1, as the paper's Figs 14-15)")
-    ap.add_argument("--no-figures", action="store_true")
+    ap.add_argument("--figures", choices=("all", "breakdown", "none"), default="all",
+                    help="which PNGs: all, only the energy breakdown's (needs no trace), or none")
+    ap.add_argument("--no-figures", action="store_true", help="same as --figures none")
     args = ap.parse_args()
     data = load_runs(args.stem)
     paper_all = json.load(open(ROOT / "reference" / "paper_tables.json"))
@@ -560,9 +563,11 @@ def main() -> int:
             return None if isinstance(x, float) and math.isnan(x) else x
         with open(str(args.stem) + "_table3.json", "w") as f:
             json.dump(finite(side), f, indent=1, allow_nan=False)
-    if not args.no_figures:
+    which = "none" if args.no_figures else args.figures
+    if which == "all":
         for p in figures(args.stem, data["world"], args.section or ("attempt1" if data["world"] == "lab" else None), data):
             md += f"\n![{p.stem}]({p.name})\n"
+    if which in ("all", "breakdown"):
         p = breakdown_figure(args.stem, data)
         if p:
             md += f"\n![{p.stem}]({p.name})\n"

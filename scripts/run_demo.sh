@@ -2,7 +2,8 @@
 # The main demonstration (make demo): the warehouse mission of the paper's Table 2, headless on the
 # simulator, for the general DWA (E0) and the energy-aware DWA with the estimated (E), the nominal
 # unloaded (E-nominal) and the true (E-oracle) load. Writes report/mission.{json,md}, the trace and
-# the figures (paths, velocities, motor power) and prints the table beside the paper's.
+# the figures (paths, velocities, motor power, energy breakdown) and prints the table beside the
+# paper's and the energy breakdown.
 # MISSION_VARIANTS overrides the variant list (mission_bench --help).
 set -euo pipefail
 source "$(dirname "$0")/env.sh"
