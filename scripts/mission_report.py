@@ -264,7 +264,7 @@ def lab_table(runs: dict, repeat: int, paper: dict) -> tuple[list[str], dict]:
 BUCKETS = [("idle_j", "idle", "#9e9e9e"), ("copper_j", "copper R i²", "#e6550d"),
            ("drivetrain_j", "drivetrain friction", "#756bb1"), ("wheel_rolling_j", "wheel rolling", "#3182bd"),
            ("caster_rolling_j", "caster rolling", "#9ecae1"), ("braking_j", "braking (no regen)", "#d62728"),
-           ("kinetic_j", "kinetic (left moving)", "#fdd0a2"), ("residual_j", "residual", "#000000")]
+           ("kinetic_j", "kinetic (still moving)", "#fdd0a2"), ("residual_j", "residual", "#000000")]
 
 
 def has_breakdown(data: dict) -> bool:

@@ -10,7 +10,7 @@
 //     E_k = Σ P_k h                              (= PowerReadout::energy_j, unchanged)
 //
 // Electrical side, per motor; exact by construction (E_k = idle + copper + shaft work + braking):
-//   idle_j[k]        Σ P_idle h                   the drive's draw while enabled (2 × 10 W here)
+//   idle_j[k]        Σ P_idle h                   the drive's draw while enabled (10 W per motor here)
 //   copper_j[k]      Σ R i_k² h                   winding loss
 //   shaft_work_j[k]  Σ τ_k φ̇_k h                  mechanical work the motor puts into the wheel
 //                                                 (signed: negative while it brakes)
@@ -19,8 +19,12 @@
 //                    return to the battery. Over braking steps (p_k < 0) nothing is drawn: the
 //                    vehicle's kinetic energy pays that step's idle, copper and every mechanical
 //                    loss, and what is left over is dumped — kinetic energy the motors had been
-//                    paid to put in. 0 at constant speed; about ½ m v² (plus the wheels' spin)
-//                    per stop from speed v, less what the losses took while decelerating.
+//                    paid to put in. 0 at constant speed. Per stop from speed v: ½ m v² (plus
+//                    the wheels' spin) less what every loss took while the motors braked — with
+//                    no idle or copper loss that is the rolling and drivetrain losses of the
+//                    deceleration (tested); with the shipped motors (20 W idle, R = 0.3 Ω) the
+//                    idle and copper draw of the braking take most of it too, and the motors
+//                    stop dumping (p_k > 0 again) well before the vehicle stands.
 //
 // Mechanical side, the shaft work of both motors split by the vehicle's energy balance:
 //   Σ_k shaft_work_j[k] = Σ_k drivetrain_j[k] + Σ_k wheel_rolling_j[k] + caster_rolling_j
