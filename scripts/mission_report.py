@@ -342,8 +342,9 @@ def breakdown_table(data: dict) -> list[str]:
         cells = [f"{m[k]:.{digits.get(k, 0)}f}" for k, _, _ in BUCKETS]
         lines.append(f"| {sec} | {v} | {m['total_j']:.0f} | " + " | ".join(cells) +
                      f" | {m['turning_j']:.0f} ({100 * m['turning_j'] / m['total_j']:.1f} %) |")
-    worst = max((abs(m["residual_j"]) / m["total_j"] for _, _, m in section_rows), default=0.0)
-    lines += ["", f"Largest residual of any section: {100 * worst:.3f} % of its energy."]
+    worst = max((abs(s["breakdown"]["residual_j"]) / s["breakdown"]["total_j"] for r in data["runs"]
+                 for s in r["sections"] if s["breakdown"]["total_j"] > 0), default=0.0)
+    lines += ["", f"Largest residual of any section of any run: {100 * worst:.3f} % of its energy."]
     return lines
 
 
@@ -372,7 +373,8 @@ def breakdown_figure(stem: pathlib.Path, data: dict) -> pathlib.Path | None:
     stack(ax_t, xs_t, [m for _, m in totals_rows], 0.7, False)
     for x, (_, m) in zip(xs_t, totals_rows):
         ax_t.text(x, m["total_j"], f"{m['total_j']:.0f}", ha="center", va="bottom", fontsize=7)
-    ax_t.set_xlim(-0.6, max(len(xs_t), 3) - 0.4)  # a lone variant's bar stays a bar
+    pad = max(0.0, (3 - len(xs_t)) / 2)  # one or two variants: bars of the usual width, centred
+    ax_t.set_xlim(-0.6 - pad, len(xs_t) - 0.4 + pad)
     ax_t.set_ylabel("energy [J]")
     ax_t.set_title("whole mission", fontsize=10)
     ax_tt.bar(xs_t, [100 * m["turning_j"] / m["total_j"] for _, m in totals_rows],
