@@ -9,6 +9,11 @@
 //             sgv/power (SgvPower), sgv/load_changed (LoadChanged, latched), sgv/ground_truth
 // Services    sgv/set_loads (SetLoads), sgv/reset (std_srvs/Trigger), sgv/get_ground_truth,
 //             sgv/set_section (SetSection: the SGV at rest at a section's start, with its loads)
+// Energy breakdown: sgv/power and sgv/get_ground_truth both carry `breakdown` (EnergyBreakdown.msg,
+//             SgvSimulator::energyBreakdown(): idle, copper, drivetrain, wheel and caster rolling,
+//             braking, kinetic, residual, turning; J since the last reset). The service's is in
+//             step with its total_energy_j, so the difference of two calls is an interval's breakdown
+//             (what mission_node reports per section).
 //
 // Command sync (~command_sync, for tests and benchmarks): while a controller is sending commands,
 // simulated time does not run more than ~command_period_s (its control period) past the last
