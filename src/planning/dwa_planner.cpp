@@ -11,7 +11,9 @@ namespace edwa {
 
 namespace {
 // Standing within this of the goal (m) but outside its tolerance, the SGV turns to face it
-// (within kCreepAim, rad) and drives straight onto it at most kCreepSpeed (m/s).
+// (within kCreepAim, rad) and drives straight onto it at most kCreepSpeed (m/s). Braking onto the
+// goal steers only above kSteerMinSpeed (m/s).
+constexpr double kSteerMinSpeed = 0.2;
 constexpr double kCreepRadius = 1.0;
 constexpr double kCreepAim = 0.15;
 constexpr double kCreepSpeed = 0.3;
@@ -267,20 +269,31 @@ PlanningResult DwaPlanner::approachGoal(const Pose2D& robot, const BodyVelocity&
       out.status = PlannerStatus::kStoppingAtGoal;
       return out;
     }
-    // From the braking point: brake at the stop deceleration, the turn rate running down at its
-    // limit, along the stop the trigger judged (brakingEnd); the footprint checked along it.
+    // From the braking point: brake onto the goal on the stop deceleration's envelope over the
+    // distance left to it along the heading, v = √(2a(d − tol/4)) — feedback, so a plant that
+    // brakes harder or softer than planned still stops at the goal — never faster than now; the
+    // turn rate runs down at its limit unless the goal lies off to the side by more than half the
+    // tolerance (then steered onto it on the arc through it, pure pursuit); the footprint is
+    // checked along the stop.
     const double a = stopDeceleration(), dw = params_.acc_lim_theta * period;
-    const double v = std::max(0.0, u.v_mps - a * period);
-    const double w = std::copysign(std::max(0.0, std::abs(u.omega_rps) - dw), u.omega_rps);
+    const double c = std::cos(robot.yaw_rad), sn = std::sin(robot.yaw_rad);
+    const double gx = goal.x_m - robot.x_m, gy = goal.y_m - robot.y_m;
+    const double along = gx * c + gy * sn, side = -gx * sn + gy * c;
+    const double tol = params_.xy_goal_tolerance;
+    const double v = std::min(u.v_mps, std::sqrt(2.0 * a * std::max(0.0, along - 0.25 * tol)));
+    const double d2 = std::max(gx * gx + gy * gy, 1e-6);
+    const double w_pursuit = std::abs(side) > 0.5 * tol && v > kSteerMinSpeed ? 2.0 * v * side / d2 : 0.0;
+    const double w = std::clamp(std::clamp(w_pursuit, u.omega_rps - dw, u.omega_rps + dw), -params_.max_vel_theta,
+                                params_.max_vel_theta);
     Pose2D p = robot;
-    for (double vk = u.v_mps, wk = u.omega_rps; vk > 0.0;) {
-      vk = std::max(0.0, vk - a * period), wk = std::copysign(std::max(0.0, std::abs(wk) - dw), wk);
+    for (double vk = v, wk = w; vk > 0.0;) {
       p = {p.x_m + vk * period * std::cos(p.yaw_rad + 0.5 * wk * period),
            p.y_m + vk * period * std::sin(p.yaw_rad + 0.5 * wk * period), p.yaw_rad + wk * period};
       if (!footprintFree(p, field)) {
         out.status = PlannerStatus::kNoValidTrajectory;
         return out;
       }
+      vk = std::max(0.0, vk - a * period), wk = std::copysign(std::max(0.0, std::abs(wk) - dw), wk);
     }
     out.command = {v, w};
     out.status = PlannerStatus::kStoppingAtGoal;

@@ -40,7 +40,8 @@ void usage() {
       "  --world          the world (a folder of worlds/ or a scenario.yaml; default warehouse)\n"
       "  --section        only these sections (default: all)\n"
       "  --config-dir     read DIR/sgv.yaml and DIR/planner.yaml (default: the package's config/)\n"
-      "  --out-dir        where floor_<world>.{json,md} go (default: the package's report/)\n"
+      "  --out-dir        where floor_<world>.{json,md} go (floor_<world>_free.* with --route free; default: the\n"
+      "                   package's report/)\n"
       "  --route          waypoints (default): pass every waypoint of the section's global path within the gate\n"
       "                   radius, in order (the planners' route, any line through it); free: only its via points\n"
       "  --gate-radius    the gates' radius in m (default: mission_bench's via handover, 1.5 m)\n"
@@ -289,7 +290,9 @@ int run(int argc, char** argv) {
       .field("wall_s", wall)
       .field("hardware_threads", static_cast<int>(std::thread::hardware_concurrency()))
       .endObject();
-  const std::string stem = out_dir + "/floor_" + sc.name;
+  // The free route's floor (what a global planner that sees only the goals may take) has its own
+  // file beside the route's.
+  const std::string stem = out_dir + "/floor_" + sc.name + (opt.route == RouteConstraint::kFree ? "_free" : "");
   writeTextFile(stem + ".json", js.text(), "--out-dir");
 
   // --- Markdown
