@@ -123,6 +123,7 @@ add_library(edwa_planning
   src/planning/obstacle_field.cpp
   src/planning/path_critics.cpp
   src/planning/planner_params.cpp
+  src/planning/progress_monitor.cpp
   src/planning/torque_predictor.cpp
   src/planning/torque_predictor_factory.cpp
   src/planning/trajectory_generator.cpp
@@ -171,6 +172,7 @@ edwa_core_gtest(test_occupancy_map test/sim/test_occupancy_map.cpp)
 edwa_core_gtest(test_simulator test/sim/test_simulator.cpp)
 edwa_core_gtest(test_least_squares_estimator test/estimation/test_least_squares_estimator.cpp)
 edwa_core_gtest(test_planner test/planning/test_planner.cpp)
+edwa_core_gtest(test_dwa_parameters test/planning/test_dwa_parameters.cpp)
 edwa_core_gtest(test_mission_runner test/mission/test_mission_runner.cpp)
 edwa_core_gtest(test_mission_failures test/mission/test_mission_failures.cpp)
 if(CATKIN_ENABLE_TESTING)
@@ -179,6 +181,7 @@ if(CATKIN_ENABLE_TESTING)
   target_link_libraries(test_simulator edwa_sim)
   target_link_libraries(test_least_squares_estimator edwa_estimation)
   target_link_libraries(test_planner edwa_planning)
+  target_link_libraries(test_dwa_parameters edwa_planning)
   target_link_libraries(test_mission_runner edwa_mission)
   target_link_libraries(test_mission_failures edwa_mission)
 endif()

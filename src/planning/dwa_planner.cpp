@@ -46,6 +46,7 @@ void DwaPlanner::buildCritics() {
   critics_.push_back(std::make_unique<PathDistanceCritic>(0.5 * params_.path_distance_bias, params_.forward_point_distance));
   critics_.push_back(std::make_unique<GoalDistanceCritic>(0.5 * params_.goal_distance_bias, params_.forward_point_distance));
   critics_.push_back(std::make_unique<VelocityCritic>(params_.forward_velocity_scale, params_.max_vel_x));
+  critics_.push_back(std::make_unique<TwirlingCritic>(params_.twirling_scale));
   auto energy = std::make_unique<EnergyCritic>(params_, PowerModel(sgv_.power_model, sgv_.motor), vehicle_.drive,
                                                std::move(predictor_));
   energy_ = energy.get();

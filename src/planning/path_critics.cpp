@@ -77,6 +77,10 @@ void VelocityCritic::score(const Rollouts& r, Eigen::Ref<Eigen::ArrayXf> cost) {
   if (scale_ > 0.0) cost += static_cast<float>(scale_) * (1.0f - r.v_sample / static_cast<float>(max_v_));
 }
 
+void TwirlingCritic::score(const Rollouts& r, Eigen::Ref<Eigen::ArrayXf> cost) {
+  if (scale_ > 0.0) cost += static_cast<float>(scale_) * r.w_sample.abs();
+}
+
 void OscillationCritic::prepare(const PlanningContext& context) {
   robot_ = context.robot;
   const double moved = std::hypot(robot_.x_m - anchor_.x_m, robot_.y_m - anchor_.y_m);

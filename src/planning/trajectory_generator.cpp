@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 
 namespace edwa {
 
@@ -40,7 +41,7 @@ void TrajectoryGenerator::generate(const Pose2D& pose, const BodyVelocity& u0, R
   // V_s ∩ V_d: what the acceleration limits reach within one period (use_dwa) or the horizon.
   const double reach = p.use_dwa ? period : p.sim_time;
   const double v_lo = std::max(p.min_vel_x, u0.v_mps - p.acc_lim_x * reach);
-  const double v_hi = std::max(v_lo, std::min(p.max_vel_x, u0.v_mps + p.acc_lim_x * reach));
+  const double v_hi = std::max(v_lo, std::min(p.maxSpeed(), u0.v_mps + p.acc_lim_x * reach));
   const double w_lo = std::max(-p.max_vel_theta, u0.omega_rps - p.acc_lim_theta * reach);
   const double w_hi = std::max(w_lo, std::min(p.max_vel_theta, u0.omega_rps + p.acc_lim_theta * reach));
   double vs[200], ws[400];
@@ -49,10 +50,8 @@ void TrajectoryGenerator::generate(const Pose2D& pose, const BodyVelocity& u0, R
   for (int i = 0; i < p.vx_samples; ++i)
     for (int j = 0; j < p.vth_samples; ++j) {
       const int k = i * p.vth_samples + j;
-      double w = ws[j];
-      if (w != 0.0 && std::abs(w) < p.min_vel_theta) w = std::copysign(p.min_vel_theta, w);
       out.v_sample[k] = static_cast<float>(vs[i]);
-      out.w_sample[k] = static_cast<float>(w);
+      out.w_sample[k] = static_cast<float>(ws[j]);
     }
   // Ramp: v and ω reach the sample together at constant acceleration, within the limits and not
   // sooner than one period; then the sample is held.
@@ -95,7 +94,13 @@ void TrajectoryGenerator::generate(const Pose2D& pose, const BodyVelocity& u0, R
   }
   out.cos_yaw = out.yaw.cos();
   out.sin_yaw = out.yaw.sin();
-  out.cost.setZero();
+  // dwa_local_planner's minimum velocities (base_local_planner's SimpleTrajectoryGenerator): a
+  // sample slower than min_vel_trans that also turns slower than min_vel_theta is not a
+  // candidate. With both minima 0 (the defaults) nothing is excluded.
+  constexpr float kEps = 1e-4f;
+  const float min_v = static_cast<float>(p.min_vel_trans), min_w = static_cast<float>(p.min_vel_theta);
+  out.cost = ((out.v_sample.abs() + kEps < min_v) && (out.w_sample.abs() + kEps < min_w))
+                 .select(std::numeric_limits<float>::infinity(), Eigen::ArrayXf::Zero(nb));
 }
 
 }  // namespace edwa

@@ -4,7 +4,10 @@
 // of the rest, V_a keeps those that can brake to a stop (at acc_lim_x) within their checked,
 // collision-free arc (v² / 2a ≤ arc length), so nothing beyond the horizon can surprise them.
 // The cost is occdist_scale × c(d_min), with c the costmap-style inflation 252·exp(−k d) for
-// d < inflation_radius: dwa_local_planner's occdist term on the same 0-254 scale.
+// d < inflation_radius: dwa_local_planner's occdist term on the same 0-254 scale (with
+// sum_scores, the sum of c over the poses, as dwa's). dwa_local_planner's stop_time_buffer (a
+// reaction time before braking) and footprint scaling with speed (scaling_speed,
+// max_scaling_factor) apply as their names say; both are off by default.
 #pragma once
 
 #include "energy_dwa_local_planner/planning/critic.hpp"

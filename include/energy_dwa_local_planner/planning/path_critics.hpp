@@ -57,6 +57,18 @@ class VelocityCritic final : public Critic {
   double scale_, max_v_;
 };
 
+// dwa_local_planner's twirling cost: twirling_scale × |ω| of the sample, preferring straight
+// motion (0, the default, switches it off).
+class TwirlingCritic final : public Critic {
+ public:
+  explicit TwirlingCritic(double scale) : scale_(scale) {}
+  const char* name() const override { return "twirling"; }
+  void score(const Rollouts& r, Eigen::Ref<Eigen::ArrayXf> cost) override;
+
+ private:
+  double scale_;
+};
+
 // Oscillation guard (as dwa_local_planner's): once the SGV turns in place one way, samples
 // turning in place the other way are rejected until it has moved oscillation_reset_dist or
 // turned oscillation_reset_angle; likewise forward/backward.

@@ -1,9 +1,12 @@
 // PlannerParams: every parameter of the energy-aware DWA, with dwa_local_planner's names and
 // meanings where they apply to a differential drive (DESIGN.md §8), plus the energy ones.
-// One struct for the core, the nav_core plugin, planner_node and dynamic_reconfigure.
+// One struct for the core, the nav_core plugin, planner_node and dynamic_reconfigure. The
+// defaults here are config/planner.yaml's (a test keeps the two, cfg/EnergyDWAPlanner.cfg, the
+// launch files and the README's table in step).
 #pragma once
 
 #include <string>
+#include <vector>
 
 namespace edwa {
 
@@ -13,17 +16,24 @@ enum class EnergyNormalization { kToGoal, kPerHorizon, kPerMetre };
 struct PlannerParams {
   // --- robot limits (m/s, rad/s, m/s², rad/s²)
   double max_vel_x = 0.8;
-  double min_vel_x = 0.0;
+  double min_vel_x = 0.0;           // >= 0: the planner drives forwards only
+  // dwa_local_planner's translational limits (|v| of a differential drive): no sample is faster
+  // than max_vel_trans; a sample slower than min_vel_trans that also turns slower than
+  // min_vel_theta is not considered (base_local_planner's SimpleTrajectoryGenerator), so with
+  // both minima above 0 the planner never chooses to stand still away from the goal.
+  double max_vel_trans = 0.8;
+  double min_vel_trans = 0.0;
   double max_vel_theta = 1.0;       // |ω| limit (dwa_local_planner: max_vel_theta / max_rot_vel)
-  double min_vel_theta = 0.0;       // rotations slower than this are not sampled, except 0
+  double min_vel_theta = 0.0;       // see min_vel_trans; also the slowest turn in place at the goal
   double acc_lim_x = 1.0;
   double acc_lim_theta = 2.0;
   double trans_stopped_vel = 0.05;  // below this the robot counts as stopped
   double theta_stopped_vel = 0.05;
   // --- forward simulation
-  double sim_time = 1.7;            // s, horizon
-  double sim_granularity = 0.05;    // m, largest step between checked poses
-  double sim_dt = 0.05;             // s, rollout step (shortened to respect sim_granularity)
+  double sim_time = 1.7;                 // s, horizon
+  double sim_granularity = 0.05;         // m, largest step between checked poses
+  double angular_sim_granularity = 0.1;  // rad, largest turn between checked poses
+  double sim_dt = 0.05;                  // s, rollout step (shortened to respect the granularities)
   int vx_samples = 20;
   int vth_samples = 40;
   double controller_frequency = 20.0;  // Hz, the planning rate (one control period = 1/f)
@@ -37,13 +47,22 @@ struct PlannerParams {
   double path_distance_bias = 32.0;
   double goal_distance_bias = 24.0;
   double occdist_scale = 0.01;
+  double twirling_scale = 0.0;            // weight of |ω| of the sample (dwa's twirling cost)
   double forward_point_distance = 0.325;  // m, the point the alignment terms look at
   double forward_velocity_scale = 0.0;    // γ of eq. 8/9: cost γ (1 − v / max_vel_x)
-  double energy_scale = 0.0;              // δ of eq. 9; 0 is the paper's general DWA (E0)
+  double energy_scale = 3.0;              // δ of eq. 9; 0 is the paper's general DWA (E0)
   // --- obstacles (the footprint comes from the SGV's size)
   double footprint_padding = 0.02;        // m added around the body
   double inflation_radius = 0.55;         // m beyond the footprint where obstacle cost falls to 0
   double cost_scaling_factor = 10.0;      // 1/m, exponential fall-off as costmap_2d's inflation
+  // s: a rollout must be able to stop this long before reaching an obstacle (V_a of eq. 7 with a
+  // reaction time: v·stop_time_buffer + v²/2a within the free arc)
+  double stop_time_buffer = 0.0;
+  // dwa_local_planner's footprint scaling: above scaling_speed the footprint grows linearly to
+  // 1 + max_scaling_factor at max_vel_trans, so faster rollouts keep more clearance (0: off)
+  double scaling_speed = 0.25;            // m/s
+  double max_scaling_factor = 0.0;
+  bool sum_scores = false;                // obstacle cost summed over the poses instead of the worst
   // --- oscillation guard
   double oscillation_reset_dist = 0.05;   // m
   double oscillation_reset_angle = 0.2;   // rad
@@ -61,15 +80,68 @@ struct PlannerParams {
   // package's models/model2_extended.json ($EDWA_MODEL_DIR/model2_extended.json when set). Read
   // when the planner is built (not live-tunable).
   std::string energy_model_path;
-  // --- stopping safely (planner_node and the plugin)
-  double no_valid_patience_s = 2.0;       // abort after this long without a valid trajectory
+  // --- failing visibly (planner_node and the plugin, progress_monitor.hpp)
+  double no_valid_patience_s = 2.0;       // planner_node: abort after this long failing
+  // s: standing still away from the goal for longer than this is a failure (the plugin returns
+  // false so move_base's controller_patience and recoveries act; planner_node aborts)
+  double standstill_patience_s = 3.0;
 
   // Throws InvalidInput naming the parameter, its value and the allowed range.
   void validate(const std::string& prefix = "") const;
   int batchSize() const { return vx_samples * vth_samples; }
   int steps() const;      // rollout steps over sim_time
   double stepDt() const;  // s per step
+  double maxSpeed() const { return max_vel_x < max_vel_trans ? max_vel_x : max_vel_trans; }  // m/s
 };
+
+// Every numeric and boolean parameter, by the name it has as a PlannerParams field, a key of
+// config/planner.yaml, a ROS parameter and an EnergyDWAPlannerConfig field (dynamic_reconfigure):
+// one list for reading, reconfiguring and writing back. controller_frequency (the host's rate,
+// not live-tunable) and the three energy_* strings are handled beside it.
+#define EDWA_PLANNER_PARAMS(X) \
+  X(max_vel_x) \
+  X(min_vel_x) \
+  X(max_vel_trans) \
+  X(min_vel_trans) \
+  X(max_vel_theta) \
+  X(min_vel_theta) \
+  X(acc_lim_x) \
+  X(acc_lim_theta) \
+  X(trans_stopped_vel) \
+  X(theta_stopped_vel) \
+  X(sim_time) \
+  X(sim_granularity) \
+  X(angular_sim_granularity) \
+  X(sim_dt) \
+  X(vx_samples) \
+  X(vth_samples) \
+  X(use_dwa) \
+  X(path_distance_bias) \
+  X(goal_distance_bias) \
+  X(occdist_scale) \
+  X(twirling_scale) \
+  X(forward_point_distance) \
+  X(forward_velocity_scale) \
+  X(energy_scale) \
+  X(footprint_padding) \
+  X(inflation_radius) \
+  X(cost_scaling_factor) \
+  X(stop_time_buffer) \
+  X(scaling_speed) \
+  X(max_scaling_factor) \
+  X(sum_scores) \
+  X(oscillation_reset_dist) \
+  X(oscillation_reset_angle) \
+  X(xy_goal_tolerance) \
+  X(yaw_goal_tolerance) \
+  X(latch_xy_goal_tolerance) \
+  X(prune_plan) \
+  X(no_valid_patience_s) \
+  X(standstill_patience_s)
+
+// Every name config/planner.yaml and the hosts accept for PlannerParams (the list above, then
+// controller_frequency, energy_predictor, energy_normalization, energy_model_path).
+const std::vector<std::string>& plannerParamNames();
 
 EnergyPredictor parseEnergyPredictor(const std::string& text, const std::string& field);
 EnergyNormalization parseEnergyNormalization(const std::string& text, const std::string& field);

@@ -1,5 +1,7 @@
 // TrajectoryGenerator: the velocity search space V_r = V_s ∩ V_a ∩ V_d of eq. 7 and the rollouts.
-//   V_s: the robot's limits (min/max_vel_x, max_vel_theta);
+//   V_s: the robot's limits (min/max_vel_x, max_vel_trans, max_vel_theta; a sample slower than
+//        min_vel_trans that also turns slower than min_vel_theta starts with cost +inf, as
+//        dwa_local_planner leaves it out);
 //   V_d: the dynamic window, velocities reachable from the current one at the acceleration
 //        limits within one control period (use_dwa, dwa_local_planner's default) or within the
 //        horizon (use_dwa false, base_local_planner's trajectory rollout);
