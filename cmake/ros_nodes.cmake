@@ -28,6 +28,14 @@ add_executable(mission_node src/nodes/mission_node_main.cpp)
 target_link_libraries(mission_node edwa_ros)
 
 if(CATKIN_ENABLE_TESTING)
+  # dwa_local_planner configurations on the planner (its defaults from its sources when they are
+  # here, a turtlebot-style file, older names), and one default per parameter everywhere; no master.
+  catkin_add_gtest(test_dwa_params test/ros/test_dwa_params.cpp)
+  target_link_libraries(test_dwa_params edwa_ros GTest::gtest_main)
+  target_compile_definitions(test_dwa_params PRIVATE EDWA_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+  catkin_add_gtest(test_parameter_defaults test/ros/test_parameter_defaults.cpp)
+  target_link_libraries(test_parameter_defaults edwa_ros GTest::gtest_main)
+  target_compile_definitions(test_parameter_defaults PRIVATE EDWA_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
   find_package(rostest REQUIRED)
   add_rostest_gtest(test_sim_node test/ros/sim_node.test test/ros/test_sim_node.cpp)
   target_link_libraries(test_sim_node edwa_ros GTest::gtest)

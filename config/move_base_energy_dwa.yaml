@@ -12,21 +12,29 @@
 
 base_global_planner: navfn/NavfnROS
 base_local_planner: energy_dwa_local_planner/EnergyDWAPlannerROS
-controller_frequency: 20.0      # Hz; the planner's dynamic window spans one period
-controller_patience: 3.0        # s without a valid command before the recovery behaviours
+controller_frequency: 20.0      # Hz; the planner's control period (it reads this one, as dwa_local_planner)
+controller_patience: 3.0        # s without a valid command before the recovery behaviours: the
+                                # planner reports failure (no admissible trajectory, or standing
+                                # still for its standstill_patience_s away from the goal)
 planner_frequency: 0.0          # plan once per goal (and again when the controller fails); the
                                 # local planner goes round obstacles the plan does not know
 planner_patience: 5.0
 oscillation_timeout: 10.0
 oscillation_distance: 0.2
 clearing_rotation_allowed: false  # a 1.65 m vehicle should not spin in place to clear a costmap
+# The recoveries are move_base's defaults without rotation: conservative_reset, then
+# aggressive_reset (clear_costmap_recovery), each clearing the layers named `obstacles` (its
+# default layer_names) outside a square around the robot; the costmaps' obstacle layer below is
+# called that, so the recoveries clear it.
 shutdown_costmaps: false
 
 # --- the local planner: dwa_local_planner's names and meanings (config/planner.yaml holds the
 # defaults of every parameter not given here)
 EnergyDWAPlannerROS:
   max_vel_x: 0.8                # m/s
-  min_vel_x: 0.0                # m/s (no reversing)
+  min_vel_x: 0.0                # m/s (>= 0: no reversing)
+  max_vel_trans: 0.8            # m/s
+  min_vel_trans: 0.0            # m/s: with min_vel_theta, which slow samples are not considered
   max_vel_theta: 1.0            # rad/s
   min_vel_theta: 0.0            # rad/s
   acc_lim_x: 1.0                # m/s^2
@@ -42,6 +50,7 @@ EnergyDWAPlannerROS:
   occdist_scale: 0.01
   forward_point_distance: 0.325 # m
   oscillation_reset_dist: 0.05  # m
+  oscillation_reset_angle: 0.2  # rad
   xy_goal_tolerance: 0.10       # m
   yaw_goal_tolerance: 0.10      # rad
   latch_xy_goal_tolerance: true
@@ -53,7 +62,9 @@ EnergyDWAPlannerROS:
   energy_normalization: to_goal     # to_goal (J to the local goal) | per_metre | per_horizon
   energy_model_path: ''         # model 2 file for mlp; '' = the package's models/model2_extended.json
   load_topic: /load_estimate    # LoadEstimate from estimator_node; until one arrives: the unloaded SGV
-  vehicle: ''                   # SGV preset of config/sgv.yaml ('' = its default_vehicle)
+  vehicle: ''                   # SGV preset of config/sgv.yaml ('' = the preset of ~world's scenario,
+                                # which launch/move_base_sim.launch sets, else sgv.yaml's default_vehicle)
+  standstill_patience_s: 3.0    # s standing still away from the goal before reporting failure
   odom_timeout_s: 0.5           # s: older odometry stops the robot
   footprint_padding: 0.02       # m around the SGV's body, for the planner's own collision check
 
@@ -69,11 +80,11 @@ global_costmap:
   footprint_padding: 0.02
   plugins:
     - {name: static_layer, type: "costmap_2d::StaticLayer"}
-    - {name: obstacle_layer, type: "costmap_2d::ObstacleLayer"}
+    - {name: obstacles, type: "costmap_2d::ObstacleLayer"}
     - {name: inflation_layer, type: "costmap_2d::InflationLayer"}
   static_layer:
     map_topic: map
-  obstacle_layer:
+  obstacles:                    # the name move_base's clear_costmap_recovery clears by default
     observation_sources: scan
     scan: {data_type: LaserScan, topic: scan, marking: true, clearing: true,
            obstacle_range: 6.0, raytrace_range: 8.0}
@@ -95,11 +106,11 @@ local_costmap:
   footprint_padding: 0.02
   plugins:
     - {name: static_layer, type: "costmap_2d::StaticLayer"}
-    - {name: obstacle_layer, type: "costmap_2d::ObstacleLayer"}
+    - {name: obstacles, type: "costmap_2d::ObstacleLayer"}
     - {name: inflation_layer, type: "costmap_2d::InflationLayer"}
   static_layer:
     map_topic: map
-  obstacle_layer:
+  obstacles:                    # the name move_base's clear_costmap_recovery clears by default
     observation_sources: scan
     scan: {data_type: LaserScan, topic: scan, marking: true, clearing: true,
            obstacle_range: 6.0, raytrace_range: 8.0}

@@ -8,9 +8,9 @@
 <launch>
   <arg name="world" default="warehouse"/>
   <arg name="sections" default="0" doc="run the first N sections (0 = all)"/>
-  <arg name="energy_scale" default="3.0" doc="delta of eq. 9 (config/planner.yaml's); 0 = the general DWA"/>
+  <arg name="energy_scale" default="" doc="delta of eq. 9; 0 = the general DWA ('' = config/planner.yaml's; the report records the value that ran)"/>
   <arg name="variant" default="E" doc="label in the report"/>
-  <arg name="energy_predictor" default="physics" doc="mlp (model 2) | physics (inverse dynamics)"/>
+  <arg name="energy_predictor" default="" doc="mlp (model 2) | physics (inverse dynamics) ('' = config/planner.yaml's)"/>
   <arg name="realtime_factor" default="2.0" doc="sim speed: 1 = real time, 0 = as fast as possible"/>
   <arg name="noise" default="1"/>
   <arg name="report_stem" default="$(find energy_dwa_local_planner)/report/mission_ros"/>

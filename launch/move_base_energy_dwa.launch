@@ -9,8 +9,9 @@
      load estimator; otherwise your robot, map_server and localisation provide those. -->
 <launch>
   <arg name="config" default="$(find energy_dwa_local_planner)/config/move_base_energy_dwa.yaml"/>
-  <arg name="odom_topic" default="odom"/>
-  <arg name="energy_scale" default="1.0" doc="delta of eq. 9; 0 = the general DWA (E0)"/>
+  <!-- Planner parameters given here override the config; '' (the default) leaves the config's value. -->
+  <arg name="odom_topic" default="" doc="odometry topic ('' = the config's EnergyDWAPlannerROS/odom_topic)"/>
+  <arg name="energy_scale" default="" doc="delta of eq. 9; 0 = the general DWA (E0) ('' = the config's)"/>
   <arg name="sim" default="false" doc="also start sim_node and estimator_node"/>
   <arg name="world" default="obstacle" doc="with sim: obstacle | corridor | warehouse"/>
   <arg name="estimator" default="least_squares" doc="with sim: least_squares | mlp"/>
@@ -27,7 +28,8 @@
 
   <node pkg="move_base" type="move_base" name="move_base" output="screen">
     <rosparam file="$(arg config)" command="load"/>
-    <param name="EnergyDWAPlannerROS/odom_topic" value="$(arg odom_topic)"/>
-    <param name="EnergyDWAPlannerROS/energy_scale" value="$(arg energy_scale)"/>
+    <param if="$(eval odom_topic != '')" name="EnergyDWAPlannerROS/odom_topic" value="$(arg odom_topic)"/>
+    <param if="$(eval energy_scale != '')" name="EnergyDWAPlannerROS/energy_scale" value="$(arg energy_scale)"/>
+    <param name="EnergyDWAPlannerROS/world" value="$(arg world)" if="$(arg sim)"/>
   </node>
 </launch>

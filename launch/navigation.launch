@@ -5,8 +5,8 @@
 <launch>
   <arg name="world" default="obstacle"/>
   <arg name="realtime_factor" default="1.0"/>
-  <arg name="energy_scale" default="3.0" doc="delta of eq. 9 (config/planner.yaml's); 0 = the general DWA (E0)"/>
-  <arg name="energy_predictor" default="physics"/>
+  <arg name="energy_scale" default="" doc="delta of eq. 9; 0 = the general DWA (E0) ('' = config/planner.yaml's)"/>
+  <arg name="energy_predictor" default="" doc="mlp | physics ('' = config/planner.yaml's)"/>
   <arg name="estimator" default="least_squares"/>
   <arg name="noise" default="1"/>
   <arg name="auto_stations" default="true"/>

@@ -5,15 +5,16 @@
 <launch>
   <arg name="world" default="" doc="scenario whose section waypoints serve as plans ('' = none)"/>
   <arg name="vehicle" default="" doc="unloaded SGV preset ('' = the world's, else config/sgv.yaml's default)"/>
-  <arg name="energy_scale" default="3.0" doc="delta of eq. 9 (config/planner.yaml's); 0 = the general DWA (E0)"/>
-  <arg name="energy_predictor" default="physics" doc="mlp (model 2) | physics (inverse dynamics)"/>
+  <!-- Planner parameters given here override config_dir/planner.yaml; '' (the default) leaves its value. -->
+  <arg name="energy_scale" default="" doc="delta of eq. 9; 0 = the general DWA (E0) ('' = planner.yaml's)"/>
+  <arg name="energy_predictor" default="" doc="mlp (model 2) | physics (inverse dynamics) ('' = planner.yaml's)"/>
   <arg name="config_dir" default="$(find energy_dwa_local_planner)/config"/>
   <node pkg="energy_dwa_local_planner" type="planner_node" name="planner_node" output="screen">
     <param name="config_dir" value="$(arg config_dir)"/>
     <param name="world" value="$(arg world)"/>
     <param name="vehicle" value="$(arg vehicle)"/>
-    <param name="energy_scale" value="$(arg energy_scale)"/>
-    <param name="energy_predictor" value="$(arg energy_predictor)"/>
+    <param if="$(eval energy_scale != '')" name="energy_scale" value="$(arg energy_scale)"/>
+    <param if="$(eval energy_predictor != '')" name="energy_predictor" value="$(arg energy_predictor)"/>
     <param name="odom_timeout_s" value="0.5"/>     <!-- stop when odometry is older than this, s -->
     <param name="scan_timeout_s" value="1.0"/>     <!-- stop when the scan is older than this, s -->
     <param name="local_window_m" value="8.0"/>     <!-- side of the local costmap window, m -->

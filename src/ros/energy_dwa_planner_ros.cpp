@@ -2,10 +2,14 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <exception>
 
+#include <move_base_msgs/RecoveryStatus.h>
 #include <pluginlib/class_list_macros.hpp>
 #include <pluginlib/exceptions.hpp>
+#include <sensor_msgs/PointCloud2.h>
+#include <std_msgs/String.h>
 #include <visualization_msgs/MarkerArray.h>
 
 #include "energy_dwa_local_planner/common/invalid_input.hpp"
@@ -13,7 +17,7 @@
 #include "energy_dwa_local_planner/ros/conversions.hpp"
 #include "energy_dwa_local_planner/ros/plan_transform.hpp"
 #include "energy_dwa_local_planner/ros/planner_debug.hpp"
-#include "energy_dwa_local_planner/ros/planner_params_ros.hpp"
+#include "energy_dwa_local_planner/sim/scenario.hpp"
 
 PLUGINLIB_EXPORT_CLASS(edwa::EnergyDWAPlannerROS, nav_core::BaseLocalPlanner)
 
@@ -47,27 +51,55 @@ void EnergyDWAPlannerROS::initialize(std::string name, tf2_ros::Buffer* tf, cost
   tf_ = tf;
   costmap_ros_ = costmap_ros;
   global_frame_ = costmap_ros_->getGlobalFrameID();
-  ros::NodeHandle nh, pnh("~/" + name);
-  std::string odom_topic, load_topic;
+  ros::NodeHandle nh, pnh("~/" + name), host("~");
+  std::string odom_topic, load_topic, vehicle_source;
+  ros_conv::ParamReport report;
   try {
     const std::string config_dir = pnh.param<std::string>("config_dir", "");
     sgv_ = loadSgvConfig(config_dir.empty() ? defaultSgvConfigPath() : config_dir + "/sgv.yaml");
-    PlannerParams base = loadPlannerParams(config_dir.empty() ? defaultPlannerConfigPath() : config_dir + "/planner.yaml");
-    // move_base's controller_frequency (the dynamic window spans one period), unless set here.
+    const PlannerParams base = loadPlannerParams(config_dir.empty() ? defaultPlannerConfigPath() : config_dir + "/planner.yaml");
+    params_ = ros_conv::plannerParams(pnh, base, ros_conv::pluginOptionNames(), &report);
+    // The control period is move_base's: it calls at its controller_frequency (default 20 Hz),
+    // searched from its own namespace upwards (a different one in this planner's namespace is
+    // named in the warning line).
     std::string key;
-    if (pnh.searchParam("controller_frequency", key)) pnh.getParam(key, base.controller_frequency);
-    params_ = ros_conv::plannerParams(pnh, base);
-    vehicle_ = sgv_.vehicle(pnh.param<std::string>("vehicle", ""));
+    double rate = 20.0;
+    if (host.searchParam("controller_frequency", key)) host.getParam(key, rate);
+    requireInRange(rate, 0.5, 200.0, key.empty() ? host.resolveName("controller_frequency") : key);
+    XmlRpc::XmlRpcValue own;
+    if (!pnh.getParam(pnh.getNamespace(), own)) own = XmlRpc::XmlRpcValue();
+    ros_conv::useHostRate(params_, rate, own, report);
+    params_.validate(pnh.getNamespace() + "/");
+    // The SGV: the `vehicle` parameter, else the preset the world's scenario drives, else the default.
+    const std::string vehicle = pnh.param<std::string>("vehicle", ""), world = pnh.param<std::string>("world", "");
+    if (!vehicle.empty()) {
+      vehicle_ = sgv_.vehicle(vehicle);
+      vehicle_source = "from ~vehicle";
+    } else if (!world.empty()) {
+      const Scenario scenario = loadScenario(scenarioPath(world), sgv_);
+      vehicle_ = sgv_.vehicle(scenario.vehicle);
+      vehicle_source = "the preset of world " + scenario.name;
+    } else {
+      vehicle_ = sgv_.vehicle();
+      vehicle_source = "sgv.yaml's default_vehicle (neither ~vehicle nor ~world is set)";
+    }
     odom_timeout_s_ = pnh.param<double>("odom_timeout_s", 0.5);
     requirePositive(odom_timeout_s_, pnh.resolveName("odom_timeout_s"));
     odom_topic = pnh.param<std::string>("odom_topic", "odom");
     load_topic = pnh.param<std::string>("load_topic", "load_estimate");
+    publish_traj_pc_ = pnh.param<bool>("publish_traj_pc", false);
+    publish_cost_grid_pc_ = pnh.param<bool>("publish_cost_grid_pc", false);
+    cloud_frame_ = pnh.param<std::string>("global_frame_id", global_frame_);
     planner_ = std::make_unique<DwaPlanner>(params_, vehicle_, sgv_, makeTorquePredictor(params_, vehicle_, sgv_));
   } catch (const std::exception& err) {  // InvalidInput names the parameter and the value
     ROS_FATAL("EnergyDWAPlannerROS: invalid configuration: %s", err.what());
     throw pluginlib::PluginlibException(std::string("EnergyDWAPlannerROS: invalid configuration: ") + err.what());
   }
+  start_params_ = params_;
+  monitor_.reconfigure(params_);
   view_ = std::make_unique<Costmap2DView>(costmap_ros_->getCostmap());
+  if (!report.renamedLine().empty()) ROS_WARN("EnergyDWAPlannerROS: %s", report.renamedLine().c_str());
+  if (!report.ignoredLine().empty()) ROS_WARN("EnergyDWAPlannerROS: %s", report.ignoredLine().c_str());
 
   // The planner checks collisions with the SGV's true body, not the costmap's footprint; a
   // costmap footprint of another size inflates differently from what the planner assumes.
@@ -81,19 +113,41 @@ void EnergyDWAPlannerROS::initialize(std::string name, tf2_ros::Buffer* tf, cost
                x1 - x0, y1 - y0, vehicle_.name.c_str(), vehicle_.body_length_m, vehicle_.body_width_m);
   }
 
-  ROS_INFO("EnergyDWAPlannerROS: %d x %d samples over %.2f s at %.0f Hz, energy_scale %g (%s, %s), vehicle %s, "
-           "costmap frame %s, odometry %s",
-           params_.vx_samples, params_.vth_samples, params_.sim_time, params_.controller_frequency, params_.energy_scale,
-           toString(params_.energy_predictor), toString(params_.energy_normalization), vehicle_.name.c_str(),
-           global_frame_.c_str(), nh.resolveName(odom_topic).c_str());
+  char started[512];
+  std::snprintf(started, sizeof(started),
+                "%d x %d samples over %.2f s at %.0f Hz (move_base's controller_frequency), energy_scale %g (%s, %s), "
+                "vehicle %s (%s), costmap frame %s, odometry %s",
+                params_.vx_samples, params_.vth_samples, params_.sim_time, params_.controller_frequency, params_.energy_scale,
+                toString(params_.energy_predictor), toString(params_.energy_normalization), vehicle_.name.c_str(),
+                vehicle_source.c_str(), global_frame_.c_str(), nh.resolveName(odom_topic).c_str());
+  ROS_INFO("EnergyDWAPlannerROS: %s", started);
+  // The same lines, latched, for tools and tests that come later than the log.
+  std_msgs::String startup;
+  startup.data = started;
+  for (const std::string& line : {report.renamedLine(), report.ignoredLine()})
+    if (!line.empty()) startup.data += "\n" + line;
+  report_pub_ = pnh.advertise<std_msgs::String>("parameter_report", 1, true);
+  report_pub_.publish(startup);
   ROS_INFO("EnergyDWAPlannerROS: no load estimate yet on %s: the energy critic assumes the unloaded SGV (%.0f kg)",
            nh.resolveName(load_topic).c_str(), vehicle_.own.mass_kg);
 
   local_plan_pub_ = pnh.advertise<nav_msgs::Path>("local_plan", 1);
   global_plan_pub_ = pnh.advertise<nav_msgs::Path>("global_plan", 1);
   markers_pub_ = pnh.advertise<visualization_msgs::MarkerArray>("candidates", 1);
+  traj_cloud_pub_ = pnh.advertise<sensor_msgs::PointCloud2>("trajectory_cloud", 1);
+  cost_cloud_pub_ = pnh.advertise<sensor_msgs::PointCloud2>("cost_cloud", 1);
   odom_.subscribe(nh, odom_topic);
   load_sub_ = nh.subscribe(load_topic, 2, &EnergyDWAPlannerROS::onLoadEstimate, this);
+  // move_base announces each recovery behaviour it runs on ~recovery_status: after one (the
+  // costmaps cleared, say) a command that moves is passed on again (progress_monitor.hpp).
+  recovery_sub_ = host.subscribe<move_base_msgs::RecoveryStatus>(
+      "recovery_status", 4, [this](const move_base_msgs::RecoveryStatus::ConstPtr& m) {
+        std::lock_guard<std::mutex> lock(mutex_);
+        monitor_.retry();
+        ROS_INFO("EnergyDWAPlannerROS: move_base ran recovery behaviour %u of %u (%s): a command that moves is "
+                 "passed on again",
+                 m->current_recovery_number + 1, m->total_number_of_recoveries, m->recovery_behavior_name.c_str());
+      });
   reconfigure_ = std::make_unique<dynamic_reconfigure::Server<energy_dwa_local_planner::EnergyDWAPlannerConfig>>(
       reconfigure_mutex_, pnh);
   {
@@ -124,7 +178,15 @@ bool EnergyDWAPlannerROS::setPlan(const std::vector<geometry_msgs::PoseStamped>&
     if (!ros_conv::lookupPlanar(*tf_, global_frame_, plan_frame_, kPlanTfTimeoutS, plan_to_global_, why))
       return rejectPlan(why);
     ros_conv::transformPoses(plan_to_global_, plan_source_, plan_global_);
+    // move_base hands over a new plan for every replanning, also after this planner failed and
+    // after each recovery: the failure episode goes on unless the goal is another one.
+    const bool same_goal = have_plan_ && !plan_global_.empty() &&
+                           std::hypot(plan_global_.back().x_m - goal_.x_m, plan_global_.back().y_m - goal_.y_m) <=
+                               params_.xy_goal_tolerance &&
+                           std::abs(wrapAngle(plan_global_.back().yaw_rad - goal_.yaw_rad)) <= params_.yaw_goal_tolerance;
     if (!planner_->setPlan(plan_global_, &why)) return rejectPlan(why);
+    if (!same_goal) monitor_.reset();
+    goal_ = plan_global_.back();
     have_plan_ = true;
     goal_logged_ = false;
     last_status_ = PlannerStatus::kNoPlan;
@@ -177,10 +239,21 @@ bool EnergyDWAPlannerROS::plan(geometry_msgs::Twist& cmd_vel) {
   view_->update(robot.x_m, robot.y_m);
   const PlanningResult result = planner_->computeVelocity(robot, velocity, *view_);
   last_status_ = result.status;
-  publish(result);
-  if (!result.ok()) {
-    ROS_WARN_THROTTLE(1.0, "EnergyDWAPlannerROS: no command: %s (%d of %d candidates admissible)", toString(result.status),
-                      result.admissible, planner_->rollouts().batch);
+  const ProgressVerdict& verdict =
+      monitor_.update(ros::Time::now().toSec(), robot, std::hypot(goal_.x_m - robot.x_m, goal_.y_m - robot.y_m), result,
+                      planner_->rollouts().batch);
+  publish(result, verdict.failing);
+  if (verdict.resumed)
+    ROS_INFO("EnergyDWAPlannerROS: making progress again, %.1f s after it failed", ros::Time::now().toSec() - monitor_.episodeStartS());
+  if (verdict.failing) {
+    // Once per episode: move_base then publishes zero velocity, replans and, after its
+    // controller_patience, runs its recovery behaviours ("Failed to find a valid control" at the end).
+    if (verdict.first)
+      ROS_WARN("EnergyDWAPlannerROS: cannot make progress: %s; no velocity command until it can (move_base's "
+               "controller_patience and recovery behaviours take over)",
+               verdict.reason.c_str());
+    else
+      ROS_DEBUG_THROTTLE(1.0, "EnergyDWAPlannerROS: still failing: %s", verdict.reason.c_str());
     return false;
   }
   cmd_vel.linear.x = result.command.v_mps;
@@ -227,18 +300,21 @@ bool EnergyDWAPlannerROS::isGoalReached() {
   return false;
 }
 
-void EnergyDWAPlannerROS::publish(const PlanningResult& result) {
+void EnergyDWAPlannerROS::publish(const PlanningResult& result, bool failing) {
   const ros::Time now = ros::Time::now();
-  // Empty when nothing was chosen (at the goal, or blocked), so RViz clears the old one.
+  const bool searched = result.status == PlannerStatus::kFollowing || result.status == PlannerStatus::kNoValidTrajectory;
+  // dwa_local_planner's clouds, on request, after every search.
+  if (searched && publish_traj_pc_) traj_cloud_pub_.publish(ros_conv::trajectoryCloud(planner_->rollouts(), cloud_frame_, now));
+  if (searched && publish_cost_grid_pc_) cost_cloud_pub_.publish(ros_conv::costGridCloud(*planner_, view_->field(), cloud_frame_, now));
+  // Empty when nothing was chosen (at the goal, blocked, failing), so RViz clears the old one.
   if (local_plan_pub_.getNumSubscribers() > 0)
-    local_plan_pub_.publish(ros_conv::chosenTrajectory(planner_->rollouts(), result.chosen, global_frame_, now));
+    local_plan_pub_.publish(ros_conv::chosenTrajectory(planner_->rollouts(), failing ? -1 : result.chosen, global_frame_, now));
   if (global_plan_pub_.getNumSubscribers() > 0)
     global_plan_pub_.publish(ros_conv::toPath(planner_->localPlan(), global_frame_, now));
   if (markers_pub_.getNumSubscribers() == 0) return;
   // Candidates while DWA searches (also when all were rejected: that shows why); cleared once at
   // the goal, where the SGV only stops and turns.
-  const bool fresh = result.status == PlannerStatus::kFollowing || result.status == PlannerStatus::kNoValidTrajectory;
-  if (fresh) {
+  if (searched) {
     markers_pub_.publish(ros_conv::candidateMarkers(*planner_, global_frame_, now));
     markers_shown_ = true;
   } else if (markers_shown_) {
@@ -275,13 +351,17 @@ void EnergyDWAPlannerROS::onReconfigure(energy_dwa_local_planner::EnergyDWAPlann
   if (!reconfigure_ready_) return;
   std::lock_guard<std::mutex> lock(mutex_);
   try {
-    const PlannerParams next = ros_conv::plannerParams(config, params_);
+    // restore_defaults (as dwa_local_planner's): back to the parameters the planner started with.
+    if (config.restore_defaults) config = ros_conv::toConfig(start_params_);
+    PlannerParams next = ros_conv::plannerParams(config, params_);
+    next.controller_frequency = params_.controller_frequency;  // move_base's, not live-tunable
     // A new predictor kind is swapped into the same planner: plan, load and state are kept.
     if (next.energy_predictor != params_.energy_predictor)
       planner_->reconfigure(next, makeTorquePredictor(next, vehicle_, sgv_));
     else
       planner_->reconfigure(next);
     params_ = next;
+    monitor_.reconfigure(params_);
     ROS_INFO("EnergyDWAPlannerROS: reconfigured (energy_scale %g, %s, %s)", params_.energy_scale,
              toString(params_.energy_predictor), toString(params_.energy_normalization));
   } catch (const std::exception& err) {

@@ -1,7 +1,10 @@
 #include "energy_dwa_local_planner/ros/planner_node.hpp"
 
 #include <cmath>
+#include <cstdio>
 
+#include <sensor_msgs/PointCloud2.h>
+#include <std_msgs/String.h>
 #include <tf2/utils.h>
 #include <visualization_msgs/MarkerArray.h>
 
@@ -40,7 +43,12 @@ PlannerNode::PlannerNode(ros::NodeHandle& nh, ros::NodeHandle& pnh)
   const std::string config_dir = param<std::string>(pnh_, "config_dir", "");
   sgv_ = loadSgvConfig(config_dir.empty() ? defaultSgvConfigPath() : config_dir + "/sgv.yaml");
   const PlannerParams file = loadPlannerParams(config_dir.empty() ? defaultPlannerConfigPath() : config_dir + "/planner.yaml");
-  params_ = ros_conv::plannerParams(pnh_, file);
+  ros_conv::ParamReport report;
+  params_ = ros_conv::plannerParams(pnh_, file, ros_conv::plannerNodeOptionNames(), &report);
+  if (!report.renamedLine().empty()) ROS_WARN("planner_node: %s", report.renamedLine().c_str());
+  if (!report.ignoredLine().empty()) ROS_WARN("planner_node: %s", report.ignoredLine().c_str());
+  monitor_.reconfigure(params_);
+  start_params_ = params_;
   const std::string world = param<std::string>(pnh_, "world", "");
   if (!world.empty()) scenario_ = loadScenario(scenarioPath(world), sgv_);
   vehicle_ = sgv_.vehicle(param<std::string>(pnh_, "vehicle", scenario_ ? scenario_->vehicle : std::string()));
@@ -54,14 +62,20 @@ PlannerNode::PlannerNode(ros::NodeHandle& nh, ros::NodeHandle& pnh)
   grid_params_.obstacle_range_m = param<double>(pnh_, "obstacle_range_m", grid_params_.obstacle_range_m);
   grid_params_.raytrace_range_m = param<double>(pnh_, "raytrace_range_m", grid_params_.raytrace_range_m);
   grid_params_.validate("~");
+  publish_traj_pc_ = param<bool>(pnh_, "publish_traj_pc", false);
+  publish_cost_grid_pc_ = param<bool>(pnh_, "publish_cost_grid_pc", false);
+  cloud_frame_ = param<std::string>(pnh_, "global_frame_id", map_frame_);
+  const std::string odom_topic = param<std::string>(pnh_, "odom_topic", "odom");
   planner_ = std::make_unique<DwaPlanner>(params_, vehicle_, sgv_, makeTorquePredictor(params_, vehicle_, sgv_));
 
   cmd_pub_ = nh_.advertise<geometry_msgs::Twist>("cmd_vel", 5);
   local_plan_pub_ = pnh_.advertise<nav_msgs::Path>("local_plan", 2);
   markers_pub_ = pnh_.advertise<visualization_msgs::MarkerArray>("candidates", 2);
+  traj_cloud_pub_ = pnh_.advertise<sensor_msgs::PointCloud2>("trajectory_cloud", 1);
+  cost_cloud_pub_ = pnh_.advertise<sensor_msgs::PointCloud2>("cost_cloud", 1);
   map_sub_ = nh_.subscribe("map", 1, &PlannerNode::onMap, this);
   scan_sub_ = nh_.subscribe("scan", 5, &PlannerNode::onScan, this);
-  odom_sub_ = nh_.subscribe("odom", 10, &PlannerNode::onOdom, this);
+  odom_sub_ = nh_.subscribe(odom_topic, 10, &PlannerNode::onOdom, this);
   load_sub_ = nh_.subscribe("load_estimate", 2, &PlannerNode::onLoadEstimate, this);
   path_sub_ = pnh_.subscribe("plan", 2, &PlannerNode::onPath, this);
   simple_goal_sub_ = nh_.subscribe("move_base_simple/goal", 2, &PlannerNode::onSimpleGoal, this);
@@ -73,22 +87,33 @@ PlannerNode::PlannerNode(ros::NodeHandle& nh, ros::NodeHandle& pnh)
   reconfigure_->setCallback([this](auto& config, uint32_t level) { onReconfigure(config, level); });
   reconfigure_ready_ = true;
   timer_ = nh_.createTimer(ros::Duration(1.0 / params_.controller_frequency), &PlannerNode::cycle, this);
-  ROS_INFO("planner_node: %d x %d samples over %.2f s at %.0f Hz, energy_scale %g (%s, %s), vehicle %s%s",
-           params_.vx_samples, params_.vth_samples, params_.sim_time, params_.controller_frequency, params_.energy_scale,
-           toString(params_.energy_predictor), toString(params_.energy_normalization), vehicle_.name.c_str(),
-           scenario_ ? (", plans from world " + scenario_->name).c_str() : "");
+  char started[512];
+  std::snprintf(started, sizeof(started), "%d x %d samples over %.2f s at %.0f Hz, energy_scale %g (%s, %s), vehicle %s%s",
+                params_.vx_samples, params_.vth_samples, params_.sim_time, params_.controller_frequency,
+                params_.energy_scale, toString(params_.energy_predictor), toString(params_.energy_normalization),
+                vehicle_.name.c_str(), scenario_ ? (", plans from world " + scenario_->name).c_str() : "");
+  ROS_INFO("planner_node: %s", started);
+  std_msgs::String startup;  // the same lines, latched
+  startup.data = started;
+  for (const std::string& line : {report.renamedLine(), report.ignoredLine()})
+    if (!line.empty()) startup.data += "\n" + line;
+  report_pub_ = pnh_.advertise<std_msgs::String>("parameter_report", 1, true);
+  report_pub_.publish(startup);
   ROS_INFO("planner_node: no load estimate yet: the energy critic assumes the unloaded SGV (%.0f kg)", vehicle_.own.mass_kg);
 }
 
 void PlannerNode::onReconfigure(energy_dwa_local_planner::EnergyDWAPlannerConfig& config, uint32_t) {
   if (!reconfigure_ready_) return;
   try {
+    // restore_defaults (as dwa_local_planner's): back to the parameters the node started with.
+    if (config.restore_defaults) config = ros_conv::toConfig(start_params_);
     const PlannerParams next = ros_conv::plannerParams(config, params_);
     if (next.energy_predictor != params_.energy_predictor)
       planner_->reconfigure(next, makeTorquePredictor(next, vehicle_, sgv_));
     else
       planner_->reconfigure(next);
     params_ = next;
+    monitor_.reconfigure(params_);
     timer_.setPeriod(ros::Duration(1.0 / params_.controller_frequency));
     ROS_INFO("planner_node: reconfigured (energy_scale %g)", params_.energy_scale);
   } catch (const InvalidInput& err) {
@@ -208,8 +233,14 @@ void PlannerNode::startGoal(const Pose2D& goal) {
     finish(false, "unusable plan: " + why);
     return;
   }
+  // A replanned path for the same goal continues the failure episode; another goal starts afresh.
+  if (!active_ || std::hypot(goal.x_m - monitored_goal_.x_m, goal.y_m - monitored_goal_.y_m) > params_.xy_goal_tolerance ||
+      std::abs(wrapAngle(goal.yaw_rad - monitored_goal_.yaw_rad)) > params_.yaw_goal_tolerance) {
+    monitor_.reset();
+    invalid_since_ = ros::Time();
+  }
+  monitored_goal_ = goal;
   active_ = true;
-  invalid_since_ = ros::Time();
   ROS_INFO("planner_node: goal (%.2f, %.2f, %.2f) with a %zu-pose plan", goal.x_m, goal.y_m, goal.yaw_rad, plan.size());
 }
 
@@ -254,14 +285,27 @@ void PlannerNode::cycle(const ros::TimerEvent&) {
       finish(true, "goal reached");
       return;
     }
-    if (!result.ok()) blocked = toString(result.status);
+    // No admissible trajectory, or standing still away from the goal beyond standstill_patience_s:
+    // failing, with the reason logged once per episode (progress_monitor.hpp).
+    const ProgressVerdict& verdict =
+        monitor_.update(now.toSec(), robot, std::hypot(goal_.x_m - robot.x_m, goal_.y_m - robot.y_m), result,
+                        planner_->rollouts().batch);
+    publishDebug(robot, result, verdict.failing);
+    if (verdict.resumed) ROS_INFO("planner_node: making progress again");
+    if (verdict.failing) {
+      if (verdict.first)
+        ROS_WARN("planner_node: cannot make progress: %s; stopped, aborting the goal if this lasts %s s",
+                 verdict.reason.c_str(), formatNumber(params_.no_valid_patience_s).c_str());
+      blocked = verdict.reason;
+    }
+  } else {
+    ROS_WARN_THROTTLE(1.0, "planner_node: stopped: %s", blocked.c_str());
   }
   if (!blocked.empty()) {
     stop();
     if (invalid_since_.isZero()) invalid_since_ = now;
-    ROS_WARN_THROTTLE(1.0, "planner_node: stopped: %s", blocked.c_str());
     if ((now - invalid_since_).toSec() > params_.no_valid_patience_s)
-      finish(false, "aborted after " + std::to_string(params_.no_valid_patience_s) + " s: " + blocked);
+      finish(false, "aborted after failing for " + formatNumber(params_.no_valid_patience_s) + " s: " + blocked);
     return;
   }
   invalid_since_ = ros::Time();
@@ -278,14 +322,17 @@ void PlannerNode::cycle(const ros::TimerEvent&) {
     fb.base_position.pose = ros_conv::toPose(robot);
     action_.publishFeedback(fb);
   }
-  publishDebug(robot, result);
 }
 
-void PlannerNode::publishDebug(const Pose2D&, const PlanningResult& result) {
+void PlannerNode::publishDebug(const Pose2D&, const PlanningResult& result, bool failing) {
   const ros::Time now = ros::Time::now();
-  if (result.chosen >= 0 && local_plan_pub_.getNumSubscribers() > 0)
+  const bool searched = result.status == PlannerStatus::kFollowing || result.status == PlannerStatus::kNoValidTrajectory;
+  if (result.chosen >= 0 && !failing && local_plan_pub_.getNumSubscribers() > 0)
     local_plan_pub_.publish(ros_conv::chosenTrajectory(planner_->rollouts(), result.chosen, map_frame_, now));
+  if (!searched) return;
   if (markers_pub_.getNumSubscribers() > 0) markers_pub_.publish(ros_conv::candidateMarkers(*planner_, map_frame_, now));
+  if (publish_traj_pc_) traj_cloud_pub_.publish(ros_conv::trajectoryCloud(planner_->rollouts(), cloud_frame_, now));
+  if (publish_cost_grid_pc_) cost_cloud_pub_.publish(ros_conv::costGridCloud(*planner_, grid_->field(), cloud_frame_, now));
 }
 
 }  // namespace edwa

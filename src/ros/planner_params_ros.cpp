@@ -1,5 +1,7 @@
 #include "energy_dwa_local_planner/ros/planner_params_ros.hpp"
 
+#include <algorithm>
+#include <cmath>
 #include <sstream>
 
 #include "energy_dwa_local_planner/common/invalid_input.hpp"
@@ -8,76 +10,204 @@ namespace edwa::ros_conv {
 
 namespace {
 
-const char* expected(const double&) { return "a number"; }
-const char* expected(const int&) { return "an integer"; }
-const char* expected(const bool&) { return "true or false"; }
-const char* expected(const std::string&) { return "a string"; }
+using XmlRpc::XmlRpcValue;
 
-// nh.getParam, except that a value of the wrong type (vx_samples: 20.5, max_vel_x: fast) is an
-// error naming the parameter and the value instead of being ignored.
-template <typename T>
-bool read(const ros::NodeHandle& nh, const std::string& name, T& value) {
-  if (nh.getParam(name, value)) return true;
-  if (!nh.hasParam(name)) return false;
-  XmlRpc::XmlRpcValue raw;
-  nh.getParam(name, raw);
-  std::ostringstream text;
-  text << raw;
-  throw InvalidInput(nh.resolveName(name), text.str(), expected(value));
+// dwa_local_planner's parameters (and base_local_planner's names such configurations carry) that
+// do not apply to this planner, with the reason the warning line gives.
+const char* const kLateral = "the SGV is a differential drive: no lateral motion";
+const char* const kAccTrans = "dwa_local_planner does not apply it either: acc_lim_x limits the translation";
+const std::vector<std::pair<std::string, const char*>>& ignoredParams() {
+  static const std::vector<std::pair<std::string, const char*>> list = {
+      {"max_vel_y", kLateral},      {"min_vel_y", kLateral},       {"acc_lim_y", kLateral},
+      {"vy_samples", kLateral},     {"holonomic_robot", kLateral}, {"acc_lim_trans", kAccTrans},
+      {"acc_limit_trans", kAccTrans},
+      {"cheat_factor", "an undocumented factor: the alignment terms switch off within forward_point_distance of the "
+                       "goal, as with its default 1"},
+  };
+  return list;
+}
+
+bool contains(const std::vector<std::string>& names, const std::string& name) {
+  return std::find(names.begin(), names.end(), name) != names.end();
+}
+
+bool isNumber(const XmlRpcValue& v) {
+  return v.getType() == XmlRpcValue::TypeDouble || v.getType() == XmlRpcValue::TypeInt;
+}
+
+double number(const XmlRpcValue& v) {
+  return v.getType() == XmlRpcValue::TypeInt ? static_cast<int>(v) : static_cast<double>(v);
+}
+
+// One value into a field of PlannerParams, or InvalidInput naming the parameter and the value.
+void assign(const XmlRpcValue& v, const std::string& field, double& out) {
+  if (!isNumber(v)) throw InvalidInput(field, valueText(v), "a number");
+  out = number(v);
+}
+
+void assign(const XmlRpcValue& v, const std::string& field, int& out) {
+  if (!isNumber(v)) throw InvalidInput(field, valueText(v), "an integer");
+  const double x = number(v);
+  if (x != std::floor(x) || std::abs(x) > 1e9) throw InvalidInput(field, valueText(v), "an integer");
+  out = static_cast<int>(x);
+}
+
+void assign(const XmlRpcValue& v, const std::string& field, bool& out) {
+  if (v.getType() != XmlRpcValue::TypeBoolean) throw InvalidInput(field, valueText(v), "true or false");
+  out = static_cast<bool>(v);
+}
+
+void assign(const XmlRpcValue& v, const std::string& field, std::string& out) {
+  if (v.getType() != XmlRpcValue::TypeString) throw InvalidInput(field, valueText(v), "a string");
+  out = static_cast<std::string>(v);
+}
+
+// Sets the PlannerParams field called `name` from `v`; false if there is none of that name.
+bool assignByName(PlannerParams& p, const std::string& name, const XmlRpcValue& v, const std::string& field) {
+#define EDWA_ASSIGN(param) \
+  if (name == #param) {    \
+    assign(v, field, p.param); \
+    return true;           \
+  }
+  EDWA_PLANNER_PARAMS(EDWA_ASSIGN)
+  EDWA_ASSIGN(controller_frequency)
+  EDWA_ASSIGN(energy_model_path)
+#undef EDWA_ASSIGN
+  std::string text;
+  if (name == "energy_predictor") {
+    assign(v, field, text);
+    p.energy_predictor = parseEnergyPredictor(text, field);
+    return true;
+  }
+  if (name == "energy_normalization") {
+    assign(v, field, text);
+    p.energy_normalization = parseEnergyNormalization(text, field);
+    return true;
+  }
+  return false;
 }
 
 }  // namespace
 
-// Every numeric and boolean parameter, by the name it has in PlannerParams, as a ROS parameter
-// and in EnergyDWAPlannerConfig: one list for reading, reconfiguring and writing back.
-#define EDWA_PLANNER_PARAMS(X) \
-  X(max_vel_x) \
-  X(min_vel_x) \
-  X(max_vel_theta) \
-  X(min_vel_theta) \
-  X(acc_lim_x) \
-  X(acc_lim_theta) \
-  X(trans_stopped_vel) \
-  X(theta_stopped_vel) \
-  X(sim_time) \
-  X(sim_granularity) \
-  X(sim_dt) \
-  X(vx_samples) \
-  X(vth_samples) \
-  X(path_distance_bias) \
-  X(goal_distance_bias) \
-  X(occdist_scale) \
-  X(forward_point_distance) \
-  X(forward_velocity_scale) \
-  X(energy_scale) \
-  X(footprint_padding) \
-  X(inflation_radius) \
-  X(cost_scaling_factor) \
-  X(oscillation_reset_dist) \
-  X(oscillation_reset_angle) \
-  X(xy_goal_tolerance) \
-  X(yaw_goal_tolerance) \
-  X(latch_xy_goal_tolerance) \
-  X(prune_plan) \
-  X(use_dwa) \
-  X(no_valid_patience_s)
+std::string valueText(const XmlRpcValue& v) {
+  switch (v.getType()) {
+    case XmlRpcValue::TypeBoolean: return static_cast<bool>(v) ? "true" : "false";
+    case XmlRpcValue::TypeInt: return std::to_string(static_cast<int>(v));
+    case XmlRpcValue::TypeDouble: return formatNumber(static_cast<double>(v));
+    case XmlRpcValue::TypeString: return "'" + static_cast<std::string>(v) + "'";
+    default: {
+      std::ostringstream text;
+      text << v;
+      return text.str();
+    }
+  }
+}
 
-PlannerParams plannerParams(const ros::NodeHandle& nh, const PlannerParams& base) {
+const std::vector<std::string>& pluginOptionNames() {
+  static const std::vector<std::string> names = {"config_dir",      "vehicle",         "world",          "odom_topic",
+                                                 "load_topic",      "odom_timeout_s",  "publish_traj_pc", "publish_cost_grid_pc",
+                                                 "global_frame_id", "restore_defaults"};
+  return names;
+}
+
+const std::vector<std::string>& plannerNodeOptionNames() {
+  static const std::vector<std::string> names = {
+      "config_dir",     "world",          "vehicle",          "map_frame",        "base_frame",
+      "odom_topic",     "odom_timeout_s", "scan_timeout_s",   "local_window_m",   "obstacle_range_m",
+      "raytrace_range_m", "publish_traj_pc", "publish_cost_grid_pc", "global_frame_id", "restore_defaults"};
+  return names;
+}
+
+void useHostRate(PlannerParams& p, double host_rate_hz, const XmlRpcValue& ns, ParamReport& report) {
+  // A value in this planner's namespace (turtlebot-style configurations put one there) would size
+  // the dynamic window and the one-period command for a rate move_base does not run at.
+  if (ns.getType() == XmlRpcValue::TypeStruct && ns.hasMember("controller_frequency")) {
+    const XmlRpcValue& own = ns["controller_frequency"];
+    if (!isNumber(own) || number(own) != host_rate_hz)
+      report.ignore("controller_frequency", own,
+                    "the planner runs at move_base's controller_frequency, " + formatNumber(host_rate_hz) + " Hz");
+  }
+  p.controller_frequency = host_rate_hz;
+}
+
+const std::vector<std::pair<std::string, std::string>>& renamedParams() {
+  // dwa_local_planner's DWAPlannerROS warns about the first six ("deprecated (and will not load
+  // properly)"); vtheta_samples is base_local_planner's TrajectoryPlannerROS name.
+  static const std::vector<std::pair<std::string, std::string>> list = {
+      {"max_trans_vel", "max_vel_trans"}, {"min_trans_vel", "min_vel_trans"},   {"max_rot_vel", "max_vel_theta"},
+      {"min_rot_vel", "min_vel_theta"},   {"rot_stopped_vel", "theta_stopped_vel"}, {"vtheta_samples", "vth_samples"},
+  };
+  return list;
+}
+
+void ParamReport::ignore(const std::string& name, const XmlRpcValue& value, const std::string& reason) {
+  ignored.emplace_back(name + " " + valueText(value), reason);
+}
+
+std::string ParamReport::renamedLine() const {
+  std::string line;
+  for (const auto& [old_name, current] : renamed) line += (line.empty() ? "" : ", ") + old_name + " -> " + current;
+  return line.empty() ? line : "older names read as their current ones: " + line;
+}
+
+std::string ParamReport::ignoredLine() const {
+  // Grouped by reason, in the order the reasons first appear.
+  std::vector<std::string> reasons;
+  for (const auto& [item, reason] : ignored)
+    if (!contains(reasons, reason)) reasons.push_back(reason);
+  std::string line;
+  for (const std::string& reason : reasons) {
+    std::string names;
+    for (const auto& [item, r] : ignored)
+      if (r == reason) names += (names.empty() ? "" : ", ") + item;
+    line += (line.empty() ? "" : "; ") + names + " (" + reason + ")";
+  }
+  return line.empty() ? line : "ignored parameters: " + line;
+}
+
+PlannerParams plannerParams(const XmlRpcValue& ns, const PlannerParams& base, const std::string& where,
+                            const std::vector<std::string>& host_names, ParamReport* report) {
   PlannerParams p = base;
-#define EDWA_READ(name) read(nh, #name, p.name);
-  EDWA_PLANNER_PARAMS(EDWA_READ)
-#undef EDWA_READ
-  // dwa_local_planner's other names for the same limits, and move_base's controller rate.
-  read(nh, "max_rot_vel", p.max_vel_theta);
-  read(nh, "max_vel_trans", p.max_vel_x);
-  read(nh, "controller_frequency", p.controller_frequency);
-  std::string text;
-  if (read(nh, "energy_predictor", text)) p.energy_predictor = parseEnergyPredictor(text, nh.resolveName("energy_predictor"));
-  if (read(nh, "energy_normalization", text))
-    p.energy_normalization = parseEnergyNormalization(text, nh.resolveName("energy_normalization"));
-  read(nh, "energy_model_path", p.energy_model_path);
-  p.validate(nh.getNamespace() + "/");
+  ParamReport local;
+  ParamReport& out = report ? *report : local;
+  if (ns.getType() != XmlRpcValue::TypeStruct) {
+    p.validate(where);
+    return p;
+  }
+  const auto has = [&](const std::string& name) { return ns.hasMember(name); };
+  // The current names first, so an older name never overrides them.
+  for (auto it = ns.begin(); it != ns.end(); ++it) assignByName(p, it->first, it->second, where + it->first);
+  for (auto it = ns.begin(); it != ns.end(); ++it) {
+    const std::string& name = it->first;
+    if (contains(plannerParamNames(), name) || contains(host_names, name)) continue;
+    const auto renamed = std::find_if(renamedParams().begin(), renamedParams().end(),
+                                      [&](const auto& r) { return r.first == name; });
+    if (renamed != renamedParams().end()) {
+      if (has(renamed->second)) {
+        out.ignore(name, it->second, "an older name of " + renamed->second + ", which is set too and used");
+      } else {
+        assignByName(p, renamed->second, it->second, where + name);
+        out.renamed.emplace_back(name, renamed->second);
+      }
+      continue;
+    }
+    const auto ignored = std::find_if(ignoredParams().begin(), ignoredParams().end(),
+                                      [&](const auto& r) { return r.first == name; });
+    if (ignored != ignoredParams().end()) {
+      out.ignore(name, it->second, ignored->second);
+      continue;
+    }
+    out.ignore(name, it->second, "not a parameter of dwa_local_planner or of this planner");
+  }
+  p.validate(where);
   return p;
+}
+
+PlannerParams plannerParams(const ros::NodeHandle& nh, const PlannerParams& base, const std::vector<std::string>& host_names,
+                            ParamReport* report) {
+  XmlRpcValue ns;
+  if (!nh.getParam(nh.getNamespace(), ns)) ns = XmlRpcValue();
+  return plannerParams(ns, base, nh.getNamespace() + "/", host_names, report);
 }
 
 PlannerParams plannerParams(const energy_dwa_local_planner::EnergyDWAPlannerConfig& c, const PlannerParams& base) {
@@ -92,7 +222,7 @@ PlannerParams plannerParams(const energy_dwa_local_planner::EnergyDWAPlannerConf
 }
 
 energy_dwa_local_planner::EnergyDWAPlannerConfig toConfig(const PlannerParams& p) {
-  energy_dwa_local_planner::EnergyDWAPlannerConfig c;
+  energy_dwa_local_planner::EnergyDWAPlannerConfig c = energy_dwa_local_planner::EnergyDWAPlannerConfig::__getDefault__();
 #define EDWA_TO(name) c.name = p.name;
   EDWA_PLANNER_PARAMS(EDWA_TO)
 #undef EDWA_TO

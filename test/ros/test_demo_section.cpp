@@ -5,8 +5,10 @@
 
 #include <gtest/gtest.h>
 #include <ros/ros.h>
+#include <yaml-cpp/yaml.h>
 
 #include "energy_dwa_local_planner/MissionSection.h"
+#include "energy_dwa_local_planner/planning/planner_params.hpp"
 
 namespace {
 
@@ -51,6 +53,13 @@ TEST(Demo, SectionAEndToEndSucceedsWithoutCollisionAndLogsItsEnergy) {
     if (json.empty()) ros::WallDuration(0.2).sleep();
   }
   EXPECT_NE(json.find("\"section\": \"a\""), std::string::npos) << stem << ".json: " << json;
+  // It records the energy_scale that ran: demo.launch leaves it to config/planner.yaml.
+  const YAML::Node report = YAML::Load(json);
+  const double ran = edwa::loadPlannerParams(edwa::defaultPlannerConfigPath()).energy_scale;
+  ASSERT_TRUE(report["energy_scale"]) << json;
+  EXPECT_DOUBLE_EQ(report["energy_scale"].as<double>(), ran);
+  ASSERT_TRUE(report["runs"] && report["runs"][0]["energy_scale"]) << json;
+  EXPECT_DOUBLE_EQ(report["runs"][0]["energy_scale"].as<double>(), ran);
   std::printf("section a: %.1f s, %.1f m of %.1f m, %.0f J (%.0f right, %.0f left), mass %.1f kg (estimated %.1f)\n",
               result.time_s, result.distance_m, result.route_length_m, result.energy_j, result.energy_right_j,
               result.energy_left_j, result.total_mass_kg, result.est_mass_kg);

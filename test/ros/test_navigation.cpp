@@ -1,4 +1,5 @@
 #include <cmath>
+#include <cstdio>
 
 #include <actionlib/client/simple_action_client.h>
 #include <gtest/gtest.h>
@@ -42,6 +43,34 @@ TEST(Navigation, ReachesSectionAGoalWithoutCollision) {
   EXPECT_GE(estimates, 1) << "the estimator published nothing on the way";
   std::printf("%s: reached (%.2f, %.2f) in %.1f s of sim time, %.0f J, %d collisions\n", world.c_str(), gt.response.pose.x,
               gt.response.pose.y, gt.response.sim_time_s, gt.response.total_energy_j, gt.response.collisions);
+}
+
+// After the section: a goal beyond the hall's wall (straight-line plan through it). planner_node
+// must not stand there for ever: it stops, logs why, and aborts the goal with the reason after
+// standstill_patience_s + no_valid_patience_s (3 + 2 s by default), well within the limit here.
+TEST(Navigation, AGoalBeyondAWallIsAbortedWithTheReasonInBoundedTime) {
+  ros::NodeHandle nh;
+  double x = 0.0, y = 0.0;
+  if (!nh.getParam("test_unreachable_x", x) || !nh.getParam("test_unreachable_y", y))
+    GTEST_SKIP() << "no ~test_unreachable_x/_y for this world";
+  actionlib::SimpleActionClient<move_base_msgs::MoveBaseAction> client("move_base", true);
+  ASSERT_TRUE(client.waitForServer(ros::Duration(30.0))) << "no move_base action server";
+  move_base_msgs::MoveBaseGoal goal;
+  goal.target_pose.header.frame_id = "map";
+  goal.target_pose.header.stamp = ros::Time::now();
+  goal.target_pose.pose = edwa::ros_conv::toPose({x, y, -M_PI / 2});
+  const ros::Time t0 = ros::Time::now();
+  client.sendGoal(goal);
+  ASSERT_TRUE(client.waitForResult(ros::Duration(40.0))) << "still driving after 40 s of sim time";
+  const double took = (ros::Time::now() - t0).toSec();
+  EXPECT_EQ(client.getState(), actionlib::SimpleClientGoalState::ABORTED) << client.getState().getText();
+  const std::string text = client.getState().getText();
+  EXPECT_EQ(text.rfind("aborted after failing for 2 s: ", 0), 0u) << text;
+  EXPECT_TRUE(text.find("standing still for") != std::string::npos || text.find("no admissible trajectory") != std::string::npos ||
+              text.find("no plan around the robot") != std::string::npos)
+      << text;
+  std::printf("goal (%.1f, %.1f) beyond the wall: %s '%s' after %.1f s of sim time\n", x, y, client.getState().toString().c_str(),
+              text.c_str(), took);
 }
 
 }  // namespace

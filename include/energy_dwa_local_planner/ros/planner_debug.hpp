@@ -1,7 +1,8 @@
 // What the planner shows in RViz, for both hosts (the nav_core plugin and planner_node): the
 // chosen trajectory as nav_msgs/Path and the candidates as a MarkerArray coloured by total cost
-// (namespace "cost") and by predicted energy (namespace "energy"). Messages only; the callers
-// decide when to publish.
+// (namespace "cost") and by predicted energy (namespace "energy"); and dwa_local_planner's two
+// point clouds (publish_traj_pc, publish_cost_grid_pc). Messages only; the callers decide when to
+// publish.
 #pragma once
 
 #include <string>
@@ -9,6 +10,7 @@
 
 #include <nav_msgs/Path.h>
 #include <ros/time.h>
+#include <sensor_msgs/PointCloud2.h>
 #include <visualization_msgs/MarkerArray.h>
 
 #include "energy_dwa_local_planner/common/pose2d.hpp"
@@ -24,5 +26,15 @@ nav_msgs::Path toPath(const std::vector<Pose2D>& poses, const std::string& frame
 // total cost and once by the energy critic's term.
 visualization_msgs::MarkerArray candidateMarkers(const DwaPlanner& planner, const std::string& frame,
                                                  const ros::Time& stamp);
+// dwa_local_planner's trajectory_cloud (publish_traj_pc): every pose of every admissible
+// candidate, fields x, y, z (0), theta, cost (the candidate's total cost).
+sensor_msgs::PointCloud2 trajectoryCloud(const Rollouts& rollouts, const std::string& frame, const ros::Time& stamp);
+// dwa_local_planner's cost_cloud (publish_cost_grid_pc): every cell of the planner's window that
+// a rollout could end on, fields x, y, z (0), path_cost and goal_cost (m through free space to
+// the local plan and to the local goal), occ_cost (the obstacle critic's 0-252 cost of a footprint
+// circle centred there) and total_cost (path_distance_bias·path + goal_distance_bias·goal +
+// occdist_scale·occ). Cells that are unreachable or where a circle would hit an obstacle are left out.
+sensor_msgs::PointCloud2 costGridCloud(const DwaPlanner& planner, const ObstacleField& field, const std::string& frame,
+                                       const ros::Time& stamp);
 
 }  // namespace edwa::ros_conv

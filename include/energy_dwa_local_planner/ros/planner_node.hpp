@@ -8,8 +8,12 @@
 // Subscribes  map (nav_msgs/OccupancyGrid), scan, odom, load_estimate (LoadEstimate)
 // Publishes   cmd_vel; ~local_plan (nav_msgs/Path), ~candidates (MarkerArray: rollouts coloured by
 //             cost and by energy)
-// Stops       (zero velocity) on stale odometry or scan, while no trajectory is valid — aborting
-//             the goal after no_valid_patience_s — and at the goal.
+// Stops       (zero velocity) on stale odometry or scan, while no trajectory is valid or it has stood
+//             still away from the goal for standstill_patience_s (progress_monitor.hpp; the reason
+//             logged once) — aborting the goal with that reason after no_valid_patience_s — and at
+//             the goal. Also publishes dwa_local_planner's ~trajectory_cloud and ~cost_cloud with
+//             publish_traj_pc / publish_cost_grid_pc, and ~parameter_report (std_msgs/String, latched:
+//             the start-up line, then the older-names and ignored-parameters lines if any).
 #pragma once
 
 #include <memory>
@@ -32,6 +36,7 @@
 #include "energy_dwa_local_planner/LoadEstimate.h"
 #include "energy_dwa_local_planner/planning/dwa_planner.hpp"
 #include "energy_dwa_local_planner/planning/local_grid.hpp"
+#include "energy_dwa_local_planner/planning/progress_monitor.hpp"
 #include "energy_dwa_local_planner/sim/scenario.hpp"
 
 namespace edwa {
@@ -55,13 +60,16 @@ class PlannerNode {
   void stop();
   void finish(bool success, const std::string& why);
   bool robotPose(Pose2D& out);
-  void publishDebug(const Pose2D& robot, const PlanningResult& result);
+  void publishDebug(const Pose2D& robot, const PlanningResult& result, bool failing);
 
   ros::NodeHandle nh_, pnh_;
   SgvConfig sgv_;
   VehicleSpec vehicle_;
-  PlannerParams params_;
+  PlannerParams params_, start_params_;  // start_params_: what restore_defaults goes back to
   std::unique_ptr<DwaPlanner> planner_;
+  ProgressMonitor monitor_{PlannerParams()};
+  bool publish_traj_pc_ = false, publish_cost_grid_pc_ = false;
+  std::string cloud_frame_;
   std::unique_ptr<LocalGrid> grid_;
   LocalGridParams grid_params_;
   std::optional<Scenario> scenario_;
@@ -71,7 +79,7 @@ class PlannerNode {
   tf2_ros::Buffer tf_;
   tf2_ros::TransformListener tf_listener_;
   ros::Subscriber map_sub_, scan_sub_, odom_sub_, load_sub_, path_sub_, simple_goal_sub_;
-  ros::Publisher cmd_pub_, local_plan_pub_, markers_pub_;
+  ros::Publisher cmd_pub_, local_plan_pub_, markers_pub_, traj_cloud_pub_, cost_cloud_pub_, report_pub_;
   ros::Timer timer_;
   actionlib::SimpleActionServer<move_base_msgs::MoveBaseAction> action_;
   std::unique_ptr<dynamic_reconfigure::Server<energy_dwa_local_planner::EnergyDWAPlannerConfig>> reconfigure_;
@@ -82,8 +90,8 @@ class PlannerNode {
   nav_msgs::Path::ConstPtr latest_path_;
   bool active_ = false;
   bool action_goal_ = false;
-  Pose2D goal_;
-  ros::Time invalid_since_;
+  Pose2D goal_, monitored_goal_;
+  ros::Time invalid_since_;  // failing since (zero while not)
   bool load_warned_ = false;
 };
 
