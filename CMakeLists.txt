@@ -13,12 +13,20 @@ if(NOT CMAKE_BUILD_TYPE)
   set(CMAKE_BUILD_TYPE Release)
 endif()
 add_compile_options(-Wall -Wextra)
-# The planner's batched critics and MLP are vectorised by Eigen; let it use this CPU's AVX/FMA.
-# Turn off when building binaries for other machines.
-option(EDWA_NATIVE_ARCH "Optimise for the build machine's CPU (-march=native)" ON)
+# Portable by default: binaries for the architecture's baseline (x86-64: SSE2) run on any CPU of
+# it. The MLP kernel is also compiled for AVX2 and AVX-512 and picks the widest this CPU has at
+# run time (cmake/learning.cmake, src/learning/mlp_kernel.hpp). EDWA_NATIVE_ARCH=ON compiles
+# everything (Eigen's batched rollouts and critics too) for the build machine's CPU instead
+# (-march=native): faster there (README, "Portable builds"), and not runnable on an older one.
+option(EDWA_NATIVE_ARCH "Optimise everything for the build machine's CPU (-march=native); off: portable" OFF)
 if(EDWA_NATIVE_ARCH)
   add_compile_options(-march=native)
+  # GCC 12 warns "'__Y' may be used uninitialized" inside its own avx512fintrin.h wherever Eigen's
+  # AVX-512 code is inlined (about 500 times over the package): a known false positive of that
+  # header, not about our code.
+  add_compile_options(-Wno-maybe-uninitialized)
 endif()
+message(STATUS "energy_dwa_local_planner: EDWA_NATIVE_ARCH=${EDWA_NATIVE_ARCH} (${CMAKE_SYSTEM_PROCESSOR})")
 
 set(EDWA_ROS_COMPONENTS
   roscpp std_msgs std_srvs geometry_msgs nav_msgs sensor_msgs rosgraph_msgs diagnostic_msgs
@@ -155,7 +163,8 @@ target_link_libraries(mission_bench edwa_mission)
 target_compile_definitions(mission_bench PRIVATE EDWA_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 add_executable(planner_bench src/tools/planner_bench.cpp)
 target_link_libraries(planner_bench edwa_mission)
-target_compile_definitions(planner_bench PRIVATE EDWA_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+target_compile_definitions(planner_bench PRIVATE EDWA_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
+  EDWA_NATIVE_ARCH_BUILD=$<BOOL:${EDWA_NATIVE_ARCH}>)
 add_executable(sim_bench src/tools/sim_bench.cpp)
 target_link_libraries(sim_bench edwa_sim)
 target_compile_definitions(sim_bench PRIVATE EDWA_SOURCE_DIR="${PROJECT_SOURCE_DIR}")

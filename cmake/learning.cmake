@@ -2,11 +2,20 @@
 # their tests. Included from the end of CMakeLists.txt.
 
 # MLP model files and batched inference belong to the core: the planner's energy critic uses them.
+# The kernel is compiled for the build's target and, on x86-64, for AVX2 (x86-64-v3) and AVX-512
+# (x86-64-v4) in their own files, listed last (src/learning/mlp_kernel.hpp): MlpEvaluator runs the
+# widest the CPU has, so the portable build loses nothing there.
 target_sources(edwa_core PRIVATE
   src/learning/feature_catalog.cpp
   src/learning/mlp_evaluator.cpp
   src/learning/mlp_model.cpp
+  src/learning/mlp_kernel_generic.cpp
 )
+if(CMAKE_SYSTEM_PROCESSOR MATCHES "x86_64|AMD64" AND CMAKE_CXX_COMPILER_ID MATCHES "GNU|Clang")
+  target_sources(edwa_core PRIVATE src/learning/mlp_kernel_avx2.cpp src/learning/mlp_kernel_avx512.cpp)
+  set_source_files_properties(src/learning/mlp_kernel_avx2.cpp PROPERTIES COMPILE_OPTIONS "-march=x86-64-v3")
+  set_source_files_properties(src/learning/mlp_kernel_avx512.cpp PROPERTIES COMPILE_OPTIONS "-march=x86-64-v4")
+endif()
 
 # Dataset generation: load and profile sampling, the `model` and `sim` sources, noise, files.
 # Datasets are named by their SHA-256, computed with OpenSSL's libcrypto (libssl-dev).

@@ -29,8 +29,11 @@ if [ "$(cat "$WS/.underlay" 2>/dev/null)" != "$underlay" ]; then
 fi
 
 cd "$WS"
+# Portable binaries unless asked (EDWA_NATIVE_ARCH=ON make build: -march=native, see CMakeLists.txt);
+# passed every time so a cached value of an older configuration does not linger.
 catkin_make -j"$JOBS" "${force[@]}" \
   -DCMAKE_BUILD_TYPE=Release \
+  -DEDWA_NATIVE_ARCH="${EDWA_NATIVE_ARCH:-OFF}" \
   -DPYTHON_EXECUTABLE=/usr/bin/python3 \
   -DCATKIN_ENABLE_TESTING=ON
 echo "$underlay" > "$WS/.underlay"

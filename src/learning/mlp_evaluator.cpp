@@ -1,71 +1,69 @@
-// GCC 12 reports "'__Y' is used uninitialized" inside its own AVX-512 intrinsics when Eigen's
-// vectorised tanh is inlined here (a known false positive of avx512fintrin.h); silence it for this
-// file only. The pragmas must come before the first Eigen include to cover the inlined code.
-#if defined(__GNUC__) && !defined(__clang__)
-#pragma GCC diagnostic ignored "-Wuninitialized"
-#pragma GCC diagnostic ignored "-Wmaybe-uninitialized"
-#endif
-
 #include "energy_dwa_local_planner/learning/mlp_evaluator.hpp"
 
 #include <algorithm>
-#include <cmath>
+#include <cstdlib>
 #include <stdexcept>
 #include <string>
 
 #include "energy_dwa_local_planner/common/invalid_input.hpp"
+#include "mlp_kernel.hpp"
 
 namespace edwa {
-namespace {
 
-namespace ei = Eigen::internal;
-using Packet = ei::packet_traits<float>::type;
-constexpr int kPacketSize = ei::packet_traits<float>::size;
-// Register blocking: kRowBlock neurons × kTilePackets packets of samples are accumulated in
-// registers (5 × 4 = 20 of AVX-512's 32 vector registers; 5 × 2 of AVX's 16).
-constexpr int kTilePackets = kPacketSize >= 16 ? 4 : (kPacketSize > 1 ? 2 : 8);
-constexpr int kTile = kTilePackets * kPacketSize;  // samples per tile
-constexpr int kRowBlock = 5;
-static_assert(kRowBlock == 5, "denseLayer handles a remainder of up to 4 neurons");
-
-// out[o][s] = act(b[o] + Σ_i w[o][i] in[i][s]) for R neurons starting at `w` (rows of n_in) and the
-// first S packets of samples of the tile.
-template <int R, int S, bool kTanh>
-inline void neuronBlock(const float* w, const float* b, int n_in, const float* in, float* out) {
-  Packet acc[R][S];
-  for (int r = 0; r < R; ++r)
-    for (int s = 0; s < S; ++s) acc[r][s] = ei::pset1<Packet>(b[r]);
-  for (int i = 0; i < n_in; ++i) {
-    Packet x[S];
-    for (int s = 0; s < S; ++s) x[s] = ei::pload<Packet>(in + i * kTile + s * kPacketSize);
-    for (int r = 0; r < R; ++r) {
-      const Packet wv = ei::pset1<Packet>(w[r * n_in + i]);
-      for (int s = 0; s < S; ++s) acc[r][s] = ei::pmadd(wv, x[s], acc[r][s]);
-    }
+const char* toString(MlpKernel k) {
+  switch (k) {
+    case MlpKernel::kGeneric: return "generic";
+    case MlpKernel::kAvx2: return "avx2";
+    case MlpKernel::kAvx512: return "avx512";
   }
-  for (int r = 0; r < R; ++r)
-    for (int s = 0; s < S; ++s)
-      ei::pstore(out + r * kTile + s * kPacketSize, kTanh ? ei::ptanh(acc[r][s]) : acc[r][s]);
+  return "?";
 }
 
-template <int S, bool kTanh>
-void denseLayer(const float* w, const float* b, int n_in, int n_out, const float* in, float* out) {
-  int o = 0;
-  for (; o + kRowBlock <= n_out; o += kRowBlock)
-    neuronBlock<kRowBlock, S, kTanh>(w + o * n_in, b + o, n_in, in, out + o * kTile);
-  // The remaining 0-4 neurons in one block: independent accumulators hide the FMA latency.
-  const float *wo = w + o * n_in, *bo = b + o;
-  float* oo = out + o * kTile;
-  switch (n_out - o) {
-    case 4: neuronBlock<4, S, kTanh>(wo, bo, n_in, in, oo); break;
-    case 3: neuronBlock<3, S, kTanh>(wo, bo, n_in, in, oo); break;
-    case 2: neuronBlock<2, S, kTanh>(wo, bo, n_in, in, oo); break;
-    case 1: neuronBlock<1, S, kTanh>(wo, bo, n_in, in, oo); break;
-    default: break;
+std::vector<MlpKernel> availableMlpKernels() {
+  std::vector<MlpKernel> out = {MlpKernel::kGeneric};
+#ifdef EDWA_MLP_KERNEL_X86
+  __builtin_cpu_init();
+  if (__builtin_cpu_supports("x86-64-v3")) out.push_back(MlpKernel::kAvx2);
+  if (__builtin_cpu_supports("x86-64-v4")) out.push_back(MlpKernel::kAvx512);
+#endif
+  return out;
+}
+
+MlpKernel defaultMlpKernel() {
+  const std::vector<MlpKernel> kernels = availableMlpKernels();
+  const char* env = std::getenv("EDWA_MLP_KERNEL");
+  if (!env || !*env) return kernels.back();
+  std::string names;
+  for (MlpKernel k : kernels) {
+    if (toString(k) == std::string(env)) return k;
+    names += (names.empty() ? "" : ", ") + std::string(toString(k));
+  }
+  throw InvalidInput("EDWA_MLP_KERNEL", std::string("'") + env + "'", "one this CPU runs: " + names);
+}
+
+int mlpKernelWidth(MlpKernel k) {
+  switch (k) {
+    case MlpKernel::kGeneric: return mlp_kernel::genericWidth();
+    case MlpKernel::kAvx2: return 8;
+    case MlpKernel::kAvx512: return 16;
+  }
+  return 0;
+}
+
+double mlpKernelMultiplyAddRate(MlpKernel k, long iterations) {
+  const std::vector<MlpKernel> kernels = availableMlpKernels();
+  if (std::find(kernels.begin(), kernels.end(), k) == kernels.end())
+    throw InvalidInput("MLP kernel", toString(k), "one this CPU runs");
+  switch (k) {
+#ifdef EDWA_MLP_KERNEL_X86
+    case MlpKernel::kAvx2: return mlp_kernel::multiplyAddRateAvx2(iterations);
+    case MlpKernel::kAvx512: return mlp_kernel::multiplyAddRateAvx512(iterations);
+#endif
+    default: return mlp_kernel::multiplyAddRateGeneric(iterations);
   }
 }
 
-}  // namespace
+void MlpEvaluator::AlignedFree::operator()(float* p) const { std::free(p); }
 
 MlpEvaluator::MlpEvaluator(const MlpModel& model, Eigen::Index max_batch)
     : n_in_(model.inputCount()), n_out_(model.outputCount()), max_batch_(max_batch) {
@@ -75,16 +73,42 @@ MlpEvaluator::MlpEvaluator(const MlpModel& model, Eigen::Index max_batch)
     layers_.push_back({l.weights, l.biases});
     widest = std::max(widest, l.weights.rows());
   }
+  for (const Layer& l : layers_) {
+    weight_ptrs_.push_back(l.weights.data());
+    bias_ptrs_.push_back(l.biases.data());
+    rows_.push_back(static_cast<int>(l.weights.rows()));
+  }
   in_mean_ = model.inputMean();
   in_scale_ = model.inputStd().cwiseInverse();
   out_mean_ = model.outputMean();
   out_std_ = model.outputStd();
-  tile_a_ = Eigen::VectorXf::Zero(widest * kTile);
-  tile_b_ = Eigen::VectorXf::Zero(widest * kTile);
-  tile_ok_.setZero(kTile);
+  // Sized (a multiple of the alignment) for the widest kernel's tile.
+  const std::size_t bytes = ((widest * mlp_kernel::kMaxTile * sizeof(float) + mlp_kernel::kAlignBytes - 1) /
+                             mlp_kernel::kAlignBytes) * mlp_kernel::kAlignBytes;
+  for (auto* tile : {&tile_a_, &tile_b_}) {
+    tile->reset(static_cast<float*>(std::aligned_alloc(mlp_kernel::kAlignBytes, bytes)));
+    if (!*tile) throw std::bad_alloc();
+    std::fill_n(tile->get(), bytes / sizeof(float), 0.0f);
+  }
+  tile_ok_.setZero(mlp_kernel::kMaxTile);
   inputs_ = Eigen::MatrixXf::Zero(n_in_, max_batch);
   outputs_ = Eigen::MatrixXf::Zero(n_out_, max_batch);
   valid_ = ValidityFlags::Zero(max_batch);
+  useKernel(defaultMlpKernel());
+}
+
+void MlpEvaluator::useKernel(MlpKernel k) {
+  const std::vector<MlpKernel> kernels = availableMlpKernels();
+  if (std::find(kernels.begin(), kernels.end(), k) == kernels.end())
+    throw InvalidInput("MLP kernel", toString(k), "one this CPU runs");
+  kernel_ = k;
+  switch (k) {
+#ifdef EDWA_MLP_KERNEL_X86
+    case MlpKernel::kAvx2: run_ = &mlp_kernel::runAvx2; break;
+    case MlpKernel::kAvx512: run_ = &mlp_kernel::runAvx512; break;
+#endif
+    default: run_ = &mlp_kernel::runGeneric; break;
+  }
 }
 
 int MlpEvaluator::evaluate(Eigen::Index n) {
@@ -108,63 +132,27 @@ int MlpEvaluator::evaluate(const Eigen::Ref<const Eigen::MatrixXf>& in, Eigen::R
                                 std::to_string(out.cols()) + ", validity " + std::to_string(valid.size()) +
                                 ": expected " + std::to_string(n_out_) + " × " + std::to_string(n) + " and " +
                                 std::to_string(n));
-  int invalid = 0;
-  for (Eigen::Index c0 = 0; c0 < n; c0 += kTile) {
-    const int count = static_cast<int>(std::min<Eigen::Index>(kTile, n - c0));
-    // Gather the tile feature-major and standardise it as training did, (x − mean)/std (here times
-    // 1/std: within an ulp). `probe` turns NaN for a sample with any non-finite value (inf·0, NaN·0).
-    float* x = tile_a_.data();
-    for (int s = 0; s < count; ++s) {
-      const float* column = in.data() + (c0 + s) * in.outerStride();
-      float probe = 0.0f;
-      for (int i = 0; i < n_in_; ++i) {
-        const float z = (column[i] - in_mean_[i]) * in_scale_[i];
-        probe += z * 0.0f;
-        x[i * kTile + s] = z;
-      }
-      tile_ok_[s] = probe == probe;
-    }
-    const int packets = (count + kPacketSize - 1) / kPacketSize;
-    for (int s = count; s < packets * kPacketSize; ++s)
-      for (int i = 0; i < n_in_; ++i) x[i * kTile + s] = 0.0f;
-    // Short tiles (small batches, the last tile) run a narrower kernel: fewer wasted lanes.
-    if (packets <= 1) evaluateTile<1>();
-    else if (packets <= kTilePackets / 2) evaluateTile<kTilePackets / 2>();
-    else evaluateTile<kTilePackets>();
-    // The output layer's result is in tile_a_ or tile_b_, whichever the last layer wrote.
-    const float* y = (layers_.size() % 2 == 1 ? tile_b_ : tile_a_).data();
-    for (int s = 0; s < count; ++s) {
-      bool ok = tile_ok_[s] != 0;
-      for (int o = 0; o < n_out_; ++o) {
-        const float v = y[o * kTile + s] * out_std_[o] + out_mean_[o];
-        ok = ok && std::isfinite(v);
-        out(o, c0 + s) = v;
-      }
-      if (!ok) {
-        out.col(c0 + s).setZero();
-        ++invalid;
-      }
-      valid[c0 + s] = ok ? 1 : 0;
-    }
-  }
-  return invalid;
-}
-
-template <int S>
-void MlpEvaluator::evaluateTile() {
-  float* a = tile_a_.data();
-  float* b = tile_b_.data();
-  int width = n_in_;
-  for (std::size_t l = 0; l < layers_.size(); ++l) {
-    const Layer& layer = layers_[l];
-    const int rows = static_cast<int>(layer.weights.rows());
-    if (l + 1 < layers_.size())
-      denseLayer<S, true>(layer.weights.data(), layer.biases.data(), width, rows, a, b);
-    else
-      denseLayer<S, false>(layer.weights.data(), layer.biases.data(), width, rows, a, b);
-    std::swap(a, b);
-    width = rows;
-  }
+  mlp_kernel::Args a;
+  a.n_in = n_in_;
+  a.n_out = n_out_;
+  a.n_layers = static_cast<int>(layers_.size());
+  a.weights = weight_ptrs_.data();
+  a.biases = bias_ptrs_.data();
+  a.rows = rows_.data();
+  a.in_mean = in_mean_.data();
+  a.in_scale = in_scale_.data();
+  a.out_mean = out_mean_.data();
+  a.out_std = out_std_.data();
+  a.tile_a = tile_a_.get();
+  a.tile_b = tile_b_.get();
+  a.tile_ok = tile_ok_.data();
+  a.in = in.data();
+  a.in_stride = in.outerStride();
+  a.n = n;
+  a.out = out.data();
+  a.out_stride = out.outerStride();
+  a.valid = valid.data();
+  return run_(a);
 }
 
 }  // namespace edwa

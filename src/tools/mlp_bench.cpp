@@ -1,12 +1,8 @@
 // mlp_bench: single-thread throughput of batched MLP inference (MlpEvaluator), in evaluations
 // (samples) per second at batch sizes 1, 100 and 10 000, and what that means for one planning
-// cycle of 800 trajectories × 34 steps (27 200 samples in one batch).
-// GCC 12's false "'__Y' is used uninitialized" in avx512fintrin.h when Eigen's vectorised tanh is
-// inlined (see src/learning/mlp_evaluator.cpp); before the first Eigen include.
-#if defined(__GNUC__) && !defined(__clang__)
-#pragma GCC diagnostic ignored "-Wuninitialized"
-#pragma GCC diagnostic ignored "-Wmaybe-uninitialized"
-#endif
+// cycle of 800 trajectories × 34 steps (27 200 samples in one batch). Every MLP kernel this CPU
+// runs is measured (generic: the build's target; avx2, avx512: chosen at run time, the default
+// is the widest), with the bound its vectors' multiply-add rate puts on it.
 
 #include <algorithm>
 #include <chrono>
@@ -25,31 +21,11 @@
 namespace {
 
 void usage() {
-  std::cout << "usage: mlp_bench [--model FILE] [--seconds S] [--batches LIST]\n"
+  std::cout << "usage: mlp_bench [--model FILE] [--seconds S] [--batches LIST] [--kernels LIST]\n"
                "  --model    model file (default: the package's models/model2_extended.json)\n"
                "  --seconds  measuring time per batch size, split in 5 runs (default 2.0)\n"
-               "  --batches  comma-separated batch sizes (default 1,100,10000,27200)\n";
-}
-
-// This core's multiply-add throughput in packet operations per second, on 12 independent packets
-// so that latency does not count (Eigen's packets: the kernel's vector width).
-double multiplyAddRate() {
-  namespace ei = Eigen::internal;
-  using Packet = ei::packet_traits<float>::type;
-  const Packet m = ei::pset1<Packet>(0.999f), c = ei::pset1<Packet>(1e-3f);
-  Packet y[12];
-  for (int j = 0; j < 12; ++j) y[j] = ei::pset1<Packet>(0.1f * static_cast<float>(j));
-  const long iterations = 20000000;
-  const auto t0 = std::chrono::steady_clock::now();
-  for (long k = 0; k < iterations; ++k) {
-#pragma GCC unroll 12
-    for (int j = 0; j < 12; ++j) y[j] = ei::pmadd(y[j], m, c);
-  }
-  const double elapsed = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-  Packet sum = y[0];
-  for (int j = 1; j < 12; ++j) sum = ei::padd(sum, y[j]);
-  if (ei::predux(sum) == 12345.678f) std::printf(" ");  // keeps the loop
-  return 12.0 * iterations / elapsed;
+               "  --batches  comma-separated batch sizes (default 1,100,10000,27200)\n"
+               "  --kernels  comma-separated MLP kernels to measure (default: every one this CPU runs)\n";
 }
 
 }  // namespace
@@ -58,6 +34,7 @@ int main(int argc, char** argv) {
   std::string path = edwa::defaultModelPath("model2_extended.json");
   double seconds = 2.0;
   std::vector<long> batches = {1, 100, 10000, 27200};
+  std::vector<edwa::MlpKernel> kernels;
   for (int i = 1; i < argc; ++i) {
     const std::string arg = argv[i];
     if (arg == "-h" || arg == "--help") { usage(); return 0; }
@@ -65,6 +42,17 @@ int main(int argc, char** argv) {
     const std::string value = argv[++i];
     if (arg == "--model") path = value;
     else if (arg == "--seconds") seconds = std::atof(value.c_str());
+    else if (arg == "--kernels") {
+      for (std::size_t s = 0; s < value.size();) {
+        const std::size_t e = std::min(value.find(',', s), value.size());
+        const std::string name = value.substr(s, e - s);
+        bool found = false;
+        for (edwa::MlpKernel k : edwa::availableMlpKernels())
+          if (name == edwa::toString(k)) kernels.push_back(k), found = true;
+        if (!found) { std::cerr << "mlp_bench: --kernels: '" << name << "' is not a kernel this CPU runs\n"; return 2; }
+        s = e + 1;
+      }
+    }
     else if (arg == "--batches") {
       batches.clear();
       for (std::size_t s = 0; s < value.size();) {
@@ -78,8 +66,13 @@ int main(int argc, char** argv) {
     const edwa::MlpModel model = edwa::MlpModel::load(path);
     std::string sizes = std::to_string(model.inputCount());
     for (const edwa::MlpLayer& l : model.layers()) sizes += "-" + std::to_string(l.weights.rows());
-    std::printf("mlp_bench: %s (%s, layers %s), Eigen SIMD: %s, one thread\n", model.name().c_str(), path.c_str(),
-                sizes.c_str(), Eigen::SimdInstructionSetsInUse());
+    if (kernels.empty()) kernels = edwa::availableMlpKernels();
+    std::string available;
+    for (edwa::MlpKernel k : edwa::availableMlpKernels()) available += std::string(available.empty() ? "" : ", ") + edwa::toString(k);
+    std::printf("mlp_bench: %s (%s, layers %s), one thread\n", model.name().c_str(), path.c_str(), sizes.c_str());
+    std::printf("MLP kernels this CPU runs: %s; the planner uses %s (the widest, or $EDWA_MLP_KERNEL); the rest of the "
+                "build is compiled for Eigen SIMD %s\n",
+                available.c_str(), edwa::toString(edwa::defaultMlpKernel()), Eigen::SimdInstructionSetsInUse());
     const long max_batch = *std::max_element(batches.begin(), batches.end());
     edwa::MlpEvaluator eval(model, max_batch);
     // Inputs spread like the training data: mean ± 1.5 std of each feature.
@@ -88,31 +81,51 @@ int main(int argc, char** argv) {
     for (long c = 0; c < max_batch; ++c)
       for (int i = 0; i < model.inputCount(); ++i)
         eval.inputs()(i, c) = model.inputMean()[i] + u(rng) * model.inputStd()[i];
-    // The machine may be shared: each figure is the best of 5 runs of seconds/5 (the median too).
-    double at_10000 = 0.0, at_cycle = 0.0;
-    for (const long batch : batches) {
-      eval.evaluate(batch);  // warm-up
-      std::vector<double> rates;
-      for (int run = 0; run < 5; ++run) {
-        long calls = 0;
-        const auto t0 = std::chrono::steady_clock::now();
-        double elapsed = 0.0;
-        do {
-          for (int k = 0; k < 8; ++k) eval.evaluate(batch);
-          calls += 8;
-          elapsed = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-        } while (elapsed < seconds / 5);
-        rates.push_back(static_cast<double>(calls) * batch / elapsed);
+    long macs = 0;
+    for (const edwa::MlpLayer& l : model.layers()) macs += l.weights.size();
+    const double cycle = 800.0 * 34.0;
+    for (const edwa::MlpKernel kernel : kernels) {
+      eval.useKernel(kernel);
+      const char* name = edwa::toString(kernel);
+      // The machine may be shared: each figure is the best of 5 runs of seconds/5 (the median too).
+      double at_10000 = 0.0, at_cycle = 0.0;
+      for (const long batch : batches) {
+        eval.evaluate(batch);  // warm-up
+        std::vector<double> rates;
+        for (int run = 0; run < 5; ++run) {
+          long calls = 0;
+          const auto t0 = std::chrono::steady_clock::now();
+          double elapsed = 0.0;
+          do {
+            for (int k = 0; k < 8; ++k) eval.evaluate(batch);
+            calls += 8;
+            elapsed = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+          } while (elapsed < seconds / 5);
+          rates.push_back(static_cast<double>(calls) * batch / elapsed);
+        }
+        std::sort(rates.begin(), rates.end());
+        const double best = rates.back(), median = rates[2];
+        if (batch == 10000) at_10000 = best;
+        if (batch == 27200) at_cycle = best;
+        std::printf("[%s] batch %6ld: %8.2f M evaluations/s best of 5 (median %6.2f; %6.1f ns per evaluation, %9.2f us per call)\n",
+                    name, batch, best / 1e6, median / 1e6, 1e9 / best, 1e6 * batch / best);
       }
-      std::sort(rates.begin(), rates.end());
-      const double best = rates.back(), median = rates[2];
-      if (batch == 10000) at_10000 = best;
-      if (batch == 27200) at_cycle = best;
-      std::printf("batch %6ld: %8.2f M evaluations/s best of 5 (median %6.2f; %6.1f ns per evaluation, %9.2f us per call)\n",
-                  batch, best / 1e6, median / 1e6, 1e9 / best, 1e6 * batch / best);
+      // What this core allows at best with these vectors: one evaluation's multiply-adds at the
+      // measured rate (the tanh evaluations and the data movement come on top, on the same ports).
+      const double rate = edwa::mlpKernelMultiplyAddRate(kernel);
+      std::printf("[%s] this core: %.1f G float multiply-adds/s (%d lanes); one evaluation = %ld multiply-adds: the "
+                  "multiply-adds alone allow at most %.1f M evaluations/s (the kernel reaches %.0f %% of that)\n",
+                  name, rate / 1e9, edwa::mlpKernelWidth(kernel), macs, rate / macs / 1e6,
+                  at_10000 > 0 ? 100.0 * at_10000 * macs / rate : 0.0);
+      if (at_10000 > 0)
+        std::printf("[%s] target 20 M evaluations/s at batch 10000: %s (%.2f M/s)\n", name,
+                    at_10000 >= 20e6 ? "reached" : "NOT reached", at_10000 / 1e6);
+      if (at_cycle > 0)
+        std::printf("[%s] planning cycle of 800 trajectories x 34 steps = %.0f evaluations in one batch: %.2f ms (target < 2 ms: %s)\n",
+                    name, cycle, 1e3 * cycle / at_cycle, cycle / at_cycle < 2e-3 ? "reached" : "NOT reached");
     }
     // For comparison: the same network through Eigen's matrix products (GEMM) and Eigen's tanh on a
-    // 10 000-sample batch (allocating temporaries; the evaluator avoids both costs).
+    // 10 000-sample batch (the build's SIMD; allocating temporaries, which the evaluator avoids).
     {
       const long n = std::min<long>(10000, max_batch);
       const Eigen::MatrixXf x = eval.inputs().leftCols(n);
@@ -133,26 +146,9 @@ int main(int argc, char** argv) {
         } while (elapsed < seconds / 5);
         best = std::max(best, static_cast<double>(calls) * n / elapsed);
       }
-      std::printf("reference, Eigen GEMM + tanh at batch %ld: %.2f M evaluations/s best of 5\n", n, best / 1e6);
+      std::printf("reference, Eigen GEMM + tanh (%s) at batch %ld: %.2f M evaluations/s best of 5\n",
+                  Eigen::SimdInstructionSetsInUse(), n, best / 1e6);
     }
-    // What this core allows at best: one evaluation's multiply-adds at the core's measured rate
-    // (the tanh evaluations and the data movement come on top, on the same vector ports).
-    {
-      constexpr int lanes = Eigen::internal::packet_traits<float>::size;
-      long macs = 0;
-      for (const edwa::MlpLayer& l : model.layers()) macs += l.weights.size();
-      const double rate = multiplyAddRate() * lanes;
-      std::printf("this core: %.1f G float multiply-adds/s (%d lanes); one evaluation = %ld multiply-adds: the "
-                  "multiply-adds alone allow at most %.1f M evaluations/s (the kernel reaches %.0f %% of that)\n",
-                  rate / 1e9, lanes, macs, rate / macs / 1e6, at_10000 > 0 ? 100.0 * at_10000 * macs / rate : 0.0);
-    }
-    const double cycle = 800.0 * 34.0;
-    if (at_10000 > 0)
-      std::printf("target 20 M evaluations/s at batch 10000: %s (%.2f M/s)\n", at_10000 >= 20e6 ? "reached" : "NOT reached",
-                  at_10000 / 1e6);
-    if (at_cycle > 0)
-      std::printf("planning cycle of 800 trajectories x 34 steps = %.0f evaluations in one batch: %.2f ms (target < 2 ms: %s)\n",
-                  cycle, 1e3 * cycle / at_cycle, cycle / at_cycle < 2e-3 ? "reached" : "NOT reached");
   } catch (const std::exception& err) {
     std::cerr << "mlp_bench: " << err.what() << "\n";
     return 1;

@@ -2,10 +2,14 @@
 // on the simulator through the whole warehouse mission, with the lidar marking the unexpected
 // obstacles into the LocalGrid. It times DwaPlanner::computeVelocity alone (one thread), for the
 // general DWA (energy critic off) and the energy critic with each torque predictor, and prints
-// median, 99th percentile and maximum. Writes <out>/planner_bench.{json,md}. Not a timed test: the
-// figures depend on the machine and its load, which the output states.
+// median, 99th percentile and maximum. The MLP case runs once per MLP kernel this CPU has (generic:
+// the build's target; avx2/avx512: chosen at run time, the planner's default is the widest), and the
+// output names the SIMD the rest of the build was compiled for (EDWA_NATIVE_ARCH). Writes
+// <out>/planner_bench.{json,md}. Not a timed test: the figures depend on the machine and its load,
+// which the output states.
 #include <chrono>
 #include <cstdio>
+#include <cstdlib>
 #include <iostream>
 #include <sstream>
 #include <thread>
@@ -14,6 +18,7 @@
 #include "energy_dwa_local_planner/common/json_writer.hpp"
 #include "energy_dwa_local_planner/common/text_file.hpp"
 #include "energy_dwa_local_planner/common/tool_main.hpp"
+#include "energy_dwa_local_planner/learning/mlp_evaluator.hpp"
 #include "energy_dwa_local_planner/mission/mission_runner.hpp"
 
 namespace edwa {
@@ -41,14 +46,33 @@ int run(int argc, char** argv) {
   struct Case {
     std::string name;
     MissionVariant variant;
+    std::string mlp_kernel;  // for the mlp predictor
   };
-  const std::vector<Case> cases = {
-      {"energy critic off (E0)", {"E0", 0.0, EnergyPredictor::kPhysics, LoadKnowledge::kNominal}},
-      {"energy critic, physics", {"E", delta, EnergyPredictor::kPhysics, LoadKnowledge::kEstimated}},
-      {"energy critic, mlp", {"E-mlp", delta, EnergyPredictor::kMlp, LoadKnowledge::kEstimated}}};
+  std::vector<Case> cases;
+  const auto add = [&](const std::string& name, const char* variant, double scale, EnergyPredictor predictor,
+                       LoadKnowledge load, const std::string& kernel) {
+    Case c;
+    c.name = name;
+    c.variant.name = variant;
+    c.variant.energy_scale = scale;
+    c.variant.predictor = predictor;
+    c.variant.load = load;
+    c.mlp_kernel = kernel;
+    cases.push_back(c);
+  };
+  add("energy critic off (E0)", "E0", 0.0, EnergyPredictor::kPhysics, LoadKnowledge::kNominal, "");
+  add("energy critic, physics", "E", delta, EnergyPredictor::kPhysics, LoadKnowledge::kEstimated, "");
+  const std::vector<MlpKernel> kernels = availableMlpKernels();
+  for (auto k = kernels.rbegin(); k != kernels.rend(); ++k)  // the planner's default (widest) first
+    if (*k == kernels.back() || *k == MlpKernel::kGeneric)
+      add(std::string("energy critic, mlp (") + toString(*k) + " kernel)", "E-mlp", delta, EnergyPredictor::kMlp,
+          LoadKnowledge::kEstimated, toString(*k));
+  const char* simd = Eigen::SimdInstructionSetsInUse();
   std::printf("planner_bench: %s, %d x %d samples, sim_time %.2f s, sim_dt %.3f s, %s, %u hardware threads\n",
               sc.name.c_str(), planner.vx_samples, planner.vth_samples, planner.sim_time, planner.sim_dt,
               planner.use_dwa ? "dynamic window" : "reachable window", std::thread::hardware_concurrency());
+  std::printf("compiled for Eigen SIMD %s (EDWA_NATIVE_ARCH %s); the planner's MLP kernel by default: %s\n",
+              simd, EDWA_NATIVE_ARCH_BUILD ? "ON" : "OFF", toString(defaultMlpKernel()));
   std::printf("%-26s %8s %10s %10s %10s %8s\n", "case", "cycles", "median ms", "p99 ms", "max ms", "mission");
   std::ostringstream md;
   JsonWriter js;
@@ -60,18 +84,24 @@ int run(int argc, char** argv) {
       .field("sim_dt", planner.sim_dt)
       .field("use_dwa", planner.use_dwa)
       .field("energy_scale", delta)
+      .field("simd", simd)
+      .field("native_arch", static_cast<bool>(EDWA_NATIVE_ARCH_BUILD))
       .key("cases")
       .beginArray();
   md << "# planner_bench\n\nOne planning cycle (DwaPlanner::computeVelocity, one thread) over the " << sc.name
      << " mission on the simulator, lidar obstacles in the LocalGrid; " << planner.vx_samples << " x "
      << planner.vth_samples << " samples, sim_time " << planner.sim_time << " s, sim_dt " << planner.sim_dt
-     << " s. Target: median <= 2 ms with the MLP energy critic.\n\n"
+     << " s; compiled for Eigen SIMD " << simd << " (EDWA_NATIVE_ARCH " << (EDWA_NATIVE_ARCH_BUILD ? "ON" : "OFF")
+     << "), the MLP kernel as named. Target: median <= 2 ms with the MLP energy critic.\n\n"
      << "| case | cycles | median [ms] | p99 [ms] | max [ms] | mission |\n|---|---:|---:|---:|---:|---|\n";
   for (const Case& c : cases) {
     MissionResult m;
     std::string status;
     try {
+      // The MLP kernel is chosen where the predictor builds its evaluator: $EDWA_MLP_KERNEL.
+      if (!c.mlp_kernel.empty()) setenv("EDWA_MLP_KERNEL", c.mlp_kernel.c_str(), 1);
       m = runner.run(c.variant, 1);
+      unsetenv("EDWA_MLP_KERNEL");
       status = m.failedSections() == 0 ? "all sections ok" : std::to_string(m.failedSections()) + " failed section(s)";
     } catch (const InvalidInput& err) {
       status = std::string("not available: ") + err.what();
@@ -80,6 +110,7 @@ int run(int argc, char** argv) {
                 m.planner_cycle_p99_ms, m.planner_cycle_max_ms, status.c_str());
     js.beginObject()
         .field("case", c.name)
+        .field("mlp_kernel", c.mlp_kernel)
         .field("cycles", m.planner_cycles)
         .field("median_ms", m.planner_cycle_median_ms)
         .field("p99_ms", m.planner_cycle_p99_ms)

@@ -8,6 +8,7 @@
 #endif
 
 #include <cmath>
+#include <cstdlib>
 #include <limits>
 
 #include <gtest/gtest.h>
@@ -46,15 +47,44 @@ TEST(MlpEvaluator, MatchesADoublePrecisionEigenReferenceForAnyShapeAndBatch) {
     spec.inputs = s.in, spec.hidden = s.hidden, spec.outputs = s.out, spec.seed = ++seed;
     const MlpModel m = MlpModel::parse(test::modelJson(spec), "shape.json");
     MlpEvaluator eval(m, 1000);
-    for (const Eigen::Index n : {1, 2, 15, 16, 17, 63, 64, 65, 1000}) {
-      const Eigen::MatrixXf x = test::randomInputs(m, n, seed + static_cast<unsigned>(n));
-      Eigen::MatrixXf y(m.outputCount(), n);
-      ValidityFlags ok(n);
-      EXPECT_EQ(eval.evaluate(x, y, ok), 0);
-      EXPECT_TRUE((ok == 1).all());
-      expectClose(m, y, test::referenceOutputs(m, x.cast<double>()));
+    // Every kernel this CPU runs (generic, and on x86-64 avx2 / avx512 chosen at run time).
+    for (const MlpKernel kernel : availableMlpKernels()) {
+      SCOPED_TRACE(toString(kernel));
+      eval.useKernel(kernel);
+      for (const Eigen::Index n : {1, 2, 15, 16, 17, 63, 64, 65, 1000}) {
+        const Eigen::MatrixXf x = test::randomInputs(m, n, seed + static_cast<unsigned>(n));
+        Eigen::MatrixXf y(m.outputCount(), n);
+        ValidityFlags ok(n);
+        EXPECT_EQ(eval.evaluate(x, y, ok), 0);
+        EXPECT_TRUE((ok == 1).all());
+        expectClose(m, y, test::referenceOutputs(m, x.cast<double>()));
+      }
     }
   }
+}
+
+TEST(MlpEvaluator, TheWidestKernelThisCpuRunsIsTheDefaultAndEdwaMlpKernelPicksAnother) {
+  const std::vector<MlpKernel> kernels = availableMlpKernels();
+  ASSERT_FALSE(kernels.empty());
+  EXPECT_EQ(kernels.front(), MlpKernel::kGeneric);
+  const MlpModel m = MlpModel::parse(test::modelJson({}), "m.json");
+  unsetenv("EDWA_MLP_KERNEL");
+  EXPECT_EQ(MlpEvaluator(m, 8).kernel(), kernels.back());
+  setenv("EDWA_MLP_KERNEL", "generic", 1);
+  EXPECT_EQ(MlpEvaluator(m, 8).kernel(), MlpKernel::kGeneric);
+  setenv("EDWA_MLP_KERNEL", "neon", 1);
+  try {
+    MlpEvaluator bad(m, 8);
+    ADD_FAILURE() << "EDWA_MLP_KERNEL=neon accepted";
+  } catch (const InvalidInput& err) {
+    EXPECT_NE(std::string(err.what()).find("EDWA_MLP_KERNEL = 'neon': expected one this CPU runs: generic"), std::string::npos)
+        << err.what();
+  }
+  unsetenv("EDWA_MLP_KERNEL");
+  // The generic kernel is the build's target: without EDWA_NATIVE_ARCH, x86-64's SSE2 (4 floats).
+#if defined(__x86_64__) && !defined(__AVX__)
+  EXPECT_EQ(mlpKernelWidth(MlpKernel::kGeneric), 4);
+#endif
 }
 
 TEST(MlpEvaluator, NonFiniteInputsAreFlaggedInvalidWithZeroOutputAndLeaveOthersBitIdentical) {

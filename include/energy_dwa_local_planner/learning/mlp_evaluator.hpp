@@ -6,14 +6,18 @@
 // flagged invalid (0) and its outputs are set to 0, so the caller falls back for that sample
 // (e.g. to the analytic inverse dynamics of kinetic_model.hpp).
 //
-// Why not Eigen's matrix product: with layers of 20-40 neurons, Eigen's GEMM spends its time
-// packing (≈7 M evaluations/s here); this kernel keeps a tile of samples in vector registers
-// (Eigen's packet primitives, so it vectorises for SSE, AVX or AVX-512 alike) and applies Eigen's
-// vectorised tanh in place (≈2× faster). Each sample stays in its own SIMD lane: a NaN sample
-// cannot spill into its neighbours.
+// The kernel (src/learning/mlp_kernel_impl.hpp) keeps a tile of samples in vector registers with
+// Eigen's packet primitives and its vectorised tanh. It is compiled for the build's target
+// (`generic`: SSE2 on x86-64 unless EDWA_NATIVE_ARCH) and, on x86-64, also for AVX2 + FMA (`avx2`)
+// and AVX-512 (`avx512`); the widest one this CPU runs is chosen when the evaluator is built
+// (EDWA_MLP_KERNEL=generic|avx2|avx512 in the environment, or useKernel(), picks another). All
+// give the same outputs within float rounding (test_mlp_evaluator checks each against a double
+// reference).
 #pragma once
 
 #include <cstdint>
+#include <memory>
+#include <vector>
 
 #include <Eigen/Core>
 
@@ -21,13 +25,34 @@
 
 namespace edwa {
 
+namespace mlp_kernel {
+struct Args;  // src/learning/mlp_kernel.hpp
+}
+
 using ValidityFlags = Eigen::Array<std::uint8_t, Eigen::Dynamic, 1>;  // 1 valid, 0 invalid
+
+enum class MlpKernel { kGeneric, kAvx2, kAvx512 };
+const char* toString(MlpKernel k);
+// The kernels this binary has and this CPU can run, narrowest first (kGeneric always).
+std::vector<MlpKernel> availableMlpKernels();
+// The widest of them, or the one $EDWA_MLP_KERNEL names (InvalidInput if it is not available).
+MlpKernel defaultMlpKernel();
+// Floats per vector of a kernel (generic: the build target's, e.g. 4 for SSE2).
+int mlpKernelWidth(MlpKernel k);
+// Floats this core multiply-adds per second with kernel k's vectors (12 independent chains over
+// `iterations` rounds): the bound the kernel's arithmetic puts on it (mlp_bench).
+double mlpKernelMultiplyAddRate(MlpKernel k, long iterations = 20000000);
 
 class MlpEvaluator {
  public:
   // Copies the model's weights into the kernel's layout and sizes every buffer for `max_batch`
   // samples per call. Throws InvalidInput when max_batch < 1.
   MlpEvaluator(const MlpModel& model, Eigen::Index max_batch);
+
+  // The kernel evaluate() runs (defaultMlpKernel() at construction); useKernel throws
+  // InvalidInput for one this CPU cannot run.
+  MlpKernel kernel() const { return kernel_; }
+  void useKernel(MlpKernel k);
 
   int inputCount() const { return n_in_; }
   int outputCount() const { return n_out_; }
@@ -53,16 +78,22 @@ class MlpEvaluator {
     RowMajorXf weights;  // out × in, rows contiguous for the kernel's broadcasts
     Eigen::VectorXf biases;
   };
-  template <int S>
-  void evaluateTile();
+  struct AlignedFree {
+    void operator()(float* p) const;
+  };
 
   int n_in_ = 0;
   int n_out_ = 0;
   Eigen::Index max_batch_ = 0;
+  MlpKernel kernel_ = MlpKernel::kGeneric;
+  int (*run_)(const mlp_kernel::Args&) = nullptr;
   std::vector<Layer> layers_;
+  std::vector<const float*> weight_ptrs_, bias_ptrs_;
+  std::vector<int> rows_;
   Eigen::VectorXf in_mean_, in_scale_, out_mean_, out_std_;  // in_scale_ = 1 / input std
-  // One tile of samples, feature-major (feature i of sample s at i·kTile + s), ping-pong.
-  Eigen::VectorXf tile_a_, tile_b_;
+  // One tile of samples, feature-major (feature i of sample s at i·tile + s), ping-pong; aligned
+  // for the widest kernel.
+  std::unique_ptr<float, AlignedFree> tile_a_, tile_b_;
   Eigen::Array<std::uint8_t, Eigen::Dynamic, 1> tile_ok_;
   Eigen::MatrixXf inputs_, outputs_;
   ValidityFlags valid_;
