@@ -68,9 +68,12 @@ int run(int argc, char** argv) {
       add(std::string("energy critic, mlp (") + toString(*k) + " kernel)", "E-mlp", delta, EnergyPredictor::kMlp,
           LoadKnowledge::kEstimated, toString(*k));
   const char* simd = Eigen::SimdInstructionSetsInUse();
+  double load[3] = {0, 0, 0};  // the machine may be shared: say how busy it was
+  if (getloadavg(load, 3) < 0) load[0] = -1;
   std::printf("planner_bench: %s, %d x %d samples, sim_time %.2f s, sim_dt %.3f s, %s, %u hardware threads\n",
               sc.name.c_str(), planner.vx_samples, planner.vth_samples, planner.sim_time, planner.sim_dt,
               planner.use_dwa ? "dynamic window" : "reachable window", std::thread::hardware_concurrency());
+  std::printf("load average at start: %.2f (1 min)\n", load[0]);
   std::printf("compiled for Eigen SIMD %s (EDWA_NATIVE_ARCH %s); the planner's MLP kernel by default: %s\n",
               simd, EDWA_NATIVE_ARCH_BUILD ? "ON" : "OFF", toString(defaultMlpKernel()));
   std::printf("%-26s %8s %10s %10s %10s %8s\n", "case", "cycles", "median ms", "p99 ms", "max ms", "mission");
@@ -86,13 +89,16 @@ int run(int argc, char** argv) {
       .field("energy_scale", delta)
       .field("simd", simd)
       .field("native_arch", static_cast<bool>(EDWA_NATIVE_ARCH_BUILD))
+      .field("load_average_1min", load[0])
+      .field("hardware_threads", static_cast<int>(std::thread::hardware_concurrency()))
       .key("cases")
       .beginArray();
   md << "# planner_bench\n\nOne planning cycle (DwaPlanner::computeVelocity, one thread) over the " << sc.name
      << " mission on the simulator, lidar obstacles in the LocalGrid; " << planner.vx_samples << " x "
      << planner.vth_samples << " samples, sim_time " << planner.sim_time << " s, sim_dt " << planner.sim_dt
      << " s; compiled for Eigen SIMD " << simd << " (EDWA_NATIVE_ARCH " << (EDWA_NATIVE_ARCH_BUILD ? "ON" : "OFF")
-     << "), the MLP kernel as named. Target: median <= 2 ms with the MLP energy critic.\n\n"
+     << "), the MLP kernel as named; " << std::thread::hardware_concurrency() << " hardware threads, load average "
+     << load[0] << " at start. Target: median <= 2 ms with the MLP energy critic.\n\n"
      << "| case | cycles | median [ms] | p99 [ms] | max [ms] | mission |\n|---|---:|---:|---:|---:|---|\n";
   for (const Case& c : cases) {
     MissionResult m;
