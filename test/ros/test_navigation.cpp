@@ -51,8 +51,8 @@ TEST(Navigation, ReachesSectionAGoalWithoutCollision) {
 TEST(Navigation, AGoalBeyondAWallIsAbortedWithTheReasonInBoundedTime) {
   ros::NodeHandle nh;
   double x = 0.0, y = 0.0;
-  if (!nh.getParam("test_unreachable_x", x) || !nh.getParam("test_unreachable_y", y))
-    GTEST_SKIP() << "no ~test_unreachable_x/_y for this world";
+  ASSERT_TRUE(nh.getParam("test_unreachable_x", x) && nh.getParam("test_unreachable_y", y))
+      << "test_unreachable_x/_y not set (navigation_obstacle.test sets them; other worlds filter this test out)";
   actionlib::SimpleActionClient<move_base_msgs::MoveBaseAction> client("move_base", true);
   ASSERT_TRUE(client.waitForServer(ros::Duration(30.0))) << "no move_base action server";
   move_base_msgs::MoveBaseGoal goal;
