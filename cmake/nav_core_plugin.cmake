@@ -25,7 +25,7 @@ if(nav_core_FOUND AND costmap_2d_FOUND)
     add_executable(test_move_base EXCLUDE_FROM_ALL test/ros/test_move_base.cpp)
     target_link_libraries(test_move_base edwa_ros GTest::gtest)
     add_dependencies(tests test_move_base energy_dwa_planner_ros)
-    foreach(t move_base_energy_obstacle move_base_energy_corridor move_base_dwa_obstacle)
+    foreach(t move_base_energy_obstacle move_base_energy_corridor move_base_energy_turtlebot_style move_base_dwa_obstacle)
       add_rostest(test/ros/${t}.test DEPENDENCIES test_move_base energy_dwa_planner_ros sim_node estimator_node)
     endforeach()
     # rviz/energy_dwa.rviz and rviz/move_base_dwa.rviz name what these stacks advertise (no RViz needed).
