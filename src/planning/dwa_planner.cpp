@@ -11,11 +11,14 @@ namespace edwa {
 
 namespace {
 // Standing within this of the goal (m) but outside its tolerance, the SGV turns to face it
-// (within kCreepAim, rad) and drives straight onto it at most kCreepSpeed (m/s). Braking onto the
+// (within kCreepArc, rad) and drives onto it at most kCreepSpeed (m/s). Braking onto the
 // goal steers only above kSteerMinSpeed (m/s).
 constexpr double kSteerMinSpeed = 0.2;
+// The stop at the goal aims inside this share of its tolerance (braking point, arrivals), so the
+// plant's tracking error still ends inside the tolerance.
+constexpr double kGoalAim = 0.6;
 constexpr double kCreepRadius = 1.0;
-constexpr double kCreepAim = 0.15;
+constexpr double kCreepArc = 1.0;
 constexpr double kCreepSpeed = 0.3;
 constexpr double kGridMargin = 0.1;  // m beyond the footprint's reach that the grids keep clear
 constexpr double kCommandLeadS = 0.25;  // s at the limits: how far the command may lead the measured velocity
@@ -227,7 +230,8 @@ Pose2D DwaPlanner::brakingEnd(const Pose2D& robot, const BodyVelocity& u) const 
 
 PlanningResult DwaPlanner::creepToGoal(const Pose2D& robot, const BodyVelocity& u, const ObstacleField& field) {
   // Standing close to the goal but outside its tolerance (a stop that ended off it), where the
-  // DWA may find standing cheapest: turn in place to face the goal, then drive straight onto it.
+  // DWA may find standing cheapest: drive onto it on the arc through it (pure pursuit) while it
+  // lies within kCreepArc of the heading, else first turn in place to face it.
   PlanningResult out;
   const Pose2D& goal = plan_[goal_index_];
   const double period = 1.0 / params_.controller_frequency;
@@ -235,14 +239,16 @@ PlanningResult DwaPlanner::creepToGoal(const Pose2D& robot, const BodyVelocity& 
   const double bearing = wrapAngle(std::atan2(goal.y_m - robot.y_m, goal.x_m - robot.x_m) - robot.yaw_rad);
   const double dw = params_.acc_lim_theta * period;
   double v = 0.0, w = 0.0;
-  if (std::abs(bearing) > kCreepAim) {
+  if (std::abs(bearing) > kCreepArc) {
     w = std::copysign(std::min({params_.max_vel_theta, std::sqrt(2.0 * params_.acc_lim_theta * std::abs(bearing)),
                                 std::abs(u.omega_rps) + dw}), bearing);
     out.status = PlannerStatus::kRotatingToGoal;
   } else {
+    const double curvature = 2.0 * std::sin(bearing) / std::max(d, 1e-3);
     v = std::min({kCreepSpeed, std::sqrt(2.0 * stopDeceleration() * std::max(0.0, d - 0.5 * params_.xy_goal_tolerance)),
-                  std::abs(u.v_mps) + params_.acc_lim_x * period});
-    w = std::clamp(2.0 * v * std::sin(bearing) / std::max(d, 1e-3), -dw, dw);
+                  std::abs(u.v_mps) + params_.acc_lim_x * period,
+                  std::abs(curvature) > 1e-6 ? params_.max_vel_theta / std::abs(curvature) : kCreepSpeed});
+    w = std::clamp(v * curvature, u.omega_rps - dw, u.omega_rps + dw);
     out.status = PlannerStatus::kStoppingAtGoal;
   }
   for (int k = 1; k <= 4; ++k) {
@@ -271,9 +277,9 @@ PlanningResult DwaPlanner::approachGoal(const Pose2D& robot, const BodyVelocity&
       return out;
     }
     // From the braking point: brake onto the goal on the stop deceleration's envelope over the
-    // distance left to it along the heading, v = √(2a(d − tol/4)) — feedback, so a plant that
-    // brakes harder or softer than planned still stops at the goal — never faster than now; the
-    // turn rate runs down at its limit unless the goal lies off to the side by more than half the
+    // distance left to it along the heading, v = √(2ad) — feedback, so a plant that brakes harder
+    // or softer than planned still stops level with the goal — never faster than now; the turn
+    // rate runs down at its limit unless the goal lies off to the side by more than a third of the
     // tolerance (then steered onto it on the arc through it, pure pursuit); the footprint is
     // checked along the stop.
     const double a = stopDeceleration(), dw = params_.acc_lim_theta * period;
@@ -281,9 +287,9 @@ PlanningResult DwaPlanner::approachGoal(const Pose2D& robot, const BodyVelocity&
     const double gx = goal.x_m - robot.x_m, gy = goal.y_m - robot.y_m;
     const double along = gx * c + gy * sn, side = -gx * sn + gy * c;
     const double tol = params_.xy_goal_tolerance;
-    const double v = std::min(u.v_mps, std::sqrt(2.0 * a * std::max(0.0, along - 0.25 * tol)));
+    const double v = std::min(u.v_mps, std::sqrt(2.0 * a * std::max(0.0, along)));
     const double d2 = std::max(gx * gx + gy * gy, 1e-6);
-    const double w_pursuit = std::abs(side) > 0.5 * tol && v > kSteerMinSpeed ? 2.0 * v * side / d2 : 0.0;
+    const double w_pursuit = std::abs(side) > tol / 3.0 && v > kSteerMinSpeed ? 2.0 * v * side / d2 : 0.0;
     const double w = std::clamp(std::clamp(w_pursuit, u.omega_rps - dw, u.omega_rps + dw), -params_.max_vel_theta,
                                 params_.max_vel_theta);
     Pose2D p = robot;
@@ -360,7 +366,7 @@ PlanningResult DwaPlanner::plan(const Pose2D& robot, const BodyVelocity& velocit
   braking_ = braking_ && v0 > params_.trans_stopped_vel;
   if (!braking_ && context_.goal_is_final && v0 > params_.trans_stopped_vel && to_goal < kCreepRadius + v0 * v0) {
     const Pose2D end = brakingEnd(robot, velocity);
-    braking_ = std::hypot(end.x_m - goal.x_m, end.y_m - goal.y_m) <= params_.xy_goal_tolerance;
+    braking_ = std::hypot(end.x_m - goal.x_m, end.y_m - goal.y_m) <= kGoalAim * params_.xy_goal_tolerance;
   }
   const bool near_standing = context_.goal_is_final && std::abs(v0) <= params_.trans_stopped_vel && to_goal < kCreepRadius;
   if (inside || braking_ || near_standing) {
@@ -385,7 +391,7 @@ PlanningResult DwaPlanner::plan(const Pose2D& robot, const BodyVelocity& velocit
                        params_.xy_goal_tolerance;
   if (context_.goal_is_final && to_goal <= reach)
     rollouts_.endAtGoal(static_cast<float>(goal.x_m), static_cast<float>(goal.y_m),
-                        static_cast<float>(params_.xy_goal_tolerance), static_cast<float>(a_stop));
+                        static_cast<float>(kGoalAim * params_.xy_goal_tolerance), static_cast<float>(a_stop));
   for (const auto& c : critics_) c->score(rollouts_, rollouts_.cost);
   int best = -1;
   float best_cost = std::numeric_limits<float>::infinity();

@@ -16,9 +16,6 @@ constexpr double kWeight[3] = {5.0 / 18.0, 8.0 / 18.0, 5.0 / 18.0};
 // Evaluation points per candidate: 3 while both v and ω ramp, 3 while the longer ramp goes on
 // alone, 1 for the held sample.
 constexpr int kPer = 7;
-// Ending within this of the goal (m) with a clear way to it, a rollout's turn at the goal is
-// judged from the straight line on to it.
-constexpr float kApproachRangeM = 3.0f;
 }  // namespace
 
 EnergyCritic::EnergyCritic(const PlannerParams& params, const PowerModel& power, const DriveGeometry& drive,
@@ -115,7 +112,6 @@ void EnergyCritic::prepare(const PlanningContext& context) {
   }
   goal_final_ = context.goal_is_final;
   goal_yaw_ = static_cast<float>(context.goal_yaw_rad);
-  goal_x_ = static_cast<float>(context.local_goal.x_m), goal_y_ = static_cast<float>(context.local_goal.y_m);
   yaw_tol_ = static_cast<float>(context.yaw_tolerance_rad);
   plan_turn_j_ = goal_final_ ? turnEnergy(static_cast<float>(context.plan_arrival_turn_rad)) : 0.0f;
 }
@@ -174,17 +170,11 @@ void EnergyCritic::score(const Rollouts& r, Eigen::Ref<Eigen::ArrayXf> cost) {
         // The energy to the goal from here: this rollout's, then cruising what is left, after
         // getting back to cruising speed (or, arrived, the stop's beyond cruising its distance);
         // relative to the same estimate from the start.
-        // At the goal the SGV turns in place to its yaw: an arrival pays for the turn it leaves.
-        // One that ends near the goal with a clear way to it (free-space distance within 10 % of
-        // the straight line) is assumed to drive straight on to it and pays the turn that leaves;
-        // the rest arrive along the plan.
-        float turn_j = plan_turn_j_;
-        if (goal_final_ && !arrived) {
-          const float dx = goal_x_ - r.x(b, end), dy = goal_y_ - r.y(b, end), straight = std::sqrt(dx * dx + dy * dy);
-          if (straight < kApproachRangeM && left <= 1.1f * straight + 0.1f)
-            turn_j = turnEnergy(std::max(static_cast<float>(std::abs(wrapAngle(goal_yaw_ - std::atan2(dy, dx)))) - yaw_tol_, 0.0f));
-        }
-        float value_after = turn_j + accelerationEnergy(v_end);
+        // At the goal the SGV turns in place to its yaw: an arrival pays for the turn it leaves;
+        // the rest are assumed to arrive along the plan. (Judging the others by the straight line
+        // on to the goal was tried: its jump where it starts to apply made standing still look
+        // cheapest just outside it, and a curved way in needs no turn at all.)
+        float value_after = plan_turn_j_ + accelerationEnergy(v_end);
         if (arrived) {
           const float turn = std::abs(wrapAngle(goal_yaw_ - r.yaw(b, end))) - yaw_tol_;
           value_after = stopEnergy(v_end) + turnEnergy(std::max(turn, 0.0f));

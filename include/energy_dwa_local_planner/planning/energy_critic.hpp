@@ -20,10 +20,8 @@
 //    v²/2a and A is replaced by S(v), what the stop costs beyond cruising that distance, with a
 //    the deceleration of the cheapest stop for the load (stopDeceleration(); the planner brakes
 //    at it from there). At the goal the SGV turns in place to the goal's yaw: an arrival adds
-//    T(ψ), the energy of that turn for the heading it arrives with; one that ends within 3 m of
-//    the goal with a clear way to it adds the turn that driving straight on to the goal leaves;
-//    the others add the turn that arriving along the plan would leave. So arriving aligned is
-//    worth what the turn costs, and lining up for it starts metres before.
+//    T(ψ), the energy of that turn for the heading it arrives with; the others add the turn that
+//    arriving along the plan would leave. So arriving aligned is worth what the turn costs.
 //  - per_metre: E per metre of progress (at least 5 cm). Kept for comparison: where no candidate
 //    can make progress within the horizon (an obstacle ahead, a turn first) standing still has
 //    the lowest J/m and the robot stalls.
@@ -82,7 +80,7 @@ class EnergyCritic final : public Critic {
   float stop_j_[kSpeedTable] = {};
   float turn_j_[kSpeedTable] = {};
   bool goal_final_ = false;
-  float goal_yaw_ = 0.0f, yaw_tol_ = 0.1f, plan_turn_j_ = 0.0f, goal_x_ = 0.0f, goal_y_ = 0.0f;
+  float goal_yaw_ = 0.0f, yaw_tol_ = 0.1f, plan_turn_j_ = 0.0f;
   double stop_decel_ = 1.0;
   Eigen::ArrayXf energy_, term_;
   Eigen::ArrayXf pv_, pw_, pvd_, pwd_, tr_, tl_;  // evaluation points, batch × kPer
