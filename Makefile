@@ -11,7 +11,7 @@ export EDWA_ROOT := $(CURDIR)
 JOBS ?= $(shell nproc)
 export JOBS
 
-.PHONY: all deps build test demo bench rviz-screenshot clean help
+.PHONY: all deps build test demo bench movebase_bench rviz-screenshot clean help
 
 all: build
 
@@ -19,6 +19,7 @@ help:
 	@echo "make demo   install what is missing, build, run the main demonstration"
 	@echo "make test   install what is missing, build, run every test (gtest and rostest)"
 	@echo "make bench  install what is missing, build, run every benchmark and refresh report/"
+	@echo "make movebase_bench  the planners inside the real move_base (report/movebase.*; MOVEBASE_REPEAT, default 2)"
 	@echo "make build  install what is missing and build the catkin workspace in .build/"
 	@echo "make rviz-screenshot  install rviz and Xvfb, build, retake doc/rviz_move_base.png"
 	@echo "make clean  remove .build/"
@@ -37,6 +38,9 @@ demo: build
 
 bench: build
 	@scripts/run_bench.sh
+
+movebase_bench: build
+	@$(PYTHON) scripts/movebase_bench.py
 
 # rviz and Xvfb come from their own list (deps/debian-packages-rviz.txt): nothing else needs them.
 rviz-screenshot: build

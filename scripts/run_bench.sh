@@ -8,6 +8,9 @@
 #   mission_bench    the warehouse mission, all variants         report/mission.{json,md} + figures
 #                    the lab (Table 3), E0 and E, LAB_REPEAT     report/mission_lab.{json,md} + figures
 #                    repetitions (default 3; the paper's 28 take about 45 min here)
+#   movebase_bench   the warehouse and the lab through real move_base report/movebase.{json,md},
+#                    (dwa_local_planner, E0, E, E-mlp), MOVEBASE_REPEAT  movebase_<world>.json + figures
+#                    seeds (default 2; about an hour)
 # Table 1 (training) is not a benchmark run here: scripts/run_table1.py retrains (README, "Learning").
 set -euo pipefail
 source "$(dirname "$0")/env.sh"
@@ -29,3 +32,7 @@ run "$bin/mission_bench" --variants "${MISSION_VARIANTS:-E0,E,E-nominal,E-oracle
 run "$PYTHON" "$EDWA_ROOT/scripts/mission_report.py" --stem "$out/mission"
 run "$bin/mission_bench" --world lab --variants E0,E --repeat "${LAB_REPEAT:-3}" --out-dir "$out" 2>"$out/mission_lab_progress.log"
 run "$PYTHON" "$EDWA_ROOT/scripts/mission_report.py" --stem "$out/mission_lab"
+# The planners inside the real move_base (skipped, saying why, where ROS navigation is absent):
+# the warehouse and the lab, dwa_local_planner (two configurations), E0, E and E-mlp,
+# MOVEBASE_REPEAT seeds (default 2; about an hour on two cores).
+run "$PYTHON" "$EDWA_ROOT/scripts/movebase_bench.py" --out-dir "$out"
