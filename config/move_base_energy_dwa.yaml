@@ -2,9 +2,10 @@
 # the SGV (1.65 x 0.76 m body centred on base_link, paper Table 4). Loaded into move_base's
 # namespace by launch/move_base_energy_dwa.launch.
 #
-# Needs a ROS Noetic install with move_base, nav_core, costmap_2d and navfn (e.g. the
-# ros-noetic-navigation packages) and this package built there, so that the plugin
-# energy_dwa_local_planner/EnergyDWAPlannerROS exists. Debian 12 has none of these: there, use
+# Needs ROS navigation (move_base, nav_core, costmap_2d, navfn) so that the plugin
+# energy_dwa_local_planner/EnergyDWAPlannerROS is built: a ROS Noetic install (the
+# ros-noetic-navigation packages), or on Debian 12 the upstream source that make build builds into
+# .build/nav_ws (README, "Using the plugin with move_base"). Without either, use
 # launch/navigation.launch (planner_node, the same planner without move_base).
 #
 # Coming from dwa_local_planner: set base_local_planner below and rename the DWAPlannerROS

@@ -1,7 +1,8 @@
 <?xml version="1.0"?>
 <!-- move_base with the energy-aware DWA plugin (energy_dwa_local_planner/EnergyDWAPlannerROS).
-     Needs a ROS Noetic install with move_base, nav_core, costmap_2d and navfn, and this package
-     built there; Debian 12 has none of them (use navigation.launch, planner_node, there).
+     Needs ROS navigation (move_base, nav_core, costmap_2d, navfn): a ROS Noetic install, or on
+     Debian 12 the upstream source that make build builds into .build/nav_ws (README, "Using the
+     plugin with move_base"); without either, navigation.launch runs planner_node instead.
      Parameters: config/move_base_energy_dwa.yaml. The load comes from /load_estimate.
        roslaunch energy_dwa_local_planner move_base_energy_dwa.launch                 # your robot
        roslaunch energy_dwa_local_planner move_base_energy_dwa.launch sim:=true world:=obstacle
