@@ -207,19 +207,27 @@ def clean(rec: dict, n_sections: int) -> bool:
     return not rec["failure"] and t["reached"] == n_sections and t["collisions"] == 0
 
 
-def paired(records: list[dict], base: str, other: str, n_sections: int) -> tuple[list[float], list[float]]:
-    """Per seed where both runs are clean: the energy and time saving of `other` vs `base` (%, + = less)."""
+def paired(records: list[dict], base: str, other: str, n_sections: int) -> tuple[list[float], list[float], int, int]:
+    """Per seed, over the sections both runs drove clean (reached, no collision): the energy and
+    time saving of `other` vs `base` (%, + = less). Also how many sections were paired, of how many."""
     by = {(r["variant"], r["seed"]): r for r in records}
-    e, t = [], []
+    e, t, matched, total = [], [], 0, 0
+    ok = lambda x: x["success"] and x["collisions"] == 0  # noqa: E731
     for (v, seed), rb in by.items():
         if v != base or (other, seed) not in by:
             continue
         ro = by[(other, seed)]
-        if clean(rb, n_sections) and clean(ro, n_sections):
-            tb, to = totals(rb), totals(ro)
-            e.append(100.0 * (tb["energy_j"] - to["energy_j"]) / tb["energy_j"])
-            t.append(100.0 * (tb["time_s"] - to["time_s"]) / tb["time_s"])
-    return e, t
+        so = {x["section"]: x for x in ro["sections"]}
+        both = [(x, so[x["section"]]) for x in rb["sections"] if x["section"] in so and ok(x) and ok(so[x["section"]])]
+        total += n_sections
+        matched += len(both)
+        if not both:
+            continue
+        eb, eo = sum(a["energy_j"] for a, _ in both), sum(b["energy_j"] for _, b in both)
+        tb, to = sum(a["time_s"] for a, _ in both), sum(b["time_s"] for _, b in both)
+        e.append(100.0 * (eb - eo) / eb)
+        t.append(100.0 * (tb - to) / tb)
+    return e, t, matched, total
 
 
 def floor_lines(world: str, recs: list[dict], floor: dict, best_dwa: str | None, variants: list[str],
@@ -263,6 +271,38 @@ def floor_lines(world: str, recs: list[dict], floor: dict, best_dwa: str | None,
     fig = fl.plot_energy_time(out_dir / f"movebase_{world}_energy_time.png", floor, per,
                               f"{world} through real move_base: each run's time and energy against the floor", totals=tot)
     lines += ["", f"![energy-time plane]({fig.name})", ""]
+    return lines
+
+
+def headless_lines(world: str, recs: list[dict], out_dir: pathlib.Path) -> list[str]:
+    """The same world and variants in the headless mission_bench (report/mission.json for the
+    warehouse, report/mission_lab.json for the lab), beside these move_base runs, and why they differ."""
+    path = out_dir / ("mission.json" if world == "warehouse" else f"mission_{world}.json")
+    if not path.exists():
+        return []
+    head = json.loads(path.read_text())
+    lines = [f"Beside the headless `mission_bench` on the same world (`{path.name}`, its own runs: per variant the mean "
+             "over its clean runs, whole mission):", "",
+             "| variant | mission_bench: energy J, time s, distance m | movebase_bench: energy J, time s, distance m | energy "
+             "difference |", "|---|---|---|---|"]
+    for v in ("E0", "E", "E-mlp"):
+        hv = [r for r in head["runs"] if r["variant"] == v and all(x["success"] and x["collisions"] == 0 for x in r["sections"])]
+        mv = [r for r in recs if r["variant"] == v and not r["failure"] and r["sections"]
+              and all(x["success"] and x["collisions"] == 0 for x in r["sections"])]
+        if not hv or not mv:
+            continue
+        def mean_tot(rs, key):
+            return statistics.mean(sum(x[key] for x in r["sections"]) for r in rs)
+        he, ht, hd = (mean_tot(hv, k) for k in ("energy_j", "time_s", "distance_m"))
+        me, mt, md = (mean_tot(mv, k) for k in ("energy_j", "time_s", "distance_m"))
+        lines.append(f"| {v} | {he:.0f}, {ht:.1f}, {hd:.1f} | {me:.0f}, {mt:.1f}, {md:.1f} | {100 * (me - he) / he:+.1f} % |")
+    lines += ["", "They are not the same experiment, and differ by more than a few percent where the routes differ: "
+              "`mission_bench` hands the planner the scenario's waypoint polyline as its global plan (the paper's "
+              "route, round every corner of the aisles) and plans on its own local grid (static map, lidar, no costmap "
+              "layers), in lockstep with the simulator; here navfn plans from the costmaps (cutting across where the "
+              "map allows, so the distances above differ), costmap_2d marks and clears, the goals are move_base "
+              "actions (a via point is a new goal, replanned) and move_base's control loop runs with its own timing "
+              "(command sync bounds it). The distances show how much of the difference is the route.", ""]
     return lines
 
 
@@ -312,20 +352,27 @@ def markdown(worlds: dict[str, list[dict]], args, machine: str, floors: dict[str
                 why = r["failure"] or "; ".join(f"{s['section']}: {s['reason']}" for s in r["sections"] if s["reason"])
                 lines.append(f"- {r['variant']} seed {r['seed']}: {why or 'a collision'}")
         # Savings paired by seed: vs the better dwa configuration (lower mean energy), and vs E0.
-        dwas = [v for v in DWA_VARIANTS if summary[world].get(v, {}).get("energy_j")]
-        best_dwa = min(dwas, key=lambda v: summary[world][v]["energy_j"]) if dwas else None
-        lines += ["", "Savings paired by seed (+ = less than the baseline; only seeds where both runs are clean):", "",
-                  "| variant | vs " + (best_dwa or "dwa") + ": energy | time | vs E0: energy | time |", "|---|---|---|---|---|"]
+        # The better dwa_local_planner configuration: the one that drove more sections clean, then the
+        # one with less energy per clean section.
+        def dwa_score(v: str) -> tuple:
+            secs = [x for r in recs if r["variant"] == v for x in r["sections"] if x["success"] and x["collisions"] == 0]
+            return (-len(secs), statistics.mean(x["energy_j"] for x in secs) if secs else float("inf"))
+        dwas = [v for v in DWA_VARIANTS if v in variants]
+        best_dwa = min(dwas, key=dwa_score) if dwas else None
+        lines += ["", "Savings paired by seed (+ = less than the baseline), over the sections both runs of a seed drove "
+                  "clean (reached, no collision); how many sections that is, of all:", "",
+                  "| variant | vs " + (best_dwa or "dwa") + ": energy | time | sections | vs E0: energy | time | sections |",
+                  "|---|---|---|---|---|---|---|"]
         for v in variants:
             if v in DWA_VARIANTS:
                 continue
             cells = []
             for base in (best_dwa, "E0"):
                 if base is None or base == v or base not in variants:
-                    cells += ["–", "–"]
+                    cells += ["–", "–", "–"]
                     continue
-                e, t = paired(recs, base, v, n_sections)
-                cells += [fmt_ms(e, 1) + " %" if e else "–", fmt_ms(t, 1) + " %" if t else "–"]
+                e, t, matched, total = paired(recs, base, v, n_sections)
+                cells += [fmt_ms(e, 1) + " %" if e else "–", fmt_ms(t, 1) + " %" if t else "–", f"{matched}/{total}"]
             lines.append(f"| {v} | " + " | ".join(cells) + " |")
         summary[world]["best_dwa"] = best_dwa
         # Per section: mean energy and time of the clean sections.
@@ -347,6 +394,7 @@ def markdown(worlds: dict[str, list[dict]], args, machine: str, floors: dict[str
         lines.append("")
         if floors and world in floors:
             lines += floor_lines(world, recs, floors[world], best_dwa, variants, args.out_dir)
+        lines += headless_lines(world, recs, ROOT / "report")
         if data and world in data:
             sys.path.insert(0, str(ROOT / "scripts"))
             import mission_report  # noqa: E402
@@ -414,6 +462,8 @@ def main() -> int:
     ap.add_argument("-j", "--jobs", type=int, default=1, help="runs at once, each with its own ROS master (default 1)")
     ap.add_argument("--port", type=int, default=11600, help="first ROS master port (default 11600)")
     ap.add_argument("--out-dir", type=pathlib.Path, default=ROOT / "report")
+    ap.add_argument("--from-json", type=pathlib.Path, default=None,
+                    help="write the report again from a movebase.json of earlier runs (no new runs)")
     ap.add_argument("--variant", action="append", default=[], metavar="NAME=PLANNER:YAML",
                     help="an extra variant: NAME=energy:{EnergyDWAPlannerROS: {path_distance_bias: 16}} "
                          "(planner energy or dwa, then the overrides as flow YAML); may repeat; add NAME to --variants")
@@ -463,8 +513,14 @@ def main() -> int:
         finally:
             free_ports.append(job["port"])
 
+    if args.from_json:
+        old = json.loads(args.from_json.read_text())
+        jobs, pool_jobs = [], []
+        results = [r for r in old["runs"] if r["world"] in worlds and r["variant"] in variants]
+    else:
+        pool_jobs = jobs
     with ThreadPoolExecutor(max_workers=args.jobs) as pool:
-        for i, rec in enumerate(pool.map(go, jobs), 1):
+        for i, rec in enumerate(pool.map(go, pool_jobs), 1):
             results.append(rec)
             _, n = route_length(rec["world"])
             t = totals(rec)
@@ -505,7 +561,7 @@ def main() -> int:
     (args.out_dir / "movebase.json").write_text(json.dumps(
         {"worlds": worlds, "variants": variants, "repeat": args.repeat, "seed": args.seed, "noise": args.noise,
          "realtime_factor": args.realtime_factor, "machine": machine(), "wall_s": wall, "summary": summary,
-         "runs": [{k: v for k, v in r.items() if k != "trace"} for r in results]}, indent=1))
+         "runs": results}, indent=1))
     try:
         paths_figure(by_world, args.out_dir / "movebase_paths.png")
     except Exception as err:  # a figure must not lose the measured tables
