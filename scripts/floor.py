@@ -7,6 +7,11 @@ avoidable energy a variant avoids relative to a baseline,
 
 (1 = the variant reaches the floor, 0 = no better than the baseline, < 0 = worse).
 
+When energy_floor ran with --drive, each profile also has what the ODE simulator measured driving it
+("driven"): the table adds the floor driven in the simulator and, where that drive was clean (no
+collision, goal reached), the share against it (the part of the avoidable energy that is not the
+model-vs-simulator gap); the plane a hollow star for it.
+
 Other report scripts import it (scripts/mission_report.py does). As a command it prints the per
 section table for a mission_bench JSON and writes the energy-time figure:
 
@@ -44,8 +49,8 @@ def floor_path(world: str, report_dir: pathlib.Path = ROOT / "report") -> pathli
 
 
 def load_floor(path: pathlib.Path) -> dict:
-    """energy_floor's JSON: {world, limits, sections: [{section, floor: {energy_j, time_s, length_m, path},
-    least_time: {...}, load, ...}], totals}."""
+    """energy_floor's JSON: {world, limits, sections: [{section, floor: {energy_j, time_s, length_m, path,
+    driven (with --drive)}, least_time: {...}, load, ...}], totals: {..., driven (with --drive)}}."""
     with open(path) as f:
         data = json.load(f)
     if data.get("tool") != "energy_floor" or "sections" not in data:
@@ -65,6 +70,28 @@ def floor_point(section: Mapping) -> Point:
 def least_time_point(section: Mapping) -> Point:
     """(time, energy) of the least-time profile."""
     return section["least_time"]["time_s"], section["least_time"]["energy_j"]
+
+
+def driven(section: Mapping, profile: str = "floor") -> dict | None:
+    """What the simulator measured driving the section's `profile` ('floor' or 'least_time'):
+    {energy_j, time_s, ok, tracking: {...}, collisions, ...}, or None when energy_floor ran without --drive."""
+    return section[profile].get("driven")
+
+
+def driven_clean(d: Mapping) -> bool:
+    """The drive completed without collision and ended within the goal tolerance."""
+    return bool(d["ok"] and d["tracking"]["within_goal_tolerance"])
+
+
+def driven_floor_point(section: Mapping) -> Point | None:
+    """(time, energy) of the floor driven in the simulator, None when not driven."""
+    d = driven(section)
+    return None if d is None else (d["time_s"], d["energy_j"])
+
+
+def has_driven(floor: Mapping) -> bool:
+    """Every section's floor was driven in the simulator (energy_floor --drive)."""
+    return bool(floor["sections"]) and all(driven(s) is not None for s in floor["sections"])
 
 
 def totals_points(floor: Mapping, names: Sequence[str] | None = None) -> tuple[Point, Point]:
@@ -113,7 +140,13 @@ def plot_energy_time(out: pathlib.Path, floor: Mapping, runs: Mapping[str, Mappi
         for v, pts in series.items():
             if pts:
                 ax.scatter([p[0] for p in pts], [p[1] for p in pts], s=22, color=COLOURS.get(v), label=v, zorder=3)
-        ax.scatter([fp[0]], [fp[1]], marker="*", s=160, color="black", label="floor (least energy)", zorder=4)
+        ax.scatter([fp[0]], [fp[1]], marker="*", s=160, color="black", label="floor (model)", zorder=4)
+        if has_driven(floor):
+            dp = ((sum(s["floor"]["driven"]["time_s"] for s in floor["sections"]),
+                   sum(s["floor"]["driven"]["energy_j"] for s in floor["sections"])) if name == "all"
+                  else driven_floor_point(by_name[name]))
+            ax.scatter([dp[0]], [dp[1]], marker="*", s=160, facecolors="none", edgecolors="black",
+                       label="floor driven in the simulator", zorder=4)
         ax.scatter([lp[0]], [lp[1]], marker="D", s=40, facecolors="none", edgecolors="black",
                    label="least time", zorder=4)
         ax.set_title(name if name == "all" else f"section {name}", fontsize=9)
@@ -205,9 +238,13 @@ def share_table(floor: Mapping, mission: Mapping, baseline: str = "E0", variant:
     clean runs, and the share of the avoidable energy the variant avoids."""
     per, _ = mission_points(mission)
     fl = sections_by_name(floor)
+    drv = has_driven(floor)
     lines = [f"| section | floor J (s, m) | least time s (J) | {baseline} J (s) | {variant} J (s) | avoidable in {baseline} | "
-             f"share of avoidable energy {variant} avoids |", "|---|---|---|---|---|---|---|"]
+             f"share of avoidable energy {variant} avoids |" +
+             (f" floor driven in the simulator J (s) | share {variant} avoids, against the driven floor |" if drv else ""),
+             "|---|---|---|---|---|---|---|" + ("---|---|" if drv else "")]
     sums = [0.0] * 8
+    d_sum, d_clean = 0.0, True  # a drive that collided or missed the goal gives no share
     complete = True
     for name, s in fl.items():
         e_f = s["floor"]["energy_j"]
@@ -218,15 +255,26 @@ def share_table(floor: Mapping, mission: Mapping, baseline: str = "E0", variant:
         row = (e_f, s["floor"]["time_s"], s["floor"]["length_m"], s["least_time"]["time_s"], s["least_time"]["energy_j"],
                e_b, e_v, t_b + t_v)
         sums = [a + x for a, x in zip(sums, row)]
+        cells = ""
+        if drv:
+            d = driven(s)
+            d_sum += d["energy_j"]
+            clean = driven_clean(d)
+            d_clean = d_clean and clean
+            cells = (f" {d['energy_j']:.0f}{'' if clean else ' ⚠'} ({d['time_s']:.1f}) | "
+                     f"{pct(avoided_share(e_b, e_v, d['energy_j'])) if clean else '– (not clean)'} |")
         lines.append(f"| {name} | {e_f:.0f} ({s['floor']['time_s']:.1f} s, {s['floor']['length_m']:.1f} m) | "
                      f"{s['least_time']['time_s']:.1f} ({s['least_time']['energy_j']:.0f} J) | {fmt(e_b, 0)} ({fmt(t_b, 1)}) | "
-                     f"{fmt(e_v, 0)} ({fmt(t_v, 1)}) | {pct(avoidable_fraction(e_b, e_f))} | {pct(avoided_share(e_b, e_v, e_f))} |")
+                     f"{fmt(e_v, 0)} ({fmt(t_v, 1)}) | {pct(avoidable_fraction(e_b, e_f))} | {pct(avoided_share(e_b, e_v, e_f))} |"
+                     + cells)
     if complete and len(fl) > 1:
         t_b = sum(mean([p[0] for p in per[baseline][n]]) for n in fl)
         t_v = sum(mean([p[0] for p in per[variant][n]]) for n in fl)
         lines.append(f"| all | {sums[0]:.0f} ({sums[1]:.1f} s, {sums[2]:.1f} m) | {sums[3]:.1f} ({sums[4]:.0f} J) | "
                      f"{sums[5]:.0f} ({t_b:.1f}) | {sums[6]:.0f} ({t_v:.1f}) | {pct(avoidable_fraction(sums[5], sums[0]))} | "
-                     f"{pct(avoided_share(sums[5], sums[6], sums[0]))} |")
+                     f"{pct(avoided_share(sums[5], sums[6], sums[0]))} |" +
+                     (f" {d_sum:.0f} ({sum(driven(s)['time_s'] for s in fl.values()):.1f}) | "
+                      f"{pct(avoided_share(sums[5], sums[6], d_sum)) if d_clean else '– (not all clean)'} |" if drv else ""))
     return lines
 
 
@@ -257,9 +305,26 @@ def main() -> int:
         runs, totals = mission_points(mission)
     else:
         for s in floor["sections"]:
-            print(f"{s['section']}: floor {s['floor']['energy_j']:.0f} J {s['floor']['time_s']:.1f} s "
-                  f"{s['floor']['length_m']:.2f} m; least time {s['least_time']['time_s']:.1f} s "
-                  f"{s['least_time']['energy_j']:.0f} J")
+            line = (f"{s['section']}: floor (model) {s['floor']['energy_j']:.0f} J {s['floor']['time_s']:.1f} s "
+                    f"{s['floor']['length_m']:.2f} m; least time (model) {s['least_time']['time_s']:.1f} s "
+                    f"{s['least_time']['energy_j']:.0f} J")
+            for prof, label in (("floor", "floor"), ("least_time", "least time")):
+                d = driven(s, prof)
+                if d is not None:
+                    tr = d["tracking"]
+                    line += (f"\n    {label} driven in the simulator: {d['energy_j']:.0f} J {d['time_s']:.1f} s "
+                             f"({d['ratio_to_model']:.3f} x the model), {d['collisions']} collision(s), lateral max "
+                             f"{100 * tr['lateral_max_m']:.1f} cm, end {tr['goal_distance_m']:.3f} m from the goal"
+                             f"{'' if driven_clean(d) else ' ⚠ ' + d['reason']}")
+            print(line)
+        t = floor["totals"]
+        print(f"all: floor (model) {t['floor_energy_j']:.0f} J {t['floor_time_s']:.1f} s; least time (model) "
+              f"{t['least_time_s']:.1f} s {t['least_time_energy_j']:.0f} J")
+        if "driven" in t:
+            d = t["driven"]
+            print(f"all, driven in the simulator ({d['sections']} sections): floor {d['floor_energy_j']:.0f} J "
+                  f"{d['floor_time_s']:.1f} s ({d['floor_ratio']:.3f} x the model); least time {d['least_time_energy_j']:.0f} J "
+                  f"{d['least_time_s']:.1f} s ({d['least_time_ratio']:.3f} x){'' if d['all_ok'] else ' ⚠ not all clean'}")
     if args.out:
         plot_energy_time(args.out, floor, runs, f"{floor['world']}: energy-time plane", totals)
         print(f"wrote {args.out}")

@@ -558,7 +558,11 @@ def floor_section(stem: pathlib.Path, data: dict, with_figure: bool) -> str:
              "models, within the planner's limits. E0, E: mean over the clean runs. Avoidable in E0: "
              "(E0 − floor) / E0. Share E avoids: (E0 − E) / (E0 − floor), 100 % at the floor. The floor is the energy of "
              "a feasible trajectory found on finite grids (see the floor's report for its convergence), and it knows "
-             "the unexpected obstacles from the start.", ""]
+             "the unexpected obstacles from the start." +
+             (" Floor driven in the simulator: the floor's trajectory tracked through the same simulator "
+              "(`energy_floor --drive`), so E − driven floor is the part of E's gap that is not the model-vs-simulator "
+              "gap; ⚠: that drive touched a wall or obstacle or missed the goal (the floor's report says which), so it "
+              "gives no share." if energy_floor.has_driven(fl) else ""), ""]
     lines += energy_floor.share_table(fl, data, "E0", "E")
     if with_figure:
         per, tot = energy_floor.mission_points(data)

@@ -10,7 +10,7 @@ set -euo pipefail
 source "$(dirname "$0")/env.sh"
 variants="${MISSION_VARIANTS:-E0,E,E-nominal,E-oracle,E-mlp}"
 mkdir -p "$EDWA_ROOT/report"
-"$WS/devel/lib/$PKG/energy_floor" --world warehouse --out-dir "$EDWA_ROOT/report" 2>"$EDWA_ROOT/report/floor_warehouse_progress.log"
+"$WS/devel/lib/$PKG/energy_floor" --world warehouse --drive --out-dir "$EDWA_ROOT/report" 2>"$EDWA_ROOT/report/floor_warehouse_progress.log"
 "$PYTHON" "$EDWA_ROOT/scripts/floor.py" --floor "$EDWA_ROOT/report/floor_warehouse.json" --paths "$EDWA_ROOT/report/floor_warehouse_paths.png"
 "$WS/devel/lib/$PKG/mission_bench" --variants "$variants" --out-dir "$EDWA_ROOT/report" 2>"$EDWA_ROOT/report/mission_progress.log"
 "$PYTHON" "$EDWA_ROOT/scripts/mission_report.py" --stem "$EDWA_ROOT/report/mission"

@@ -13,6 +13,14 @@
 //
 // Not a strict lower bound: each figure is the energy of a feasible trajectory of the model found
 // on finite grids; --convergence refines the grids and reports how much lower it gets.
+//
+// --drive also drives each section's floor and least-time trajectories in the ODE simulator
+// (floor/floor_drive.hpp: set up as MissionRunner sets a section up, a tracking controller at the
+// planners' 20 Hz) and reports what the simulator measures beside the model's figures: how much of
+// the floor a vehicle in the simulator can reach at all. --footprint-padding M keeps the floor's
+// paths M from the body instead of planner.yaml's footprint_padding (floor_<world>_padding<CM>cm.*):
+// the simulator's wheel contact spheres reach 0.10 m beyond the body's sides, and 0.10 lets
+// --drive drive the floor without touching the walls.
 #include <chrono>
 #include <cmath>
 #include <cstdio>
@@ -27,7 +35,10 @@
 #include "energy_dwa_local_planner/common/text_file.hpp"
 #include "energy_dwa_local_planner/common/tool_main.hpp"
 #include "energy_dwa_local_planner/floor/energy_floor.hpp"
+#include "energy_dwa_local_planner/floor/floor_drive.hpp"
+#include "energy_dwa_local_planner/mission/mission_report.hpp"
 #include "energy_dwa_local_planner/mission/mission_runner.hpp"
+#include "energy_dwa_local_planner/sim/sim_params.hpp"
 
 namespace edwa {
 namespace {
@@ -36,10 +47,11 @@ void usage() {
   std::cout <<
       "usage: energy_floor [--world warehouse|lab|obstacle|corridor|PATH] [--section NAME[,NAME...]] [--config-dir DIR]\n"
       "                    [--out-dir DIR] [--route waypoints|free] [--gate-radius M] [--lattice-scale F]\n"
-      "                    [--profile-scale F] [--convergence all|NAME[,NAME...]]\n"
+      "                    [--profile-scale F] [--convergence all|NAME[,NAME...]] [--drive] [--seed N]\n"
+      "                    [--footprint-padding M]\n"
       "  --world          the world (a folder of worlds/ or a scenario.yaml; default warehouse)\n"
       "  --section        only these sections (default: all)\n"
-      "  --config-dir     read DIR/sgv.yaml and DIR/planner.yaml (default: the package's config/)\n"
+      "  --config-dir     read DIR/sgv.yaml, DIR/planner.yaml and DIR/sim.yaml (default: the package's config/)\n"
       "  --out-dir        where floor_<world>.{json,md} go (floor_<world>_free.* with --route free; default: the\n"
       "                   package's report/)\n"
       "  --route          waypoints (default): pass every waypoint of the section's global path within the gate\n"
@@ -49,7 +61,14 @@ void usage() {
       "  --profile-scale  the speed profile's sample step and speed step times F (default 1)\n"
       "  --convergence    also re-solve these sections (all: every one) with the profile refined 2x and 4x on the\n"
       "                   same paths, and with the lattice refined 2x (slower: 5-20x the section's default run, and\n"
-      "                   up to ~1.5 GB on a lab loop), and report the change\n";
+      "                   up to ~1.5 GB on a lab loop), and report the change\n"
+      "  --drive          also drive each section's floor and least-time trajectories in the ODE simulator (set up\n"
+      "                   as mission_bench sets a section up, tracked at 20 Hz) and report what it measures beside\n"
+      "                   the model's figures\n"
+      "  --seed           the simulator's seed for --drive (default 1, as mission_bench)\n"
+      "  --footprint-padding  the floor's paths keep this padding round the body instead of planner.yaml's\n"
+      "                   footprint_padding; writes floor_<world>_padding<CM>cm.* (the simulator's wheel contact spheres\n"
+      "                   reach 0.10 m beyond the body's sides: 0.10 lets --drive drive the floor clear of the walls)\n";
 }
 
 struct Refinement {
@@ -80,7 +99,26 @@ void writePath(JsonWriter& js, const FloorProfile& p) {
   js.endArray();
 }
 
-void writeProfile(JsonWriter& js, const std::string& name, const FloorProfile& p, bool with_path) {
+// What the simulator measured driving a profile (FloorDriver), in the profile's object.
+void writeDriven(JsonWriter& js, const FloorDrive& d) {
+  js.key("driven").beginObject()
+      .field("ok", d.ok).field("reason", d.reason)
+      .field("energy_j", d.energy_j).field("time_s", d.time_s).field("distance_m", d.distance_m)
+      .field("ratio_to_model", d.ratio()).field("settle_s", d.settle_s)
+      .key("tracking").beginObject()
+      .field("lateral_max_m", d.lateral_max_m).field("lateral_rms_m", d.lateral_rms_m)
+      .field("along_max_m", d.along_max_m).field("heading_max_rad", d.heading_max_rad)
+      .field("end_offset_m", d.end_offset_m).field("goal_distance_m", d.goal_distance_m)
+      .field("goal_yaw_error_rad", d.goal_yaw_error_rad).field("within_goal_tolerance", d.within_goal_tolerance)
+      .endObject()
+      .field("collisions", d.collisions);
+  js.key("breakdown");
+  writeEnergyBreakdown(js, d.breakdown);
+  js.field("wall_s", d.wall_s).endObject();
+}
+
+void writeProfile(JsonWriter& js, const std::string& name, const FloorProfile& p, bool with_path,
+                  const FloorDrive* driven = nullptr) {
   js.key(name).beginObject()
       .field("energy_j", p.energy_j)
       .field("time_s", p.time_s)
@@ -92,6 +130,7 @@ void writeProfile(JsonWriter& js, const std::string& name, const FloorProfile& p
       .field("max_torque_nm", p.profile.max_torque_nm)
       .field("path_from", p.path_from)
       .field("objective", toString(p.objective));
+  if (driven) writeDriven(js, *driven);
   if (with_path) writePath(js, p);
   js.endObject();
 }
@@ -120,6 +159,9 @@ int run(int argc, char** argv) {
   opt.gate_radius_m = MissionOptions{}.via_handover_m;
   double lattice_scale = 1.0, profile_scale = 1.0;
   std::string convergence;  // sections to refine: '', 'all' or a comma list
+  bool drive = false;
+  FloorDriveOptions drive_opt;
+  double padding_m = NAN;  // --footprint-padding: NaN keeps planner.yaml's
   for (int i = 1; i < argc; ++i) {
     const std::string a = argv[i];
     const auto next = [&]() -> std::string {
@@ -141,6 +183,16 @@ int run(int argc, char** argv) {
     else if (a == "--lattice-scale") lattice_scale = number(next());
     else if (a == "--profile-scale") profile_scale = number(next());
     else if (a == "--convergence") convergence = next();
+    else if (a == "--drive") drive = true;
+    else if (a == "--footprint-padding") {
+      padding_m = number(next());
+      requireInRange(padding_m, 0.0, 0.5, "--footprint-padding");
+    }
+    else if (a == "--seed") {
+      const double seed = number(next());
+      if (!(seed >= 0 && seed == std::floor(seed) && seed < 9.0e15)) throw InvalidInput(a, formatNumber(seed), "a whole number >= 0");
+      drive_opt.seed = static_cast<std::uint64_t>(seed);
+    }
     else if (a == "-h" || a == "--help") return usage(), 0;
     else throw InvalidInput("argument", "'" + a + "'", "one of the options of --help");
   }
@@ -149,9 +201,14 @@ int run(int argc, char** argv) {
   opt.lattice = opt.lattice.scaled(lattice_scale);
   opt = scaledProfile(opt, profile_scale);
   const SgvConfig sgv = loadSgvConfig(config_dir.empty() ? defaultSgvConfigPath() : config_dir + "/sgv.yaml");
-  const PlannerParams planner = loadPlannerParams(config_dir.empty() ? defaultPlannerConfigPath() : config_dir + "/planner.yaml");
+  PlannerParams planner = loadPlannerParams(config_dir.empty() ? defaultPlannerConfigPath() : config_dir + "/planner.yaml");
+  if (!std::isnan(padding_m)) planner.footprint_padding = padding_m;
   const Scenario sc = loadScenario(scenarioPath(world), sgv);
   const EnergyFloor floor(sgv, planner, sc, opt);
+  std::unique_ptr<FloorDriver> driver;
+  if (drive)
+    driver = std::make_unique<FloorDriver>(
+        sgv, loadSimParams(config_dir.empty() ? defaultSimConfigPath() : config_dir + "/sim.yaml"), planner, sc, drive_opt);
 
   std::vector<std::size_t> chosen;
   if (only.empty()) {
@@ -171,6 +228,11 @@ int run(int argc, char** argv) {
   const auto wall0 = std::chrono::steady_clock::now();
   std::vector<SectionFloor> results;
   std::vector<std::vector<Refinement>> refinements;
+  struct Driven {
+    bool done = false;
+    FloorDrive floor, least_time;
+  };
+  std::vector<Driven> driven;
   for (std::size_t n = 0; n < chosen.size(); ++n) {
     const std::size_t k = chosen[n];
     std::fprintf(stderr, "[%zu/%zu] %s section %s (%s -> %s)\n", n + 1, chosen.size(), sc.name.c_str(),
@@ -181,6 +243,21 @@ int run(int argc, char** argv) {
                 r.floor.length_m > 0 ? r.floor.energy_j / r.floor.length_m : 0.0, r.least_time.time_s,
                 r.least_time.energy_j, r.wall_s, r.ok ? "" : ": FAILED: ", r.reason.c_str());
     std::fflush(stdout);
+    Driven dr;
+    if (driver && r.ok) {
+      dr.done = true;
+      dr.floor = driver->drive(k, r.floor);
+      dr.least_time = driver->drive(k, r.least_time);
+      for (const FloorDrive* d : {&dr.floor, &dr.least_time})
+        std::printf("    driven in the simulator (%s): %7.0f J %6.1f s %6.2f m, %.3f x the model's %.0f J | lateral max %.1f cm, "
+                    "RMS %.1f cm | end %.3f m from the goal%s | %.1f s wall%s%s\n",
+                    d == &dr.floor ? "floor" : "least time", d->energy_j, d->time_s, d->distance_m, d->ratio(),
+                    d->model_energy_j, 100 * d->lateral_max_m, 100 * d->lateral_rms_m, d->goal_distance_m,
+                    d->within_goal_tolerance ? "" : " (OUTSIDE the tolerance)", d->wall_s, d->reason.empty() ? "" : ": ",
+                    d->reason.c_str());
+      std::fflush(stdout);
+    }
+    driven.push_back(dr);
     std::vector<Refinement> ref;
     const bool refine = convergence == "all" || ("," + convergence + ",").find("," + r.name + ",") != std::string::npos;
     if (refine && r.ok) {
@@ -255,6 +332,11 @@ int run(int argc, char** argv) {
       .endObject()
       .key("sections").beginArray();
   double tot_e = 0, tot_t = 0, tot_l = 0, tot_lt = 0, tot_lte = 0;
+  // Driven in the simulator (--drive): the floor's and the least-time trajectories, over the sections driven.
+  double dr_e = 0, dr_t = 0, dr_m = 0, dr_model = 0, dr_model_t = 0, dlt_e = 0, dlt_t = 0, dlt_model = 0, dlt_model_t = 0;
+  double dr_wall = 0;
+  bool dr_ok = true;
+  std::size_t dr_n = 0;
   bool all_ok = true;
   for (std::size_t n = 0; n < results.size(); ++n) {
     const SectionFloor& r = results[n];
@@ -273,8 +355,16 @@ int run(int argc, char** argv) {
         .field("inertia_com_kgm2", r.load.inertial.inertia_com_kgm2)
         .endObject()
         .field("cruise_j_per_m", r.cruise_j_per_m);
-    writeProfile(js, "floor", r.floor, true);
-    writeProfile(js, "least_time", r.least_time, true);
+    const Driven& dr = driven[n];
+    writeProfile(js, "floor", r.floor, true, dr.done ? &dr.floor : nullptr);
+    writeProfile(js, "least_time", r.least_time, true, dr.done ? &dr.least_time : nullptr);
+    if (dr.done) {
+      dr_e += dr.floor.energy_j, dr_t += dr.floor.time_s, dr_m += dr.floor.distance_m, dr_model += r.floor.energy_j, dr_model_t += r.floor.time_s;
+      dlt_e += dr.least_time.energy_j, dlt_t += dr.least_time.time_s, dlt_model += r.least_time.energy_j, dlt_model_t += r.least_time.time_s;
+      dr_wall += dr.floor.wall_s + dr.least_time.wall_s;
+      dr_ok = dr_ok && dr.floor.ok && dr.floor.within_goal_tolerance && dr.least_time.ok && dr.least_time.within_goal_tolerance;
+      ++dr_n;
+    }
     js.key("search").beginObject();
     writeSearch(js, "energy", r.energy_search);
     writeSearch(js, "time", r.time_search);
@@ -284,15 +374,27 @@ int run(int argc, char** argv) {
   js.endArray()
       .key("totals").beginObject()
       .field("all_ok", all_ok).field("floor_energy_j", tot_e).field("floor_time_s", tot_t).field("floor_length_m", tot_l)
-      .field("least_time_s", tot_lt).field("least_time_energy_j", tot_lte)
-      .endObject()
+      .field("least_time_s", tot_lt).field("least_time_energy_j", tot_lte);
+  if (dr_n > 0) {
+    js.key("driven").beginObject()
+        .field("sections", static_cast<std::uint64_t>(dr_n))
+        .field("all_ok", dr_ok)
+        .field("floor_energy_j", dr_e).field("floor_time_s", dr_t).field("floor_distance_m", dr_m)
+        .field("floor_model_energy_j", dr_model).field("floor_model_time_s", dr_model_t).field("floor_ratio", dr_model > 0 ? dr_e / dr_model : NAN)
+        .field("least_time_energy_j", dlt_e).field("least_time_s", dlt_t)
+        .field("least_time_model_energy_j", dlt_model).field("least_time_model_time_s", dlt_model_t).field("least_time_ratio", dlt_model > 0 ? dlt_e / dlt_model : NAN)
+        .field("wall_s", dr_wall)
+        .endObject();
+  }
+  js.endObject()
       .field("floor_wall_s", floor_wall)
       .field("wall_s", wall)
       .field("hardware_threads", static_cast<int>(std::thread::hardware_concurrency()))
       .endObject();
   // The free route's floor (what a global planner that sees only the goals may take) has its own
   // file beside the route's.
-  const std::string stem = out_dir + "/floor_" + sc.name + (opt.route == RouteConstraint::kFree ? "_free" : "");
+  const std::string stem = out_dir + "/floor_" + sc.name + (opt.route == RouteConstraint::kFree ? "_free" : "") +
+                           (std::isnan(padding_m) ? "" : "_padding" + formatNumber(std::round(padding_m * 1000) / 10) + "cm");
   writeTextFile(stem + ".json", js.text(), "--out-dir");
 
   // --- Markdown
@@ -312,18 +414,27 @@ int run(int argc, char** argv) {
      << toString(sgv.power_model) << "` (idle " << sgv.motor.idle_power_w << " W per motor, regeneration "
      << sgv.motor.regen_efficiency << "); footprint " << num(fp.length_m, 2) << " × " << num(fp.width_m, 2)
      << " m (body + footprint_padding " << planner.footprint_padding << " m).\n\n"
-     << "| section | from → to | mass kg | CoM_g x, y cm | floor J | floor s | floor m | floor J/m | cruise J/m | "
-        "least time s | its J | stops, turns on the spot | wall s |\n"
-     << "|---|---|---|---|---|---|---|---|---|---|---|---|---|\n";
-  for (const SectionFloor& r : results) {
+     << "| section | from → to | mass kg | CoM_g x, y cm | floor J" << (dr_n > 0 ? " (model)" : "") << " | "
+     << (dr_n > 0 ? "floor driven in the simulator J | driven / model | " : "")
+     << "floor s | floor m | floor J/m | cruise J/m | least time s | its J | stops, turns on the spot | wall s |\n"
+     << "|---|---|---|---|---|" << (dr_n > 0 ? "---|---|" : "") << "---|---|---|---|---|---|---|---|\n";
+  const auto drivenCells = [&](const Driven& d, double model_j) -> std::string {
+    if (dr_n == 0) return "";
+    if (!d.done) return "– | – | ";
+    return num(d.floor.energy_j, 0) + (d.floor.ok && d.floor.within_goal_tolerance ? "" : " ⚠") + " | " +
+           num(d.floor.energy_j / model_j, 3) + " | ";
+  };
+  for (std::size_t n = 0; n < results.size(); ++n) {
+    const SectionFloor& r = results[n];
     md << "| " << r.name << (r.ok ? "" : " ⚠") << " | " << r.from << " → " << r.to << " | " << num(r.load.inertial.mass_kg, 1)
        << " | " << num(100 * r.load.inertial.com_x_m, 1) << ", " << num(100 * r.load.inertial.com_y_m, 1) << " | "
-       << num(r.floor.energy_j, 0) << " | " << num(r.floor.time_s, 1) << " | " << num(r.floor.length_m, 2) << " | "
-       << num(r.floor.length_m > 0 ? r.floor.energy_j / r.floor.length_m : NAN, 1) << " | " << num(r.cruise_j_per_m, 1)
+       << num(r.floor.energy_j, 0) << " | " << drivenCells(driven[n], r.floor.energy_j) << num(r.floor.time_s, 1) << " | "
+       << num(r.floor.length_m, 2) << " | " << num(r.floor.length_m > 0 ? r.floor.energy_j / r.floor.length_m : NAN, 1) << " | " << num(r.cruise_j_per_m, 1)
        << " | " << num(r.least_time.time_s, 1) << " | " << num(r.least_time.energy_j, 0) << " | " << r.floor.stops << ", "
        << num(r.floor.turned_on_spot_rad * 180 / M_PI, 0) << "° | " << num(r.wall_s, 1) << " |\n";
   }
-  md << "| all | | | | " << num(tot_e, 0) << " | " << num(tot_t, 1) << " | " << num(tot_l, 2) << " | "
+  md << "| all | | | | " << num(tot_e, 0) << " | "
+     << (dr_n > 0 ? num(dr_e, 0) + " | " + num(dr_model > 0 ? dr_e / dr_model : NAN, 3) + " | " : "") << num(tot_t, 1) << " | " << num(tot_l, 2) << " | "
      << num(tot_l > 0 ? tot_e / tot_l : NAN, 1) << " | | " << num(tot_lt, 1) << " | " << num(tot_lte, 0) << " | | "
      << num(floor_wall, 1) << " |\n\n";
   for (const SectionFloor& r : results)
@@ -351,12 +462,80 @@ int run(int argc, char** argv) {
             "other), and resolution: the floor is the energy of a feasible trajectory of the model on finite grids, "
             "so the model's true minimum is at most this and lower by about what refining still gains "
             "(`energy_floor --convergence`).\n";
+  if (dr_n > 0) {
+    const TrackingGains& G = driver->options().gains;
+    md << "\n## Driven in the simulator\n\n"
+       << "Each section's floor and least-time trajectories driven in the ODE simulator (`energy_floor --drive`, "
+          "floor/floor_drive.hpp): the section set up as mission_bench sets it up for the planners (config/sgv.yaml, "
+          "config/sim.yaml, the map and the section's obstacles; at the section's start at rest with its loads, the "
+          "velocity controller starting from the unloaded vehicle's parameters; noise type "
+       << toString(driver->options().noise) << ", seed " << driver->options().seed
+       << "), the trajectory tracked at " << num(driver->options().controller_frequency_hz, 0)
+       << " Hz from the ground-truth pose by Kanayama's law: the profile's (v, ω) fed forward " << num(G.lead_s * 1000, 0)
+       << " ms ahead, v += " << G.k_along_per_s << " e_x, ω += " << G.k_lateral_per_m2 << " v e_y + "
+       << G.k_heading_per_s << " sin e_θ, clipped to 0 ≤ v ≤ max_vel_x, |ω| ≤ max_vel_theta. A run ends at the first "
+          "control cycle after the profile's end with the vehicle stopped (trans_stopped_vel, theta_stopped_vel) within "
+          "the goal tolerance or within " << num(driver->options().end_offset_m * 100, 0)
+       << " cm of the trajectory's end, or " << num(driver->options().settle_timeout_s, 0)
+       << " s after the profile's end. Energy, time and breakdown are the simulator's (`SgvSimulator::power`, "
+          "`energyBreakdown`); the model's are the floor's. Ratio = driven / model. Lateral: P's distance from the "
+          "path, every 10 ms; along: P behind or ahead of the reference in time; end: P from the section's goal.\n\n"
+       << "| section | trajectory | model J | driven J | ratio | model s | driven s | driven m | lateral max, RMS cm | "
+          "along max cm | end: from goal m, yaw rad | within tolerance | idle J | copper J | drivetrain J | "
+          "rolling J (wheels, casters) | braking J | kinetic J | residual J | wall s |\n"
+       << "|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|\n";
+    for (std::size_t n = 0; n < results.size(); ++n) {
+      if (!driven[n].done) continue;
+      for (const FloorDrive* d : {&driven[n].floor, &driven[n].least_time}) {
+        const EnergyBreakdown& b = d->breakdown;
+        md << "| " << results[n].name << " | " << (d == &driven[n].floor ? "floor" : "least time") << " | "
+           << num(d->model_energy_j, 0) << " | " << num(d->energy_j, 0) << " | " << num(d->ratio(), 3) << " | "
+           << num(d->model_time_s, 1) << " | " << num(d->time_s, 1) << " | " << num(d->distance_m, 2) << " | "
+           << num(100 * d->lateral_max_m, 1) << ", " << num(100 * d->lateral_rms_m, 1) << " | "
+           << num(100 * d->along_max_m, 1) << " | " << num(d->goal_distance_m, 3) << ", " << num(d->goal_yaw_error_rad, 3)
+           << " | " << (d->within_goal_tolerance ? "yes" : "**no**") << (d->ok ? "" : " ⚠") << " | "
+           << num(b.idle_j.sum(), 0) << " | " << num(b.copper_j.sum(), 0) << " | " << num(b.drivetrain_j.sum(), 0) << " | "
+           << num(b.wheel_rolling_j.sum(), 0) << ", " << num(b.caster_rolling_j, 0) << " | " << num(b.braking_j.sum(), 0)
+           << " | " << num(b.kinetic_j, 0) << " | " << num(b.residual_j, 0) << " | " << num(d->wall_s, 1) << " |\n";
+      }
+    }
+    md << "| all | floor | " << num(dr_model, 0) << " | " << num(dr_e, 0) << " | " << num(dr_e / dr_model, 3) << " | "
+       << num(dr_model_t, 1) << " | " << num(dr_t, 1) << " | " << num(dr_m, 2) << " | | | | " << (dr_ok ? "all" : "not all")
+       << " | | | | | | | | " << num(dr_wall, 1) << " |\n"
+       << "| all | least time | " << num(dlt_model, 0) << " | " << num(dlt_e, 0) << " | " << num(dlt_e / dlt_model, 3)
+       << " | " << num(dlt_model_t, 1) << " | " << num(dlt_t, 1) << " | | | | | | | | | | | | | |\n\n";
+    for (std::size_t n = 0; n < results.size(); ++n)
+      for (const FloorDrive* d : {&driven[n].floor, &driven[n].least_time})
+        if (driven[n].done && !d->reason.empty())
+          md << "- ⚠ section " << results[n].name << ", " << (d == &driven[n].floor ? "floor" : "least time") << ": "
+             << d->reason << "\n";
+    if (!dr_ok)
+      md << "\nA collision here is most likely a wheel: the simulator's driven wheels touch the ground as spheres of the "
+            "wheel's radius (0.10 m) centred on the body's sides (half_track 0.38 m), and those spheres also collide with "
+            "walls and obstacles, so the vehicle reaches about 0.10 m beyond its body's sides where the floor's footprint "
+            "(footprint_padding " << num(planner.footprint_padding, 2) << " m) reaches " << num(planner.footprint_padding, 2)
+         << " m. A floor path that passes a wall at the footprint's limit touches it while tracked within a centimetre, and "
+            "a contact can pin the vehicle against the wall while the reference runs on (a goal then missed by metres). With "
+            "`--footprint-padding 0.10` the floor's paths keep clear of the spheres (floor_" << sc.name
+         << "_padding10cm.md). The contact's energy is in the driven figure (and in the residual column).\n";
+    md << "\nThe ratio is what the simulator adds to the model on the model's own best trajectory: the wheels' spin "
+          "inertia and the contacts' compliance, the velocity controller's tracking and adaptation, its traction control, "
+          "the sensors' noise. So of a planner's gap to the model's floor (both measured in the simulator), about the "
+          "driven − model part is the simulator's and not the planner's choices: the driven floor is the model's best "
+          "trajectory tracked once, not a bound on what the simulator allows. Where a drive collided, its figure includes "
+          "the contact (the residual column: energy no part of the breakdown accounts for).\n";
+  }
   md << "\n![floor paths](floor_" << sc.name << "_paths.png)\n\n(The figure: `scripts/floor.py --floor floor_" << sc.name
      << ".json --paths floor_" << sc.name << "_paths.png`; the grid convergence: `floor_" << sc.name
      << "_convergence.md`, from `energy_floor --convergence`.)\n";
   writeTextFile(stem + ".md", md.str(), "--out-dir");
   std::printf("all sections: floor %.0f J %.1f s %.1f m | least time %.1f s %.0f J | %.1f s wall; wrote %s.json and %s.md\n",
               tot_e, tot_t, tot_l, tot_lt, tot_lte, wall, stem.c_str(), stem.c_str());
+  if (dr_n > 0)
+    std::printf("driven in the simulator (%zu sections): floor %.0f J %.1f s (%.3f x the model's %.0f J) | least time %.0f J "
+                "%.1f s (%.3f x %.0f J) | %.1f s wall%s\n",
+                dr_n, dr_e, dr_t, dr_e / dr_model, dr_model, dlt_e, dlt_t, dlt_e / dlt_model, dlt_model, dr_wall,
+                dr_ok ? "" : " | NOT ALL clean and within the goal tolerance");
 
   // --- The convergence study, in its own report (a run without it leaves the last one be).
   bool any_ref = false;
