@@ -72,6 +72,10 @@ void nearCallback(void* data, dGeomID a, dGeomID b) {
   if (!isVehicle(kindOf(a))) std::swap(a, b);  // vehicle geom first
   const Kind ka = kindOf(a), kb = kindOf(b);
   if (!isVehicle(ka) || isVehicle(kb) || !dGeomIsEnabled(b)) return;  // absent obstacles are disabled
+  // Wheels and casters are supports: they meet the ground only. The vehicle's outline against walls
+  // and obstacles is its body box (and the loads), the footprint the planners and the floor know; a
+  // wheel's contact sphere reaches r past its axle and would make the SGV 2 (b + r) wide.
+  if (ka != Kind::kBody && kb != Kind::kGround) return;
   dContact contact[kMaxContactsPerPair];
   const int n = dCollide(a, b, kMaxContactsPerPair, &contact[0].geom, sizeof(dContact));
   if (n == 0) return;

@@ -242,6 +242,29 @@ TEST(Simulator, DrivingIntoAWallCountsOneCollision) {
   EXPECT_GT(sim.groundTruth().pose.x_m, box.x_m);
 }
 
+TEST(Simulator, TheBodyNotTheWheelsMeetsObstacles) {
+  // Passing the box 5 cm off the body's side: the wheel's contact sphere (radius r at b = W/2)
+  // would reach 5 cm into the box; only the body box, the planners' footprint, may touch it.
+  const Scenario sc = loadScenario(scenarioPath("obstacle"), cfg());
+  auto map = std::make_shared<const OccupancyMap>(OccupancyMap::load(sc.map_path));
+  std::vector<Obstacle> obstacles = sc.obstacles;
+  obstacles[0].sections = {"a"};
+  const Obstacle& box = obstacles[0];
+  const VehicleSpec& v = cfg().vehicle();
+  ASSERT_GT(v.drive.half_track_m + v.drive.wheel_radius_m, 0.5 * v.body_width_m + 0.05);
+  SgvSimulator sim(cfg(), params(), v, map, obstacles);
+  const double y = box.y_m - 0.5 * box.width_m - 0.5 * v.body_width_m - 0.05;
+  sim.reset({box.x_m - 2.0, y, 0.0});
+  sim.setSection("a");
+  for (int k = 0; k < 12000; ++k) {
+    if (k % 50 == 0) sim.commandVelocity({0.5, 0.0});
+    sim.step();
+  }
+  EXPECT_EQ(sim.collisions().events, 0);
+  EXPECT_GT(sim.groundTruth().pose.x_m, box.x_m + 1.5);
+  EXPECT_NEAR(sim.groundTruth().pose.y_m, y, 0.02);
+}
+
 TEST(Simulator, LidarMeasuresTheDistanceToWallsAndObstacles) {
   const Scenario sc = loadScenario(scenarioPath("obstacle"), cfg());
   auto map = std::make_shared<const OccupancyMap>(OccupancyMap::load(sc.map_path));
