@@ -34,7 +34,8 @@ controller:
     gamma_mass: 200.0              # adaptation rates of θ = [m, m r_x, m r_y, I_P]
     gamma_moment: 20.0
     gamma_inertia: 20.0
-    gamma_friction: 0.5            # and of the per-wheel viscous/Coulomb friction
+    gamma_friction: 0.02           # and of the per-wheel viscous/Coulomb friction: slow, or the viscous
+                                   # terms take up the load's mass on a ramp and overshoot (velocity_controller.hpp)
     traction_mu: 0.6               # traction control: |tau| <= mu N r per wheel, N from the estimated
                                    # load (0 = off); below the tread's 0.8, for weight transfer
   pi:

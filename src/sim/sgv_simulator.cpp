@@ -341,6 +341,7 @@ void SgvSimulator::reset(const Pose2D& pose) {
   true_wheel_angle_ = {};
   odometry_ = {};
   collisions_ = {};
+  peaks_ = {};
   energy_.reset();
   breakdown_ = {};
   breakdown_.itemised = power_model_.kind() == PowerModelKind::kDcMotor;
@@ -413,6 +414,8 @@ bool SgvSimulator::commandVelocity(const BodyVelocity& command) {
   }
   command_ = command;
   command_time_s_ = time_s_;
+  peaks_.command_v_mps = std::max(peaks_.command_v_mps, std::abs(command.v_mps));
+  peaks_.command_omega_rps = std::max(peaks_.command_omega_rps, std::abs(command.omega_rps));
   return true;
 }
 
@@ -465,6 +468,8 @@ void SgvSimulator::readSensors(double dt) {
   p.y_m += u.v_mps * std::sin(mid) * dt;
   p.yaw_rad = wrapAngle(p.yaw_rad + u.omega_rps * dt);
   odometry_.velocity = u;
+  peaks_.odom_v_mps = std::max(peaks_.odom_v_mps, std::abs(u.v_mps));
+  peaks_.odom_omega_rps = std::max(peaks_.odom_omega_rps, std::abs(u.omega_rps));
 }
 
 void SgvSimulator::controlTick(double dt) {
@@ -570,6 +575,9 @@ void SgvSimulator::step() {
     collisions_.last_y_m = o.touch_pos[1];
   }
   collisions_.in_contact = o.touching;
+  const BodyVelocity truth = baseVelocity();
+  peaks_.v_mps = std::max(peaks_.v_mps, std::abs(truth.v_mps));
+  peaks_.omega_rps = std::max(peaks_.omega_rps, std::abs(truth.omega_rps));
   ++steps_;
   time_s_ = steps_ * h;
   checkFinite();

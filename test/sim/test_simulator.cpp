@@ -167,6 +167,34 @@ TEST(Simulator, Fig5ClosedLoopStraightLineNeedsMoreRightTorque) {
   EXPECT_LT(std::abs(sim.groundTruth().pose.yaw_rad), 0.05);
 }
 
+// The velocity loop at the limits with the heaviest load of the worlds it does not know about
+// (table2_sgv with four containers, 74 kg, the controller starting from the unloaded vehicle):
+// ramping to max_vel_x and turning in place at max_vel_theta, the SGV runs past the command by no
+// more than ControllerOvershoot, and settles on it. (With the friction adapting at 0.5, the viscous
+// terms took up the load's mass on the ramp: 0.885 m/s for 0.8.)
+TEST(Simulator, ControllerOvershootAtTheLimitsIsWithinTheTolerance) {
+  for (const BodyVelocity& command : {BodyVelocity{0.8, 0.0}, BodyVelocity{0.0, 1.0}, BodyVelocity{0.8, 0.5}}) {
+    SgvSimulator sim(cfg(), params(), cfg().vehicle("table2_sgv"), nullptr, {});
+    sim.setLoads(containers(0.2, -0.1, 4));
+    sim.run(0.5);
+    sim.resetSpeedPeaks();
+    for (int period = 0; period < 200; ++period) {  // 4 s: the 1 m/s² ramp takes 0.8 s
+      sim.commandVelocity(command);
+      sim.run(0.02);
+    }
+    const SpeedPeaks peaks = sim.speedPeaks();
+    const BodyVelocity u = sim.groundTruth().velocity;
+    std::cout << "  command (" << command.v_mps << ", " << command.omega_rps << "): peak v " << peaks.v_mps << " m/s, omega "
+              << peaks.omega_rps << " rad/s; after 4 s (" << u.v_mps << ", " << u.omega_rps << ")\n";
+    EXPECT_EQ(peaks.command_v_mps, command.v_mps);
+    EXPECT_EQ(peaks.command_omega_rps, command.omega_rps);
+    EXPECT_LE(peaks.v_mps, command.v_mps + ControllerOvershoot::v_mps);
+    EXPECT_LE(peaks.omega_rps, command.omega_rps + ControllerOvershoot::omega_rps);
+    EXPECT_NEAR(u.v_mps, command.v_mps, 0.005);
+    EXPECT_NEAR(u.omega_rps, command.omega_rps, 0.005);
+  }
+}
+
 TEST(Simulator, StaleCommandBringsAControlledStop) {
   SgvSimulator sim(cfg(), params(), cfg().vehicle(), nullptr, {});
   sim.commandVelocity({0.8, 0.0});

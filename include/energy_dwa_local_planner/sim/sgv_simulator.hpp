@@ -31,6 +31,7 @@
 #include "energy_dwa_local_planner/sim/occupancy_map.hpp"
 #include "energy_dwa_local_planner/sim/scenario.hpp"
 #include "energy_dwa_local_planner/sim/sim_params.hpp"
+#include "energy_dwa_local_planner/sim/speed_peaks.hpp"
 #include "energy_dwa_local_planner/sim/velocity_controller.hpp"
 
 namespace edwa {
@@ -122,6 +123,10 @@ class SgvSimulator {
   // turning (definitions in energy/energy_breakdown.hpp). total_j = power().total_energy_j.
   EnergyBreakdown energyBreakdown() const;
   const CollisionReadout& collisions() const { return collisions_; }
+  // max |v|, |ω| of the ground truth, the odometry and the commands since the last
+  // resetSpeedPeaks() or reset().
+  const SpeedPeaks& speedPeaks() const { return peaks_; }
+  void resetSpeedPeaks() { peaks_ = {}; }
   const std::vector<BoxLoad>& loads() const { return loads_; }
   const LoadedVehicle& loadedVehicle() const { return loaded_; }
   WheelPair appliedTorque() const { return applied_torque_; }
@@ -191,6 +196,7 @@ class SgvSimulator {
   WheelPair true_wheel_angle_;
   Odometry odometry_;
   CollisionReadout collisions_;
+  SpeedPeaks peaks_;
   LaserScanData scan_;
   std::uint64_t scan_sequence_ = 0;
   std::uint64_t ignored_commands_ = 0;

@@ -43,7 +43,13 @@ struct AsmcGains {
   double gamma_mass = 200.0;    // adaptation rates for θ = [m, m r_x, m r_y, I_P]
   double gamma_moment = 20.0;
   double gamma_inertia = 20.0;
-  double gamma_friction = 0.5;  // for θ_f
+  // for θ_f. The adaptation goes with the square of the regressor, and θ_f's (the wheel speed
+  // over r: 80 N per N·m·s/rad at 0.8 m/s) is ~80 times the mass's (the acceleration, ~1 m/s²
+  // on a ramp). At 0.5 the viscous terms took up the unknown load's mass during the first ramp
+  // (0.05 → 1.0 N·m·s/rad with 74 kg on board) and pushed the SGV 11 % past the reference when
+  // the ramp ended; at 0.02 the mass takes it, and the overshoot left is the integral's
+  // (ControllerOvershoot in sim/speed_peaks.hpp).
+  double gamma_friction = 0.02;
   double torque_limit_nm = 20.0;
   // Traction control: each wheel's torque stays within traction_mu × its static normal load × r
   // (the drive's load sensing: see setWheelLoad). Without it, hard braking broke a lightly loaded
