@@ -409,7 +409,9 @@ PlanningResult DwaPlanner::plan(const Pose2D& robot, const BodyVelocity& velocit
   }
   out.chosen = best;
   out.cost = best_cost;
-  out.command = {rollouts_.commandV(best), rollouts_.commandW(best)};
+  // The rollouts are in float: a sample at a limit may round past it (0.8f = 0.800000012).
+  out.command = {std::min<double>(rollouts_.commandV(best), params_.maxSpeed()),
+                 std::clamp<double>(rollouts_.commandW(best), -params_.max_vel_theta, params_.max_vel_theta)};
   out.status = PlannerStatus::kFollowing;
   return out;
 }

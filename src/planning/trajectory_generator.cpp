@@ -40,10 +40,13 @@ void TrajectoryGenerator::generate(const Pose2D& pose, const BodyVelocity& u0, R
   out.w0 = static_cast<float>(u0.omega_rps);
   // V_s ∩ V_d: what the acceleration limits reach within one period (use_dwa) or the horizon.
   const double reach = p.use_dwa ? period : p.sim_time;
-  const double v_lo = std::max(p.min_vel_x, u0.v_mps - p.acc_lim_x * reach);
-  const double v_hi = std::max(v_lo, std::min(p.maxSpeed(), u0.v_mps + p.acc_lim_x * reach));
-  const double w_lo = std::max(-p.max_vel_theta, u0.omega_rps - p.acc_lim_theta * reach);
-  const double w_hi = std::max(w_lo, std::min(p.max_vel_theta, u0.omega_rps + p.acc_lim_theta * reach));
+  // No sample lies outside the limits: from a velocity past them (the SGV overshooting, or pushed)
+  // the part of the window within them, else the limit itself, the nearest to what it reaches.
+  const double v_max = p.maxSpeed();
+  const double v_lo = std::max(p.min_vel_x, std::min(v_max, u0.v_mps - p.acc_lim_x * reach));
+  const double v_hi = std::max(v_lo, std::min(v_max, u0.v_mps + p.acc_lim_x * reach));
+  const double w_lo = std::clamp(u0.omega_rps - p.acc_lim_theta * reach, -p.max_vel_theta, p.max_vel_theta);
+  const double w_hi = std::clamp(u0.omega_rps + p.acc_lim_theta * reach, w_lo, p.max_vel_theta);
   double vs[200], ws[400];
   linspace(v_lo, v_hi, p.vx_samples, vs);
   linspace(w_lo, w_hi, p.vth_samples, ws);

@@ -1,3 +1,4 @@
+#include <algorithm>
 #include <cmath>
 #include <cstdlib>
 #include <new>
@@ -446,6 +447,38 @@ TEST(DwaPlanner, AcceleratesAtTheLimitThoughTheMeasuredVelocityLags) {
   }
   ASSERT_GT(t_cruise, 0.0) << "did not command max_vel_x within 3 s";
   EXPECT_LT(t_cruise, 1.5 * p.max_vel_x / p.acc_lim_x);
+}
+
+// Limits are limits (issue 13): an SGV measured faster than max_vel_x and max_vel_theta (the
+// controller overshooting, a push) is sampled only within them, and no command exceeds them, not
+// even by the float rounding of the rollouts.
+TEST(DwaPlanner, CommandsStayWithinTheLimitsWhenTheSgvRunsPastThem) {
+  PlannerParams p = params();
+  p.use_dwa = true;
+  Rollouts r;
+  const double period = 1.0 / p.controller_frequency;
+  TrajectoryGenerator(p).generate({0, 0, 0}, {p.max_vel_x + 0.1, p.max_vel_theta + 0.3}, r);
+  EXPECT_LE(r.v_sample.maxCoeff(), static_cast<float>(p.max_vel_x));
+  EXPECT_LE(r.w_sample.maxCoeff(), static_cast<float>(p.max_vel_theta));
+  // The window the acceleration limits reach in one period lies beyond the limits: the limit is the nearest sample.
+  EXPECT_EQ(r.v_sample.minCoeff(), static_cast<float>(p.max_vel_x));
+  EXPECT_EQ(r.w_sample.minCoeff(), static_cast<float>(p.max_vel_theta));
+  Floor floor(20, 6);
+  DwaPlanner planner(p, cfg().vehicle("table2_sgv"), cfg(), physics());
+  ASSERT_TRUE(planner.setPlan(straightPlan(1.0, 18.0, 3.0), nullptr));
+  Pose2D pose{1.0, 3.0, 0.0};
+  BodyVelocity measured{0.0, 0.0};
+  double peak_v = 0.0, peak_w = 0.0;
+  for (int c = 0; c < 60; ++c) {  // accelerating to cruise, then running 10 % fast
+    const PlanningResult res = planner.computeVelocity(pose, measured, floor);
+    ASSERT_TRUE(res.ok()) << toString(res.status);
+    peak_v = std::max(peak_v, std::abs(res.command.v_mps));
+    peak_w = std::max(peak_w, std::abs(res.command.omega_rps));
+    measured = {std::min(res.command.v_mps + p.acc_lim_x * period, 1.1 * p.max_vel_x), res.command.omega_rps};
+    pose.x_m += measured.v_mps * period;
+  }
+  EXPECT_EQ(peak_v, p.max_vel_x);  // reached, and exactly not beyond
+  EXPECT_LE(peak_w, p.max_vel_theta);
 }
 
 // Braking, noise or a late lidar mark can leave the SGV standing with its padded footprint
