@@ -20,6 +20,12 @@ float64 energy_right_j
 float64 energy_left_j
 EnergyBreakdown breakdown   # where energy_j went over the section (the simulator's ground truth)
 float64 dod_end             # battery depth of discharge at the section's end
+float64 peak_v_mps          # max |v|, |omega| over the section: ground truth (every physics step),
+float64 peak_omega_rps      # odometry, and the commands (sgv/get_ground_truth's peaks)
+float64 peak_odom_v_mps
+float64 peak_odom_omega_rps
+float64 peak_command_v_mps
+float64 peak_command_omega_rps
 int32 collisions
 bool success
 string reason               # why it failed ('' on success)

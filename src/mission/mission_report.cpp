@@ -89,6 +89,15 @@ void MissionReportWriter::add(const MissionResult& m, bool with_trace) {
         .field("energy_left_j", r.energy_left_j)
         .key("breakdown");
     writeEnergyBreakdown(js_, r.breakdown);
+    js_.key("peaks")
+        .beginObject()
+        .field("v_mps", r.peaks.v_mps)
+        .field("omega_rps", r.peaks.omega_rps)
+        .field("odom_v_mps", r.peaks.odom_v_mps)
+        .field("odom_omega_rps", r.peaks.odom_omega_rps)
+        .field("command_v_mps", r.peaks.command_v_mps)
+        .field("command_omega_rps", r.peaks.command_omega_rps)
+        .endObject();
     js_.field("dod_end", r.dod_end)
         .field("collisions", r.collisions)
         .field("success", r.success)

@@ -176,6 +176,7 @@ MissionResult MissionRunner::run(const MissionVariant& variant, std::uint64_t se
     const WheelPair m0 = sim.power().energy_j;
     const EnergyBreakdown b0 = sim.energyBreakdown();
     const int c0 = sim.collisions().events;
+    sim.resetSpeedPeaks();
     const double timeout = options_.section_timeout_factor * r.route_length_m / 0.5 + 20.0;
     Pose2D last = sim.groundTruth().pose;
     std::uint64_t last_scan = sim.scanSequence();
@@ -253,6 +254,7 @@ MissionResult MissionRunner::run(const MissionVariant& variant, std::uint64_t se
       }
     }
     r.time_s = sim.time() - t0;
+    r.peaks = sim.speedPeaks();
     const PowerReadout p = sim.power();
     r.energy_j = p.total_energy_j - e0;
     r.energy_right_j = p.energy_j.right - m0.right, r.energy_left_j = p.energy_j.left - m0.left;

@@ -44,6 +44,8 @@ SectionResult toSectionResult(const energy_dwa_local_planner::MissionSection& m)
   r.energy_left_j = m.energy_left_j;
   r.breakdown = ros_conv::fromMsg(m.breakdown);
   r.dod_end = m.dod_end;
+  r.peaks = {m.peak_v_mps, m.peak_omega_rps, m.peak_odom_v_mps, m.peak_odom_omega_rps, m.peak_command_v_mps,
+             m.peak_command_omega_rps};
   r.collisions = m.collisions;
   r.success = m.success;
   r.reason = m.reason;
@@ -87,8 +89,9 @@ MissionNode::MissionNode(ros::NodeHandle& nh, ros::NodeHandle& pnh) : nh_(nh), p
   result_pub_ = pnh_.advertise<energy_dwa_local_planner::MissionSection>("section_result", 16, true);
 }
 
-bool MissionNode::groundTruth(energy_dwa_local_planner::GetGroundTruth::Response& out) {
+bool MissionNode::groundTruth(energy_dwa_local_planner::GetGroundTruth::Response& out, bool reset_peaks) {
   energy_dwa_local_planner::GetGroundTruth srv;
+  srv.request.reset_peaks = reset_peaks;
   if (!truth_.call(srv)) return false;
   out = srv.response;
   return true;
@@ -119,7 +122,7 @@ energy_dwa_local_planner::MissionSection MissionNode::driveSection(std::size_t k
     return out;
   }
   energy_dwa_local_planner::GetGroundTruth::Response gt0, gt;
-  if (!groundTruth(gt0)) {
+  if (!groundTruth(gt0, true)) {  // the section's peaks start now
     out.reason = "sgv/get_ground_truth failed";
     return out;
   }
@@ -194,6 +197,12 @@ energy_dwa_local_planner::MissionSection MissionNode::driveSection(std::size_t k
   out.energy_j = gt.total_energy_j - gt0.total_energy_j;
   out.breakdown = ros_conv::toMsg(ros_conv::fromMsg(gt.breakdown) - ros_conv::fromMsg(gt0.breakdown));
   out.collisions = gt.collisions - gt0.collisions;
+  out.peak_v_mps = gt.peak_v_mps;
+  out.peak_omega_rps = gt.peak_omega_rps;
+  out.peak_odom_v_mps = gt.peak_odom_v_mps;
+  out.peak_odom_omega_rps = gt.peak_odom_omega_rps;
+  out.peak_command_v_mps = gt.peak_command_v_mps;
+  out.peak_command_omega_rps = gt.peak_command_omega_rps;
   const bool at_goal = std::hypot(gt.pose.x - s.goal.x_m, gt.pose.y - s.goal.y_m) < 0.35;
   if (!done) {
     client.cancelGoal();

@@ -170,7 +170,7 @@ bool SimNode::onReset(std_srvs::Trigger::Request&, std_srvs::Trigger::Response& 
   return true;
 }
 
-bool SimNode::onGroundTruth(energy_dwa_local_planner::GetGroundTruth::Request&,
+bool SimNode::onGroundTruth(energy_dwa_local_planner::GetGroundTruth::Request& req,
                             energy_dwa_local_planner::GetGroundTruth::Response& res) {
   const GroundTruth g = sim_->groundTruth();
   res.sim_time_s = time_offset_s_ + sim_->time();
@@ -187,6 +187,14 @@ bool SimNode::onGroundTruth(energy_dwa_local_planner::GetGroundTruth::Request&,
   res.collisions = sim_->collisions().events;
   res.total_energy_j = sim_->power().total_energy_j;
   res.breakdown = ros_conv::toMsg(sim_->energyBreakdown());
+  const SpeedPeaks& peaks = sim_->speedPeaks();
+  res.peak_v_mps = peaks.v_mps;
+  res.peak_omega_rps = peaks.omega_rps;
+  res.peak_odom_v_mps = peaks.odom_v_mps;
+  res.peak_odom_omega_rps = peaks.odom_omega_rps;
+  res.peak_command_v_mps = peaks.command_v_mps;
+  res.peak_command_omega_rps = peaks.command_omega_rps;
+  if (req.reset_peaks) sim_->resetSpeedPeaks();
   return true;
 }
 

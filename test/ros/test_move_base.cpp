@@ -8,10 +8,14 @@
 //   ~expect ended     either of the two (for a configuration whose outcome depends on how move_base's
 //                     threads interleave with the simulator: the point is that it never ends with
 //                     "Robot is oscillating" or not at all);
-// either within ~max_sim_s (~then_max_sim_s) of simulated time. With ~reconfigure it also changes parameters live
-// through the plugin's dynamic_reconfigure server on the way: invalid values (vx_samples 0,
-// max_vel_x -1) must be rejected with the value typed in the log and the previous parameters
-// kept, a valid one (energy_scale 2.5) taken, and the SGV must keep driving to the goal.
+// either within ~max_sim_s (~then_max_sim_s) of simulated time. Limits are limits: over each leg
+// the commands the simulator took stay within the planner's max_vel_x and max_vel_theta, and the
+// ground truth within them plus the velocity controller's overshoot (ControllerOvershoot), from
+// sgv/get_ground_truth's peaks (~command_rounding: how far a command may round past the limits,
+// 0 unless set). With ~reconfigure it also changes parameters live through the plugin's
+// dynamic_reconfigure server on the way: invalid values (vx_samples 0, max_vel_x -1) must be
+// rejected with the value typed in the log and the previous parameters kept, a valid one
+// (energy_scale 2.5) taken, and the SGV must keep driving to the goal.
 // ~report_contains lists texts ('|'-separated) the plugin's latched ~parameter_report must hold
 // (its start-up lines).
 #include <cmath>
@@ -32,6 +36,7 @@
 #include "energy_dwa_local_planner/GetGroundTruth.h"
 #include "energy_dwa_local_planner/ros/conversions.hpp"
 #include "energy_dwa_local_planner/sim/scenario.hpp"
+#include "energy_dwa_local_planner/sim/speed_peaks.hpp"
 
 namespace {
 
@@ -137,6 +142,7 @@ void drive(const Leg& leg, const std::string& planner, MoveBaseLog& log, ros::Se
   goal.target_pose.header.stamp = ros::Time::now();
   goal.target_pose.pose = edwa::ros_conv::toPose(leg.goal);
   energy_dwa_local_planner::GetGroundTruth gt0, gt;
+  gt0.request.reset_peaks = true;  // the leg's speed peaks start now
   ASSERT_TRUE(truth.call(gt0));
   const double t_goal = ros::Time::now().toSec();
   client.sendGoal(goal);
@@ -171,6 +177,20 @@ void drive(const Leg& leg, const std::string& planner, MoveBaseLog& log, ros::Se
   if (leg.reconfigure) {
     EXPECT_TRUE(reconfigured) << leg.name << ": the route ended before the reconfiguration point";
   }
+  double max_vel_x = NAN, max_vel_theta = NAN;
+  ros::NodeHandle nh;
+  EXPECT_TRUE(nh.getParam(planner + "/max_vel_x", max_vel_x) && nh.getParam(planner + "/max_vel_theta", max_vel_theta)) << planner;
+  // ~command_rounding: 0 for EnergyDWAPlannerROS; dwa_local_planner computes its velocities in
+  // float, and 0.8f = 0.800000012.
+  const double rounding = ros::NodeHandle("~").param<double>("command_rounding", 0.0);
+  const auto& r = gt.response;
+  EXPECT_LE(r.peak_command_v_mps, max_vel_x + rounding) << leg.name;
+  EXPECT_LE(r.peak_command_omega_rps, max_vel_theta + rounding) << leg.name;
+  EXPECT_LE(r.peak_v_mps, max_vel_x + edwa::ControllerOvershoot::v_mps) << leg.name;
+  EXPECT_LE(r.peak_omega_rps, max_vel_theta + edwa::ControllerOvershoot::omega_rps) << leg.name;
+  std::printf("%s: peaks: command %.9f m/s %.9f rad/s, ground truth %.4f m/s %.4f rad/s, odometry %.4f m/s %.4f rad/s "
+              "(max_vel_x %.2f, max_vel_theta %.2f)\n", leg.name.c_str(), r.peak_command_v_mps, r.peak_command_omega_rps,
+              r.peak_v_mps, r.peak_omega_rps, r.peak_odom_v_mps, r.peak_odom_omega_rps, max_vel_x, max_vel_theta);
   std::printf("%s: %s %s at (%.2f, %.2f), %.2f m from the goal, after %.1f s of sim time, %.0f J, %d collisions%s%s\n",
               leg.name.c_str(), client.getState().toString().c_str(), client.getState().getText().c_str(), gt.response.pose.x,
               gt.response.pose.y, off_goal, gt.response.sim_time_s - gt0.response.sim_time_s,

@@ -20,6 +20,7 @@
 #include "energy_dwa_local_planner/sgv_config.hpp"
 #include "energy_dwa_local_planner/sim/scenario.hpp"
 #include "energy_dwa_local_planner/sim/sim_params.hpp"
+#include "energy_dwa_local_planner/sim/speed_peaks.hpp"
 
 namespace edwa {
 
@@ -45,6 +46,7 @@ struct SectionResult {
   double energy_right_j = 0, energy_left_j = 0;
   EnergyBreakdown breakdown;                     // where energy_j went (the simulator's, over the section)
   double dod_end = 0;                            // battery depth of discharge at the section's end
+  SpeedPeaks peaks;                              // max |v|, |ω| over the section: ground truth, odometry, commands
   int collisions = 0;
   bool success = false;
   std::string reason;                            // why it failed ('' on success)

@@ -51,7 +51,8 @@ class MissionNode {
     double t, x, y, v, w, p_right, p_left;
     int section;
   };
-  bool groundTruth(energy_dwa_local_planner::GetGroundTruth::Response& out);
+  // sgv/get_ground_truth; with reset_peaks the simulator restarts its speed peaks after answering.
+  bool groundTruth(energy_dwa_local_planner::GetGroundTruth::Response& out, bool reset_peaks = false);
   bool waitForSection(const std::string& name, double timeout_s);
   energy_dwa_local_planner::MissionSection driveSection(std::size_t k);
   void writeReport(const std::vector<energy_dwa_local_planner::MissionSection>& results, double wall_s) const;

@@ -16,11 +16,12 @@ struct SpeedPeaks {
 // which starts each section from the unloaded vehicle's parameters. Ramping at 1 m/s² to
 // 0.8 m/s with 74 kg it does not know about, it lags at first, and the integral of that lag
 // carries it 0.032 m/s past the command before it settles (test_simulator's
-// ControllerOvershootAtTheLimitsIsWithinTheTolerance); on the warehouse mission, turning as well,
-// the peaks run up to 0.04 m/s and 0.04 rad/s past the limits (README, "Speed limits").
+// ControllerOvershootAtTheLimitsIsWithinTheTolerance). On the warehouse mission (mission_bench,
+// five variants), turning at the limit while the speed settles, the ground truth peaks at
+// 0.839 m/s and 1.047 rad/s: the bounds leave about 0.01 above that.
 struct ControllerOvershoot {
   static constexpr double v_mps = 0.05;
-  static constexpr double omega_rps = 0.05;
+  static constexpr double omega_rps = 0.06;
 };
 
 }  // namespace edwa
