@@ -102,7 +102,9 @@ TEST(EnergyBreakdown, AtConstantSpeedNothingIsBrakedAndRollingMatchesTheResistan
   const VehicleSpec& v = cfg().vehicle("table2_sgv");
   SgvSimulator sim(cfg(), params(), v, nullptr, {});
   sim.setLoads(containers(0.2, 0.0));
-  drive(sim, {0.6, 0.0}, 4.0);  // up to speed, settled
+  // Up to speed and settled: with the friction adapting slowly (gamma_friction 0.02) the last
+  // millimetre per second takes ~10 s to go (1.2 mm/s over at 4 s, 0.3 at 15 s).
+  drive(sim, {0.6, 0.0}, 15.0);
   const EnergyBreakdown b0 = sim.energyBreakdown();
   WheelPair angle;
   const double distance = drive(sim, {0.6, 0.0}, 5.0, &angle);
