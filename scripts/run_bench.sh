@@ -5,7 +5,6 @@
 #   planner_bench    planning cycle time over the mission        report/planner_bench.{json,md}
 #   energy_floor     the least energy and time of every section report/floor_<world>.{json,md} + paths figure
 #                    of the four worlds, with grid convergence,   (before the missions: their reports compare)
-#                    driven in the simulator; padded 0.10 m too   report/floor_<world>_padding10cm.{json,md}
 #   mission_bench    the warehouse mission, all variants         report/mission.{json,md} + figures
 #                    the lab (Table 3), E0 and E, LAB_REPEAT     report/mission_lab.{json,md} + figures
 #                    repetitions (default 3; the paper's 28 take about 45 min here)
@@ -28,10 +27,6 @@ for spec in warehouse:all lab:attempt1 obstacle:all corridor:all; do
   world=${spec%%:*}
   run "$bin/energy_floor" --world "$world" --drive --convergence "${spec#*:}" --out-dir "$out" 2>"$out/floor_${world}_progress.log"
   run "$PYTHON" "$EDWA_ROOT/scripts/floor.py" --floor "$out/floor_$world.json" --paths "$out/floor_${world}_paths.png"
-done
-# The floor kept clear of the simulator's wheel spheres, so that --drive drives it without contact:
-for world in warehouse lab; do
-  run "$bin/energy_floor" --world "$world" --drive --footprint-padding 0.10 --out-dir "$out" 2>"$out/floor_${world}_padding10cm_progress.log"
 done
 run "$bin/mission_bench" --variants "${MISSION_VARIANTS:-E0,E,E-nominal,E-oracle,E-mlp}" --out-dir "$out" 2>"$out/mission_progress.log"
 run "$PYTHON" "$EDWA_ROOT/scripts/mission_report.py" --stem "$out/mission"

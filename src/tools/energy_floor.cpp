@@ -18,9 +18,8 @@
 // (floor/floor_drive.hpp: set up as MissionRunner sets a section up, a tracking controller at the
 // planners' 20 Hz) and reports what the simulator measures beside the model's figures: how much of
 // the floor a vehicle in the simulator can reach at all. --footprint-padding M keeps the floor's
-// paths M from the body instead of planner.yaml's footprint_padding (floor_<world>_padding<CM>cm.*):
-// the simulator's wheel contact spheres reach 0.10 m beyond the body's sides, and 0.10 lets
-// --drive drive the floor without touching the walls.
+// paths M from the body instead of planner.yaml's footprint_padding (floor_<world>_padding<CM>cm.*),
+// for a drive whose tracking error would touch a wall the floor passes at the footprint's limit.
 #include <chrono>
 #include <cmath>
 #include <cstdio>
@@ -67,8 +66,7 @@ void usage() {
       "                   the model's figures\n"
       "  --seed           the simulator's seed for --drive (default 1, as mission_bench)\n"
       "  --footprint-padding  the floor's paths keep this padding round the body instead of planner.yaml's\n"
-      "                   footprint_padding; writes floor_<world>_padding<CM>cm.* (the simulator's wheel contact spheres\n"
-      "                   reach 0.10 m beyond the body's sides: 0.10 lets --drive drive the floor clear of the walls)\n";
+      "                   footprint_padding; writes floor_<world>_padding<CM>cm.*\n";
 }
 
 struct Refinement {
@@ -510,14 +508,10 @@ int run(int argc, char** argv) {
           md << "- ⚠ section " << results[n].name << ", " << (d == &driven[n].floor ? "floor" : "least time") << ": "
              << d->reason << "\n";
     if (!dr_ok)
-      md << "\nA collision here is most likely a wheel: the simulator's driven wheels touch the ground as spheres of the "
-            "wheel's radius (0.10 m) centred on the body's sides (half_track 0.38 m), and those spheres also collide with "
-            "walls and obstacles, so the vehicle reaches about 0.10 m beyond its body's sides where the floor's footprint "
-            "(footprint_padding " << num(planner.footprint_padding, 2) << " m) reaches " << num(planner.footprint_padding, 2)
-         << " m. A floor path that passes a wall at the footprint's limit touches it while tracked within a centimetre, and "
-            "a contact can pin the vehicle against the wall while the reference runs on (a goal then missed by metres). With "
-            "`--footprint-padding 0.10` the floor's paths keep clear of the spheres (floor_" << sc.name
-         << "_padding10cm.md). The contact's energy is in the driven figure (and in the residual column).\n";
+      md << "\nA drive that collided or ended outside the goal tolerance is no energy result: the floor's paths keep "
+            "footprint_padding (" << num(planner.footprint_padding, 2) << " m) from the walls and the tracking error is of the "
+            "order of a centimetre, so a path at the footprint's limit may touch (`--footprint-padding M` keeps them further "
+            "off). The contact's energy is in the driven figure (and in the residual column).\n";
     md << "\nThe ratio is what the simulator adds to the model on the model's own best trajectory: the wheels' spin "
           "inertia and the contacts' compliance, the velocity controller's tracking and adaptation, its traction control, "
           "the sensors' noise. So of a planner's gap to the model's floor (both measured in the simulator), about the "
