@@ -129,10 +129,8 @@ energy_dwa_local_planner::MissionSection MissionNode::driveSection(std::size_t k
   out.total_mass_kg = gt0.mass_kg;
   out.real_com_x_m = gt0.com_x_m;
   out.real_com_y_m = gt0.com_y_m;
-  energy_dwa_local_planner::SgvPower p0;
   {
     std::lock_guard<std::mutex> lock(mutex_);
-    p0 = power_;
     have_estimate_ = false;  // count only this section's estimate
   }
   MoveBaseClient& client = *client_;
@@ -190,12 +188,14 @@ energy_dwa_local_planner::MissionSection MissionNode::driveSection(std::size_t k
   if (!groundTruth(gt)) gt = gt0;
   {
     std::lock_guard<std::mutex> lock(mutex_);
-    out.energy_right_j = power_.energy_right_j - p0.energy_right_j;
-    out.energy_left_j = power_.energy_left_j - p0.energy_left_j;
     out.dod_end = power_.depth_of_discharge;
   }
   out.energy_j = gt.total_energy_j - gt0.total_energy_j;
   out.breakdown = ros_conv::toMsg(ros_conv::fromMsg(gt.breakdown) - ros_conv::fromMsg(gt0.breakdown));
+  // Per motor from the same ground-truth answers as the total (the power topic's last message
+  // lags the section's end by up to a publishing period, more on a loaded machine).
+  out.energy_right_j = out.breakdown.electrical_right_j;
+  out.energy_left_j = out.breakdown.electrical_left_j;
   out.collisions = gt.collisions - gt0.collisions;
   out.peak_v_mps = gt.peak_v_mps;
   out.peak_omega_rps = gt.peak_omega_rps;
