@@ -56,7 +56,12 @@ VARIANTS: dict[str, dict] = {
     "E": {"planner": "energy", "overrides": {}},
     "E-mlp": {"planner": "energy", "overrides": {"EnergyDWAPlannerROS": {"energy_predictor": "mlp"}}},
 }
-DWA_VARIANTS = ("dwa", "dwa-default")
+
+
+def dwa_variants(recs: list[dict]) -> set[str]:
+    """The variants that ran dwa_local_planner: the two built in and any --variant NAME=dwa:..."""
+    return {r["variant"] for r in recs if r["planner"] == "dwa"}
+
 CYCLE_RE = re.compile(r"Full control cycle time: ([0-9.eE+-]+)")
 MISSED_RE = re.compile(r"Control loop missed its desired rate")
 DIED_RE = re.compile(r"\[([\w/]+)-\d+\] process has died \[pid \d+, exit code (-?\d+)")
@@ -237,6 +242,7 @@ def floor_lines(world: str, recs: list[dict], floor: dict, best_dwa: str | None,
     sys.path.insert(0, str(ROOT / "scripts"))
     import floor as fl  # noqa: E402
 
+    dwa_runs = dwa_variants(recs)
     by = fl.sections_by_name(floor)
     names = list(by)
     mean_of = {}
@@ -252,8 +258,8 @@ def floor_lines(world: str, recs: list[dict], floor: dict, best_dwa: str | None,
              f"Share = (E_{best_dwa} − E) / (E_{best_dwa} − floor): how much of what dwa_local_planner could have saved "
              "a variant saves. Mean energy J over clean runs:", "",
              "| section | floor J (s) | " + " | ".join(variants) + " | " +
-             " | ".join(f"share {v}" for v in variants if v not in DWA_VARIANTS) + " |",
-             "|---|---|" + "---|" * (len(variants) + sum(v not in DWA_VARIANTS for v in variants))]
+             " | ".join(f"share {v}" for v in variants if v not in dwa_runs) + " |",
+             "|---|---|" + "---|" * (len(variants) + sum(v not in dwa_runs for v in variants))]
     for n in names + ["all"]:
         if n == "all":
             e_f = sum(by[x]["floor"]["energy_j"] for x in names)
@@ -263,7 +269,7 @@ def floor_lines(world: str, recs: list[dict], floor: dict, best_dwa: str | None,
             e_f, t_f = by[n]["floor"]["energy_j"], by[n]["floor"]["time_s"]
             e = {v: mean_of[(v, n)] for v in variants}
         base = e.get(best_dwa, float("nan")) if best_dwa else float("nan")
-        shares = [fl.pct(fl.avoided_share(base, e[v], e_f)) for v in variants if v not in DWA_VARIANTS]
+        shares = [fl.pct(fl.avoided_share(base, e[v], e_f)) for v in variants if v not in dwa_runs]
         lines.append(f"| {n} | {e_f:.0f} ({t_f:.1f}) | " + " | ".join(fl.fmt(e[v], 0) for v in variants) + " | " +
                      " | ".join(shares) + " |")
     data = {"runs": [{"variant": r["variant"], "sections": r["sections"]} for r in recs]}
@@ -357,14 +363,14 @@ def markdown(worlds: dict[str, list[dict]], args, machine: str, floors: dict[str
         def dwa_score(v: str) -> tuple:
             secs = [x for r in recs if r["variant"] == v for x in r["sections"] if x["success"] and x["collisions"] == 0]
             return (-len(secs), statistics.mean(x["energy_j"] for x in secs) if secs else float("inf"))
-        dwas = [v for v in DWA_VARIANTS if v in variants]
+        dwas = [v for v in variants if v in dwa_variants(recs)]
         best_dwa = min(dwas, key=dwa_score) if dwas else None
         lines += ["", "Savings paired by seed (+ = less than the baseline), over the sections both runs of a seed drove "
                   "clean (reached, no collision); how many sections that is, of all:", "",
                   "| variant | vs " + (best_dwa or "dwa") + ": energy | time | sections | vs E0: energy | time | sections |",
                   "|---|---|---|---|---|---|---|"]
         for v in variants:
-            if v in DWA_VARIANTS:
+            if v in dwas:
                 continue
             cells = []
             for base in (best_dwa, "E0"):
@@ -554,14 +560,19 @@ def main() -> int:
             floors[w] = json.loads(path.read_text())
         else:
             print(f"movebase_bench: no floor for {w}: {done.stderr.strip()[-300:]}", file=sys.stderr)
-    md, summary = markdown(by_world, args, machine(), floors, data)
-    wall = time.monotonic() - t0
-    md += f"\n{len(jobs)} runs in {wall / 60:.1f} min wall ({args.jobs} at a time).\n"
+    # A report rewritten from an earlier JSON keeps the machine, wall time and parallelism of its runs.
+    measured_on = old["machine"] if args.from_json else machine()
+    md, summary = markdown(by_world, args, measured_on, floors, data)
+    wall = old["wall_s"] if args.from_json else time.monotonic() - t0
+    jobs_at_once = old.get("jobs", "?") if args.from_json else args.jobs
+    md += f"\n{len(results)} runs in {wall / 60:.1f} min wall ({jobs_at_once} at a time).\n"
+    if args.from_json:
+        md += f"(Report rewritten from {args.from_json.name} on {machine()}.)\n"
     (args.out_dir / "movebase.md").write_text(md)
     (args.out_dir / "movebase.json").write_text(json.dumps(
         {"worlds": worlds, "variants": variants, "repeat": args.repeat, "seed": args.seed, "noise": args.noise,
-         "realtime_factor": args.realtime_factor, "machine": machine(), "wall_s": wall, "summary": summary,
-         "runs": results}, indent=1))
+         "realtime_factor": args.realtime_factor, "machine": measured_on, "wall_s": wall, "jobs": jobs_at_once,
+         "summary": summary, "runs": results}, indent=1))
     try:
         paths_figure(by_world, args.out_dir / "movebase_paths.png")
     except Exception as err:  # a figure must not lose the measured tables
