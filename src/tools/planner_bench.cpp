@@ -127,8 +127,8 @@ int run(int argc, char** argv) {
        << m.planner_cycle_p99_ms << " | " << m.planner_cycle_max_ms << " | " << status << " |\n";
   }
   js.endArray().endObject();
-  md << "\nFor scale, issue 6 says ROS's dwa_local_planner critic set needs about 18 ms per cycle for the same "
-        "sample count and horizon on this kind of machine (not measured here: Debian has no dwa_local_planner).\n";
+  md << "\nFor scale: this is the planner core alone. movebase_bench (report/movebase.md) measures move_base's whole "
+        "control cycle, with our plugin and with the real dwa_local_planner at the same sample count and horizon.\n";
   writeTextFile(out_dir + "/planner_bench.json", js.text(), "--out-dir");
   writeTextFile(out_dir + "/planner_bench.md", md.str(), "--out-dir");
   std::printf("wrote %s/planner_bench.{json,md}\n", out_dir.c_str());

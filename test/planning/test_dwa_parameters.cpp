@@ -6,6 +6,7 @@
 
 #include <gtest/gtest.h>
 
+#include "../support/open_floor.hpp"
 #include "../support/test_config.hpp"
 #include "energy_dwa_local_planner/common/invalid_input.hpp"
 #include "energy_dwa_local_planner/planning/footprint.hpp"
@@ -19,20 +20,7 @@ namespace {
 
 PlannerParams params() { return loadPlannerParams(test::sourcePath("config/planner.yaml")); }
 
-// An open floor with box obstacles, as the planner's obstacle field.
-struct Floor {
-  ObstacleField f;
-  Floor(double w, double h) {
-    f.resize(static_cast<int>(std::lround(w / 0.05)), static_cast<int>(std::lround(h / 0.05)), 0.05);
-    f.setOrigin(0, 0);
-    f.recompute();
-  }
-  void box(double x0, double y0, double x1, double y1) {
-    for (long j = std::lround(y0 / 0.05); j < std::lround(y1 / 0.05); ++j)
-      for (long i = std::lround(x0 / 0.05); i < std::lround(x1 / 0.05); ++i) f.lethal().at<std::uint8_t>(j, i) = 255;
-    f.recompute();
-  }
-};
+using Floor = test::OpenFloor;
 
 Rollouts generate(const PlannerParams& p, const Pose2D& pose, const BodyVelocity& u) {
   Rollouts r;

@@ -5,6 +5,7 @@
 
 #include <gtest/gtest.h>
 
+#include "../support/open_floor.hpp"
 #include "../support/test_config.hpp"
 #include "energy_dwa_local_planner/common/invalid_input.hpp"
 #include "energy_dwa_local_planner/dynamics/kinematics.hpp"
@@ -39,19 +40,9 @@ std::unique_ptr<TorquePredictor> physics() {
   return std::make_unique<PhysicsTorquePredictor>(cfg().vehicle("table2_sgv"), cfg().resistance);
 }
 
-// An open floor of `w` × `h` m with optional box obstacles (cells), as the planner's costmap.
-struct Floor : CostmapView {
-  ObstacleField f;
-  Floor(double w, double h) {
-    f.resize(static_cast<int>(std::lround(w / 0.05)), static_cast<int>(std::lround(h / 0.05)), 0.05);
-    f.setOrigin(0, 0);
-    f.recompute();
-  }
-  void box(double x0, double y0, double x1, double y1) {
-    for (long j = std::lround(y0 / 0.05); j < std::lround(y1 / 0.05); ++j)
-      for (long i = std::lround(x0 / 0.05); i < std::lround(x1 / 0.05); ++i) f.lethal().at<std::uint8_t>(j, i) = 255;
-    f.recompute();
-  }
+// An open floor of `w` × `h` m with optional box obstacles, as the planner's costmap.
+struct Floor : CostmapView, test::OpenFloor {
+  using OpenFloor::OpenFloor;
   void update(double, double) override {}
   const ObstacleField& field() const override { return f; }
 };
