@@ -122,6 +122,7 @@ set_target_properties(edwa_estimation PROPERTIES POSITION_INDEPENDENT_CODE ON)
 
 # Planning: the energy-aware DWA core (rollouts, critics, costmap views).
 add_library(edwa_planning
+  src/planning/cycle_profile.cpp
   src/planning/dwa_planner.cpp
   src/planning/energy_critic.cpp
   src/planning/footprint.cpp
@@ -183,6 +184,7 @@ edwa_core_gtest(test_simulator test/sim/test_simulator.cpp)
 edwa_core_gtest(test_energy_breakdown test/sim/test_energy_breakdown.cpp)
 edwa_core_gtest(test_least_squares_estimator test/estimation/test_least_squares_estimator.cpp)
 edwa_core_gtest(test_planner test/planning/test_planner.cpp)
+edwa_core_gtest(test_cycle_profile test/planning/test_cycle_profile.cpp)
 edwa_core_gtest(test_dwa_parameters test/planning/test_dwa_parameters.cpp)
 edwa_core_gtest(test_mission_runner test/mission/test_mission_runner.cpp)
 edwa_core_gtest(test_mission_failures test/mission/test_mission_failures.cpp)
@@ -194,6 +196,7 @@ if(CATKIN_ENABLE_TESTING)
   target_link_libraries(test_energy_breakdown edwa_sim)
   target_link_libraries(test_least_squares_estimator edwa_estimation)
   target_link_libraries(test_planner edwa_planning)
+  target_link_libraries(test_cycle_profile edwa_planning)
   target_link_libraries(test_dwa_parameters edwa_planning)
   target_link_libraries(test_mission_runner edwa_mission)
   target_link_libraries(test_mission_failures edwa_mission)

@@ -64,6 +64,19 @@ def dwa_variants(recs: list[dict]) -> set[str]:
 
 CYCLE_RE = re.compile(r"Full control cycle time: ([0-9.eE+-]+)")
 MISSED_RE = re.compile(r"Control loop missed its desired rate")
+# The plugin's own profile of computeVelocityCommands (its last line is cumulative over the run).
+STAGES_RE = re.compile(r"EnergyDWAPlannerROS: cycle stages over (\d+) cycles \(median/p99 ms\): (.*)$")
+STAGE_RE = re.compile(r"([^,]+?) ([0-9.]+)/([0-9.]+)(?:,|$)")
+
+
+def parse_stages(line: str) -> dict | None:
+    """The plugin's profile line: {"cycles": N, "stages": [{"stage", "median_ms", "p99_ms"}, ...]}."""
+    m = STAGES_RE.search(line.rstrip())
+    if not m:
+        return None
+    stages = [{"stage": g.group(1).strip(), "median_ms": float(g.group(2)), "p99_ms": float(g.group(3))}
+              for g in STAGE_RE.finditer(m.group(2))]
+    return {"cycles": int(m.group(1)), "stages": stages}
 DIED_RE = re.compile(r"\[([\w/]+)-\d+\] process has died \[pid \d+, exit code (-?\d+)")
 
 
@@ -163,6 +176,7 @@ def run_one(job: dict) -> dict:
     # move_base's own log: control-cycle times and missed-rate warnings.
     cycles: list[float] = []
     missed = 0
+    stages = None
     for f in (rundir / "log").rglob("move_base-*stdout.log"):
         for line in open(f, errors="replace"):
             m = CYCLE_RE.search(line)
@@ -170,8 +184,11 @@ def run_one(job: dict) -> dict:
                 cycles.append(float(m.group(1)))
             elif MISSED_RE.search(line):
                 missed += 1
+            else:
+                stages = parse_stages(line) or stages
     record["cycle"] = cycle_stats(cycles, 1.0 / job["controller_frequency"])
     record["missed_rate_warnings"] = missed
+    record["plugin_stages"] = stages
     report = pathlib.Path(str(stem) + ".json")
     if report.exists():
         data = json.loads(report.read_text())
@@ -280,6 +297,38 @@ def floor_lines(world: str, recs: list[dict], floor: dict, best_dwa: str | None,
     return lines
 
 
+def stage_lines(recs: list[dict], variants: list[str]) -> list[str]:
+    """Where the plugin's computeVelocityCommands spends its time, per stage and variant."""
+    have = [v for v in variants if any(r.get("plugin_stages") for r in recs if r["variant"] == v)]
+    if not have:
+        return []
+    names: list[str] = []
+    for r in recs:
+        for st in (r.get("plugin_stages") or {}).get("stages", []):
+            if st["stage"] not in names:
+                names.append(st["stage"])
+    lines = ["", "The plugin's own cycle (its log line \"cycle stages\", wall clock, cumulative over each run; mean over "
+             "runs of each run's median / p99, ms). `plugin cycle` is the whole computeVelocityCommands; `goal approach` "
+             "runs instead of the trajectories and critics while stopping and turning at a goal; a critic's figure is "
+             "its prepare and score. move_base's full cycle above also holds the costmaps' locking, move_base's "
+             "own bookkeeping and publishing the command:", "",
+             "| stage | " + " | ".join(have) + " |", "|---|" + "---:|" * len(have)]
+    for name in names:
+        cells = []
+        for v in have:
+            meds, p99s = [], []
+            for r in recs:
+                if r["variant"] != v or not r.get("plugin_stages"):
+                    continue
+                for st in r["plugin_stages"]["stages"]:
+                    if st["stage"] == name:
+                        meds.append(st["median_ms"])
+                        p99s.append(st["p99_ms"])
+            cells.append(f"{statistics.mean(meds):.3f} / {statistics.mean(p99s):.3f}" if meds else "–")
+        lines.append(f"| {name} | " + " | ".join(cells) + " |")
+    return lines
+
+
 def headless_lines(world: str, recs: list[dict], out_dir: pathlib.Path) -> list[str]:
     """The same world and variants in the headless mission_bench (report/mission.json for the
     warehouse, report/mission_lab.json for the lab), beside these move_base runs, and why they differ."""
@@ -351,6 +400,7 @@ def markdown(worlds: dict[str, list[dict]], args, machine: str, floors: dict[str
             summary[world][v] = {"runs": len(rs), "clean": len(ok),
                                  "energy_j": statistics.mean([t["energy_j"] for t in ok]) if ok else None,
                                  "time_s": statistics.mean([t["time_s"] for t in ok]) if ok else None}
+        lines += stage_lines(recs, variants)
         fails = [r for r in recs if not clean(r, n_sections)]
         if fails:
             lines += ["", "Runs that were not clean:", ""]
@@ -544,7 +594,8 @@ def main() -> int:
         # mission_bench's format, so scripts/mission_report.py renders it too.
         runs = [{"variant": r["variant"], "energy_scale": r.get("energy_scale"), "predictor": r.get("predictor"),
                  "load": "estimated", "seed": r["seed"], "wall_s": r["wall_s"], "planner": r["planner"],
-                 "cycle": r["cycle"], "missed_rate_warnings": r["missed_rate_warnings"], "failure": r["failure"],
+                 "cycle": r["cycle"], "missed_rate_warnings": r["missed_rate_warnings"],
+                 "plugin_stages": r.get("plugin_stages"), "failure": r["failure"],
                  "sections": r["sections"]} for r in recs]
         data[w] = {"world": w, "repeat": args.repeat, "source": "movebase_bench (real move_base)", "runs": runs,
                    "power_model": next((r.get("power_model") for r in recs if r.get("power_model")), None)}

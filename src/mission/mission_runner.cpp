@@ -101,6 +101,17 @@ MissionResult MissionRunner::run(const MissionVariant& variant, std::uint64_t se
                             std::make_unique<LeastSquaresEstimator>(options_.estimator, vehicle, sgv_.resistance));
   std::vector<double> cycle_ms;
   cycle_ms.reserve(8192);
+  // Where each cycle's time goes: the local grid's update (scan and map, clearance transform),
+  // then the planner's own stages.
+  CycleProfile profile;
+  {
+    std::vector<std::string> names{"local grid"};
+    for (const std::string& n : planner.stageNames()) names.push_back(n);
+    profile.configure(names);
+  }
+  StageTimes stages;
+  stages.count = static_cast<int>(profile.names().size());
+  StageClock grid_clock;
 
   // Chunks of 10 ms: the estimator samples every 20 ms (the controller's rate), the planner runs
   // every 1/f (50 ms at 20 Hz), the physics at 1 kHz inside.
@@ -186,6 +197,7 @@ MissionResult MissionRunner::run(const MissionVariant& variant, std::uint64_t se
     for (int chunk = 0; !done; ++chunk) {
       if (chunk % plan_every == 0) {
         const GroundTruth g = sim.groundTruth();
+        grid_clock.start();
         if (sim.scanSequence() != last_scan) {
           last_scan = sim.scanSequence();
           const double c = std::cos(g.pose.yaw_rad), sn = std::sin(g.pose.yaw_rad);
@@ -193,6 +205,8 @@ MissionResult MissionRunner::run(const MissionVariant& variant, std::uint64_t se
                        sim.scan());
         }
         grid.update(g.pose.x_m, g.pose.y_m);
+        stages.clear();
+        grid_clock.mark(stages, 0);
         if (leg + 1 < leg_end.size()) {
           const PlanarWaypoint& via = s.waypoints[leg_end[leg]];
           if (std::hypot(g.pose.x_m - via.x_m, g.pose.y_m - via.y_m) < options_.via_handover_m &&
@@ -204,6 +218,10 @@ MissionResult MissionRunner::run(const MissionVariant& variant, std::uint64_t se
         const auto t_plan = std::chrono::steady_clock::now();
         const PlanningResult res = planner.computeVelocity(g.pose, sim.odometry().velocity, grid);
         cycle_ms.push_back(std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t_plan).count());
+        const StageTimes& planner_stages = planner.lastStages();
+        for (int i = 0; i < planner_stages.count && i + 1 < StageTimes::kMaxStages; ++i)
+          stages.ms[static_cast<std::size_t>(i) + 1] = planner_stages.ms[static_cast<std::size_t>(i)];
+        profile.add(stages);
         if (options_.cycle_observer) options_.cycle_observer({s, sim.time() - t0, sim, planner, grid, res});
         if (res.status == PlannerStatus::kGoalReached) {
           r.success = true;
@@ -286,6 +304,7 @@ MissionResult MissionRunner::run(const MissionVariant& variant, std::uint64_t se
     out.planner_cycle_p99_ms = cycle_ms[std::min(cycle_ms.size() - 1, cycle_ms.size() * 99 / 100)];
     out.planner_cycle_max_ms = cycle_ms.back();
   }
+  out.planner_stages = profile.summary();
   out.wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - wall_start).count();
   return out;
 }

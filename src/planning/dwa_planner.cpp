@@ -17,6 +17,8 @@ constexpr double kSteerMinSpeed = 0.2;
 // The stop at the goal aims inside this share of its tolerance (braking point, arrivals), so the
 // plant's tracking error still ends inside the tolerance.
 constexpr double kGoalAim = 0.6;
+// Stage indices of stageNames(): the critics follow kStageCritics, then the selection.
+constexpr int kStageLocalPlan = 0, kStageGoalApproach = 1, kStageTrajectories = 2, kStageCritics = 3;
 constexpr double kCreepRadius = 1.0;
 constexpr double kCreepArc = 1.0;
 constexpr double kCreepSpeed = 0.3;
@@ -62,6 +64,13 @@ void DwaPlanner::buildCritics() {
                                                std::move(predictor_));
   energy_ = energy.get();
   critics_.push_back(std::move(energy));
+  stage_names_ = {"local plan", "goal approach", "trajectories"};
+  for (const auto& c : critics_) stage_names_.push_back(std::string("critic ") + c->name());
+  stage_names_.push_back("selection");
+  if (static_cast<int>(stage_names_.size()) > StageTimes::kMaxStages)
+    throw InvalidInput("critics", std::to_string(critics_.size()), "at most " + std::to_string(StageTimes::kMaxStages - 4));
+  stages_.count = static_cast<int>(stage_names_.size());
+  stages_.clear();
 }
 
 void DwaPlanner::reconfigure(const PlannerParams& params) {
@@ -349,8 +358,12 @@ PlanningResult DwaPlanner::computeVelocity(const Pose2D& robot, const BodyVeloci
 PlanningResult DwaPlanner::plan(const Pose2D& robot, const BodyVelocity& velocity, const BodyVelocity& measured,
                                 const CostmapView& view) {
   PlanningResult out;
+  stages_.clear();
+  clock_.start();
   const ObstacleField& field = view.field();
-  if (!updateLocalPlan(robot, field)) {
+  const bool have_local_plan = updateLocalPlan(robot, field);
+  clock_.mark(stages_, kStageLocalPlan);
+  if (!have_local_plan) {
     out.status = PlannerStatus::kNoPlan;
     return out;
   }
@@ -373,8 +386,10 @@ PlanningResult DwaPlanner::plan(const Pose2D& robot, const BodyVelocity& velocit
     // Stopping and turning at the goal go from the slower of the commanded and the measured
     // velocity: a stop never commands more than the SGV has, and it turns only once it stands.
     const auto slower = [](double a, double b) { return a * b <= 0.0 ? 0.0 : std::abs(a) < std::abs(b) ? a : b; };
-    return approachGoal(robot, {slower(velocity.v_mps, measured.v_mps), slower(velocity.omega_rps, measured.omega_rps)},
-                        field, inside);
+    const PlanningResult approach = approachGoal(
+        robot, {slower(velocity.v_mps, measured.v_mps), slower(velocity.omega_rps, measured.omega_rps)}, field, inside);
+    clock_.mark(stages_, kStageGoalApproach);
+    return approach;
   }
   goal_reached_ = false;
 
@@ -382,7 +397,12 @@ PlanningResult DwaPlanner::plan(const Pose2D& robot, const BodyVelocity& velocit
   context_.velocity = velocity;
   context_.field = &field;
   generator_.generate(robot, velocity, rollouts_);
-  for (const auto& c : critics_) c->prepare(context_);
+  clock_.mark(stages_, kStageTrajectories);
+  const int n_critics = static_cast<int>(critics_.size());
+  for (int i = 0; i < n_critics; ++i) {
+    critics_[static_cast<std::size_t>(i)]->prepare(context_);
+    clock_.mark(stages_, kStageCritics + i);
+  }
   // Trajectories that reach their braking point for the plan's goal end there (the SGV brakes to
   // the goal from it): every critic scores them up to that point, so a fast approach is not judged
   // by where it would be after the goal.
@@ -392,7 +412,11 @@ PlanningResult DwaPlanner::plan(const Pose2D& robot, const BodyVelocity& velocit
   if (context_.goal_is_final && to_goal <= reach)
     rollouts_.endAtGoal(static_cast<float>(goal.x_m), static_cast<float>(goal.y_m),
                         static_cast<float>(kGoalAim * params_.xy_goal_tolerance), static_cast<float>(a_stop));
-  for (const auto& c : critics_) c->score(rollouts_, rollouts_.cost);
+  clock_.accumulate(stages_, kStageTrajectories);
+  for (int i = 0; i < n_critics; ++i) {
+    critics_[static_cast<std::size_t>(i)]->score(rollouts_, rollouts_.cost);
+    clock_.accumulate(stages_, kStageCritics + i);
+  }
   int best = -1;
   float best_cost = std::numeric_limits<float>::infinity();
   for (int b = 0; b < rollouts_.batch; ++b) {
@@ -403,6 +427,7 @@ PlanningResult DwaPlanner::plan(const Pose2D& robot, const BodyVelocity& velocit
     }
   }
   for (const auto& c : critics_) c->debrief(best, rollouts_);
+  clock_.mark(stages_, kStageCritics + n_critics);  // selection
   if (best < 0) {
     out.status = PlannerStatus::kNoValidTrajectory;
     return out;

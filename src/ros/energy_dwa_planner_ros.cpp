@@ -30,6 +30,10 @@ constexpr double kPlanTfTimeoutS = 0.2;  // setPlan waits this long for the plan
 // localisation update) has moved by more than this since the plan was set.
 constexpr double kPlanShiftM = 0.01;
 constexpr double kPlanShiftRad = 0.002;
+constexpr double kProfileLogS = 30.0;  // wall time between the cycle profile's log lines
+// The host's stages of HostCycleTimer, before and after the planner's.
+constexpr int kPoseStage = 0, kCostmapStage = 1;
+constexpr int kPublishStage = 0;
 
 bool atGoal(PlannerStatus s) {
   return s == PlannerStatus::kStoppingAtGoal || s == PlannerStatus::kRotatingToGoal || s == PlannerStatus::kGoalReached;
@@ -39,6 +43,20 @@ bool atGoal(PlannerStatus s) {
 
 EnergyDWAPlannerROS::~EnergyDWAPlannerROS() {
   reconfigure_.reset();  // no reconfigure callback into a half-destroyed planner
+  if (initialized_) logProfile(true);
+}
+
+void EnergyDWAPlannerROS::configureTimer() {
+  timer_.configure("plugin cycle", {"pose and odometry", "costmap copy"}, planner_->stageNames(), {"progress and publish"});
+}
+
+void EnergyDWAPlannerROS::logProfile(bool force) {
+  if (!force && !timer_.logDue(kProfileLogS)) return;
+  const std::uint64_t cycles = timer_.profile().cycles(0);
+  if (cycles == 0) return;
+  timer_.profile().format(profile_line_, sizeof profile_line_);
+  ROS_INFO("EnergyDWAPlannerROS: cycle stages over %llu cycles (median/p99 ms): %s",
+           static_cast<unsigned long long>(cycles), profile_line_);
 }
 
 void EnergyDWAPlannerROS::initialize(std::string name, tf2_ros::Buffer* tf, costmap_2d::Costmap2DROS* costmap_ros) {
@@ -97,6 +115,7 @@ void EnergyDWAPlannerROS::initialize(std::string name, tf2_ros::Buffer* tf, cost
   }
   start_params_ = params_;
   monitor_.reconfigure(params_);
+  configureTimer();
   view_ = std::make_unique<Costmap2DView>(costmap_ros_->getCostmap());
   if (!report.renamedLine().empty()) ROS_WARN("EnergyDWAPlannerROS: %s", report.renamedLine().c_str());
   if (!report.ignoredLine().empty()) ROS_WARN("EnergyDWAPlannerROS: %s", report.ignoredLine().c_str());
@@ -221,6 +240,14 @@ bool EnergyDWAPlannerROS::computeVelocityCommands(geometry_msgs::Twist& cmd_vel)
 
 bool EnergyDWAPlannerROS::plan(geometry_msgs::Twist& cmd_vel) {
   std::lock_guard<std::mutex> lock(mutex_);
+  timer_.begin();
+  struct CycleEnd {  // every return of this cycle is timed
+    EnergyDWAPlannerROS& self;
+    ~CycleEnd() {
+      self.timer_.end();
+      self.logProfile(false);
+    }
+  } cycle_end{*this};
   if (!have_plan_) {
     ROS_ERROR_THROTTLE(1.0, "EnergyDWAPlannerROS: no command: no usable plan");
     return false;
@@ -237,13 +264,17 @@ bool EnergyDWAPlannerROS::plan(geometry_msgs::Twist& cmd_vel) {
     ROS_ERROR_THROTTLE(1.0, "EnergyDWAPlannerROS: no command: %s", why.c_str());
     return false;
   }
+  timer_.markBefore(kPoseStage);
   view_->update(robot.x_m, robot.y_m);
+  timer_.markBefore(kCostmapStage);
   const PlanningResult result = planner_->computeVelocity(robot, velocity, *view_);
+  timer_.plannerDone(planner_->lastStages());
   last_status_ = result.status;
   const ProgressVerdict& verdict =
       monitor_.update(ros::Time::now().toSec(), robot, std::hypot(goal_.x_m - robot.x_m, goal_.y_m - robot.y_m), result,
                       planner_->rollouts().batch);
   publish(robot, result, verdict.failing);
+  timer_.markAfter(kPublishStage);
   if (verdict.resumed)
     ROS_INFO("EnergyDWAPlannerROS: making progress again, %.1f s after it failed", ros::Time::now().toSec() - monitor_.episodeStartS());
   if (verdict.failing) {
@@ -292,7 +323,10 @@ bool EnergyDWAPlannerROS::isGoalReached() {
     std::string why;
     if (!odom_.latest(ros::Time::now(), odom_timeout_s_, u, why)) return false;
     if (std::abs(u.v_mps) > params_.trans_stopped_vel || std::abs(u.omega_rps) > params_.theta_stopped_vel) return false;
-    if (!goal_logged_) ROS_INFO("EnergyDWAPlannerROS: goal reached");
+    if (!goal_logged_) {
+      ROS_INFO("EnergyDWAPlannerROS: goal reached");
+      logProfile(true);  // where the cycles' time went, up to this goal
+    }
     goal_logged_ = true;
     return true;
   } catch (const std::exception& err) {
@@ -367,6 +401,7 @@ void EnergyDWAPlannerROS::onReconfigure(energy_dwa_local_planner::EnergyDWAPlann
       planner_->reconfigure(next);
     params_ = next;
     monitor_.reconfigure(params_);
+    if (timer_.profile().names().size() != 4 + planner_->stageNames().size()) configureTimer();
     ROS_INFO("EnergyDWAPlannerROS: reconfigured (energy_scale %g, %s, %s)", params_.energy_scale,
              toString(params_.energy_predictor), toString(params_.energy_normalization));
   } catch (const std::exception& err) {

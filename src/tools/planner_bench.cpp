@@ -100,6 +100,7 @@ int run(int argc, char** argv) {
      << "), the MLP kernel as named; " << std::thread::hardware_concurrency() << " hardware threads, load average "
      << load[0] << " at start. Target: median <= 2 ms with the MLP energy critic.\n\n"
      << "| case | cycles | median [ms] | p99 [ms] | max [ms] | mission |\n|---|---:|---:|---:|---:|---|\n";
+  std::vector<std::pair<std::string, std::vector<CycleProfile::Stage>>> stage_rows;
   for (const Case& c : cases) {
     MissionResult m;
     std::string status;
@@ -122,11 +123,44 @@ int run(int argc, char** argv) {
         .field("p99_ms", m.planner_cycle_p99_ms)
         .field("max_ms", m.planner_cycle_max_ms)
         .field("status", status)
-        .endObject();
+        .key("stages")
+        .beginArray();
+    for (const CycleProfile::Stage& st : m.planner_stages)
+      js.beginObject()
+          .field("stage", st.name)
+          .field("cycles", st.cycles)
+          .field("mean_ms", st.mean_ms)
+          .field("median_ms", st.median_ms)
+          .field("p99_ms", st.p99_ms)
+          .field("max_ms", st.max_ms)
+          .endObject();
+    js.endArray().endObject();
+    stage_rows.emplace_back(c.name, m.planner_stages);
     md << "| " << c.name << " | " << m.planner_cycles << " | " << m.planner_cycle_median_ms << " | "
        << m.planner_cycle_p99_ms << " | " << m.planner_cycle_max_ms << " | " << status << " |\n";
   }
   js.endArray().endObject();
+  // Where a cycle's time goes: the local grid's update (outside computeVelocity, which the table
+  // above times) and each of the planner's stages, median / p99 over the cycles in which it ran.
+  md << "\nWhere the time goes, per stage (median / p99 ms over the cycles in which the stage ran; `local grid` is "
+        "the LocalGrid's update before computeVelocity, not in the cycle above; `goal approach` runs instead of "
+        "the trajectories and critics while stopping and turning at a goal; each critic's figure is its prepare and "
+        "score):\n\n| stage |";
+  for (const auto& row : stage_rows) md << " " << row.first << " |";
+  md << "\n|---|";
+  for (std::size_t i = 0; i < stage_rows.size(); ++i) md << "---:|";
+  md << "\n";
+  const std::size_t n_stages = stage_rows.empty() ? 0 : stage_rows.front().second.size();
+  for (std::size_t k = 0; k < n_stages; ++k) {
+    md << "| " << stage_rows.front().second[k].name << " |";
+    for (const auto& row : stage_rows) {
+      char cell[64] = "–";
+      if (k < row.second.size() && row.second[k].cycles > 0)
+        std::snprintf(cell, sizeof cell, "%.3f / %.3f", row.second[k].median_ms, row.second[k].p99_ms);
+      md << " " << cell << " |";
+    }
+    md << "\n";
+  }
   md << "\nFor scale: this is the planner core alone. movebase_bench (report/movebase.md) measures move_base's whole "
         "control cycle, with our plugin and with the real dwa_local_planner at the same sample count and horizon.\n";
   writeTextFile(out_dir + "/planner_bench.json", js.text(), "--out-dir");

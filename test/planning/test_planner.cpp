@@ -1,4 +1,5 @@
 #include <algorithm>
+#include <chrono>
 #include <cmath>
 #include <cstdlib>
 #include <new>
@@ -546,6 +547,45 @@ TEST(DwaPlanner, PlanningCycleAllocatesNothingAfterWarmUp) {
   const std::size_t before = g_allocations;
   for (int i = 0; i < 20; ++i) planner.computeVelocity({2.0 + 0.02 * i, 3.0, 0.0}, {0.5, 0.05}, floor);
   EXPECT_EQ(g_allocations - before, 0u);
+}
+
+// Each cycle times its stages: the local plan, the trajectories, every critic and the selection
+// while following; only the local plan and the goal approach while stopping at the goal. What the
+// stages hold is the cycle's time (a missing or double-counted stage would show).
+TEST(DwaPlanner, TimesEveryStageOfACycleAndTheStagesAddUpToIt) {
+  Floor floor(12, 6);
+  DwaPlanner planner(params(), cfg().vehicle("table2_sgv"), cfg(), physics());
+  const std::vector<std::string>& names = planner.stageNames();
+  ASSERT_EQ(names.size(), 4 + planner.critics().size());
+  EXPECT_EQ(names.front(), "local plan");
+  EXPECT_EQ(names.back(), "selection");
+  EXPECT_EQ(names[3 + planner.critics().size() - 1], "critic energy");
+  ASSERT_TRUE(planner.setPlan(straightPlan(0.5, 11.0, 3.0), nullptr));
+  planner.computeVelocity({2.0, 3.0, 0.0}, {0.5, 0.0}, floor);  // warm-up
+  const auto t0 = std::chrono::steady_clock::now();
+  const PlanningResult res = planner.computeVelocity({2.02, 3.0, 0.0}, {0.5, 0.0}, floor);
+  const double wall_ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
+  ASSERT_EQ(res.status, PlannerStatus::kFollowing);
+  const StageTimes& t = planner.lastStages();
+  ASSERT_EQ(t.count, static_cast<int>(names.size()));
+  double sum = 0;
+  for (int i = 0; i < t.count; ++i) {
+    if (i == 1) {
+      EXPECT_LT(t.ms[1], 0.0f) << "the goal approach did not run";
+      continue;
+    }
+    EXPECT_GE(t.ms[static_cast<std::size_t>(i)], 0.0f) << names[static_cast<std::size_t>(i)];
+    sum += t.ms[static_cast<std::size_t>(i)];
+  }
+  EXPECT_LE(sum, wall_ms);
+  EXPECT_GE(sum, 0.9 * wall_ms - 0.02) << "stages " << sum << " ms of a " << wall_ms << " ms cycle";
+  // At the goal: stopping, no trajectories.
+  ASSERT_TRUE(planner.setPlan(straightPlan(0.5, 2.0, 3.0), nullptr));
+  const PlanningResult stop = planner.computeVelocity({1.98, 3.0, 0.0}, {0.3, 0.0}, floor);
+  ASSERT_EQ(stop.status, PlannerStatus::kStoppingAtGoal);
+  EXPECT_GE(planner.lastStages().ms[0], 0.0f);
+  EXPECT_GE(planner.lastStages().ms[1], 0.0f);
+  EXPECT_LT(planner.lastStages().ms[2], 0.0f);
 }
 
 // The same with model 2 in the energy critic (energy_predictor: mlp, the shipped model): its

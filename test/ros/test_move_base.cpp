@@ -174,6 +174,14 @@ void drive(const Leg& leg, const std::string& planner, MoveBaseLog& log, ros::Se
     EXPECT_GE(t_reason, 0.0) << leg.name << ": the planner's reason was not logged";
     EXPECT_LE(t_reason, t_end) << leg.name;
   }
+  if (expect == "reached" && planner.find("EnergyDWAPlannerROS") != std::string::npos) {
+    // The plugin's profile of its cycles, logged at the goal.
+    std::string profile;
+    EXPECT_TRUE(waitForLog(log, "EnergyDWAPlannerROS: cycle stages over ", t_goal, &profile)) << leg.name;
+    for (const char* stage : {"plugin cycle ", "pose and odometry ", "costmap copy ", "local plan ", "trajectories ",
+                              "critic obstacle ", "critic energy ", "selection ", "progress and publish "})
+      EXPECT_NE(profile.find(stage), std::string::npos) << leg.name << ": no stage '" << stage << "' in: " << profile;
+  }
   if (leg.reconfigure) {
     EXPECT_TRUE(reconfigured) << leg.name << ": the route ended before the reconfiguration point";
   }

@@ -15,6 +15,7 @@
 #include "energy_dwa_local_planner/energy/energy_breakdown.hpp"
 #include "energy_dwa_local_planner/estimation/estimation_session.hpp"
 #include "energy_dwa_local_planner/estimation/least_squares_estimator.hpp"
+#include "energy_dwa_local_planner/planning/cycle_profile.hpp"
 #include "energy_dwa_local_planner/planning/local_grid.hpp"
 #include "energy_dwa_local_planner/planning/planner_params.hpp"
 #include "energy_dwa_local_planner/sgv_config.hpp"
@@ -68,6 +69,8 @@ struct MissionResult {
   double planner_cycle_median_ms = 0;
   double planner_cycle_p99_ms = 0;
   double planner_cycle_max_ms = 0;
+  // The local grid's update and the planner's stages (DwaPlanner::stageNames()) over all cycles.
+  std::vector<CycleProfile::Stage> planner_stages;
   double totalEnergyJ() const;
   double totalTimeS() const;
   double totalDistanceM() const;

@@ -10,6 +10,7 @@
 #include <vector>
 
 #include "energy_dwa_local_planner/planning/critic.hpp"
+#include "energy_dwa_local_planner/planning/cycle_profile.hpp"
 #include "energy_dwa_local_planner/planning/energy_critic.hpp"
 #include "energy_dwa_local_planner/planning/footprint.hpp"
 #include "energy_dwa_local_planner/planning/obstacle_critic.hpp"
@@ -75,6 +76,11 @@ class DwaPlanner {
   const GridDistance& pathGrid() const { return path_grid_; }
   const GridDistance& goalGrid() const { return goal_grid_; }
   const PlanningContext& context() const { return context_; }
+  // The last cycle's stage times (ms, negative where a stage did not run) and the stages' names:
+  // "local plan" (window, distance grids), "goal approach", "trajectories", one per critic
+  // ("critic <name>": its prepare and score), "selection".
+  const StageTimes& lastStages() const { return stages_; }
+  const std::vector<std::string>& stageNames() const { return stage_names_; }
 
  private:
   void buildCritics();
@@ -106,6 +112,9 @@ class DwaPlanner {
   bool braking_ = false;  // braking onto the goal from the braking point
   BodyVelocity last_command_;  // what the last cycle commanded (zero when it had nothing valid)
   bool have_command_ = false;
+  std::vector<std::string> stage_names_;
+  StageTimes stages_;
+  StageClock clock_;
 };
 
 }  // namespace edwa

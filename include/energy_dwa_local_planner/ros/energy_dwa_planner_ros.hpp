@@ -34,6 +34,10 @@
 //             publish_traj_pc / publish_cost_grid_pc, as dwa_local_planner's),
 //             ~/<name>/parameter_report (std_msgs/String, latched: the start-up line, then the
 //             older-names and ignored-parameters lines when there are any)
+// Profile     at each goal reached and every 30 s of wall time one INFO line "cycle stages over N cycles
+//             (median/p99 ms): ..." gives where computeVelocityCommands' time went since start:
+//             the whole call, robot pose and odometry, the costmap copy, each of the planner's
+//             stages (DwaPlanner::stageNames()), progress check and publishing.
 //
 // Thread safety: move_base calls setPlan / computeVelocityCommands / isGoalReached from its
 // controller thread while odometry, load and reconfigure callbacks arrive on the spinner's; one
@@ -85,6 +89,8 @@ class EnergyDWAPlannerROS : public nav_core::BaseLocalPlanner {
 
  private:
   bool plan(geometry_msgs::Twist& cmd_vel);  // computeVelocityCommands' body; may throw
+  void configureTimer();
+  void logProfile(bool force);
   bool followPlanFrame(std::string& why);
   bool rejectPlan(const std::string& why);
   void publish(const Pose2D& robot, const PlanningResult& result, bool failing);
@@ -118,6 +124,9 @@ class EnergyDWAPlannerROS : public nav_core::BaseLocalPlanner {
   bool markers_shown_ = false;
   PlannerStatus last_status_ = PlannerStatus::kNoPlan;
   ProgressMonitor monitor_{PlannerParams()};
+  // Where each computeVelocityCommands' time goes (logged every kProfileLogS of wall time).
+  HostCycleTimer timer_;
+  char profile_line_[2048] = {};
 
   ros_conv::OdometryVelocity odom_;
   ros::Subscriber load_sub_, recovery_sub_;
