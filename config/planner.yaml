@@ -42,6 +42,8 @@ footprint_padding: 0.02      # m around the SGV's 1.65 × 0.76 m body
 inflation_radius: 0.55       # m
 cost_scaling_factor: 10.0    # 1/m
 stop_time_buffer: 0.0        # s: stop this long before an obstacle (a reaction time before braking)
+stop_clearance: 0.05         # m: a rollout must be able to stop before any pose that passes closer than
+                             # this to an obstacle (where an unseen part of it may begin; V_a)
 scaling_speed: 0.25          # m/s: above this the footprint grows ...
 max_scaling_factor: 0.0      # ... to 1 + this at max_vel_trans (dwa's footprint scaling; 0: off)
 sum_scores: false            # obstacle cost summed over the poses (else the worst pose)

@@ -43,14 +43,17 @@ void ObstacleCritic::score(const Rollouts& r, Eigen::Ref<Eigen::ArrayXf> cost) {
   const float start = r.batch > 0 ? clearanceAt(0, 0, 1.0f) : inf;
   const float limit = std::max(start, -0.5f) - 1e-4f;
   const auto collides = [&](float worst) { return start > 0.0f ? worst <= 0.0f : worst < limit; };
-  // V_a of eq. 7, with what the lidar has not seen yet in mind: at every pose of a rollout the SGV
-  // must be able to stop within the arc it has run plus the clearance it has there, so it passes
-  // close to an obstacle only as fast as it could stop if the obstacle reached a little further
-  // than seen so far (a box face revealed as the SGV comes round it; a gap that turns out closed).
-  // Far from obstacles (clearance beyond the inflation radius, or beyond what braking from
-  // max_vel_x needs) it changes nothing.
-  // stop_time_buffer adds a reaction time: the SGV covers v·stop_time_buffer before it brakes.
+  // V_a of eq. 7, with what the lidar has not seen yet in mind: at every pose that passes closer
+  // than stop_clearance to an obstacle the SGV must be able to stop within the arc it has run plus
+  // the clearance it has there, so it passes close to an obstacle only as fast as it could stop if
+  // the obstacle reached a little further than seen so far (a box face revealed as the SGV comes
+  // round it; a gap that turns out closed). A pass with more clearance than that (a rack alongside
+  // an aisle) keeps its speed: an obstacle seen along its length does not grow into the way. (Every
+  // pose counted until 2026-12-19: passes at 0.15-0.3 m then ran at 0.5-0.7 m/s.)
+  // stop_time_buffer adds a reaction time: the SGV covers v·stop_time_buffer before it brakes, and
+  // a pass counts within stop_clearance plus that way.
   const float two_a = 2.0f * static_cast<float>(params_.acc_lim_x);
+  const float stop_clearance = static_cast<float>(params_.stop_clearance);
   const float buffer_s = static_cast<float>(params_.stop_time_buffer);
   const float inflation = static_cast<float>(params_.inflation_radius);
   const float k_scaling = static_cast<float>(params_.cost_scaling_factor);
@@ -61,7 +64,8 @@ void ObstacleCritic::score(const Rollouts& r, Eigen::Ref<Eigen::ArrayXf> cost) {
     for (int k = 1; k <= r.check_step[b]; ++k) {  // as far as the SGV will go (an arrival: its stop)
       const float c = clearanceAt(b, k, scale);
       arc += std::abs(r.v(b, k - 1)) * r.dt;
-      stop_room = std::min(stop_room, arc + std::max(c, 0.0f));
+      // (a reaction time widens the caution by the way run before braking)
+      if (c < stop_clearance + std::abs(v) * buffer_s) stop_room = std::min(stop_room, arc + std::max(c, 0.0f));
       worst = std::min(worst, c);
       if (collides(worst)) break;  // collides (or leaves the window) at step k
       if (params_.sum_scores && c < inflation) summed += std::exp(-k_scaling * c);

@@ -54,6 +54,7 @@ void PlannerParams::validate(const std::string& p) const {
   requireNonNegative(inflation_radius, p + "inflation_radius");
   requireNonNegative(cost_scaling_factor, p + "cost_scaling_factor");
   requireInRange(stop_time_buffer, 0.0, 10.0, p + "stop_time_buffer");
+  requireInRange(stop_clearance, 0.0, 10.0, p + "stop_clearance");
   requireNonNegative(scaling_speed, p + "scaling_speed");
   requireInRange(max_scaling_factor, 0.0, 10.0, p + "max_scaling_factor");
   requireNonNegative(oscillation_reset_dist, p + "oscillation_reset_dist");

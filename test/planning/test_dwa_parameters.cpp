@@ -126,6 +126,24 @@ TEST(DwaParameters, StopTimeBufferKeepsFastRolloutsFromPassingWhereTheyCouldNotS
   EXPECT_TRUE((a.cost == b.cost).all());
 }
 
+// V_a's caution applies to passes closer than stop_clearance: beside a wall 0.3 m away the SGV
+// keeps max_vel_x (counting every pose, as before 2026-12-19, it could not); 0.05 m away it slows.
+TEST(DwaParameters, StopClearanceSlowsOnlyPassesCloserThanIt) {
+  PlannerParams p = params();
+  ASSERT_DOUBLE_EQ(p.stop_clearance, 0.05);
+  const BodyVelocity u{0.5, 0.0};
+  AlongAWall far(0.3), near(0.04);
+  const float far_default = AlongAWall::fastestStraight(scoreObstacles(p, far.floor.f, far.pose, u));
+  const float near_default = AlongAWall::fastestStraight(scoreObstacles(p, near.floor.f, near.pose, u));
+  EXPECT_FLOAT_EQ(far_default, static_cast<float>(p.max_vel_x));
+  EXPECT_GE(near_default, 0.0f) << "a slow straight rollout stays admissible";
+  EXPECT_LT(near_default, 0.7f);
+  p.stop_clearance = 10.0;  // every pose counts
+  const float far_all = AlongAWall::fastestStraight(scoreObstacles(p, far.floor.f, far.pose, u));
+  EXPECT_LT(far_all, 0.75f);
+  EXPECT_GE(far_all, 0.5f);
+}
+
 TEST(DwaParameters, FootprintScalingWithSpeedRejectsAFastPassThatTheTrueBodyWouldMake) {
   // 0.2 m between the padded body and the wall (0.14 m from the circles that cover it)
   AlongAWall wall(0.2);

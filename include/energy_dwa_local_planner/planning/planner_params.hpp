@@ -58,6 +58,11 @@ struct PlannerParams {
   // s: a rollout must be able to stop this long before reaching an obstacle (V_a of eq. 7 with a
   // reaction time: v·stop_time_buffer + v²/2a within the free arc)
   double stop_time_buffer = 0.0;
+  // m: V_a's caution about what the lidar has not seen. A pose of a rollout that passes closer
+  // than this to an obstacle counts as where the obstacle may begin: the SGV must be able to stop
+  // within the arc it has run to that pose plus its clearance there. Farther passes (a rack
+  // alongside) leave the speed alone; 10 makes every pose count (the planner before 2026-12-19).
+  double stop_clearance = 0.05;
   // dwa_local_planner's footprint scaling: above scaling_speed the footprint grows linearly to
   // 1 + max_scaling_factor at max_vel_trans, so faster rollouts keep more clearance (0: off)
   double scaling_speed = 0.25;            // m/s
@@ -127,6 +132,7 @@ struct PlannerParams {
   X(inflation_radius) \
   X(cost_scaling_factor) \
   X(stop_time_buffer) \
+  X(stop_clearance) \
   X(scaling_speed) \
   X(max_scaling_factor) \
   X(sum_scores) \
