@@ -204,6 +204,7 @@ endif()
 # Further parts, one file each under cmake/ (keep one include line per part here).
 # -----------------------------------------------------------------------------------------------
 include(cmake/floor.cmake)
+include(cmake/load_worth.cmake)
 include(cmake/learning.cmake)
 include(cmake/ros_nodes.cmake)
 include(cmake/lcm_sim.cmake)

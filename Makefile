@@ -11,7 +11,7 @@ export EDWA_ROOT := $(CURDIR)
 JOBS ?= $(shell nproc)
 export JOBS
 
-.PHONY: all deps build test demo bench movebase_bench rviz-screenshot clean help
+.PHONY: all deps build test demo bench movebase_bench load_worth rviz-screenshot clean help
 
 all: build
 
@@ -20,6 +20,7 @@ help:
 	@echo "make test   install what is missing, build, run every test (gtest and rostest)"
 	@echo "make bench  install what is missing, build, run every benchmark and refresh report/"
 	@echo "make movebase_bench  the planners inside the real move_base (report/movebase.*; MOVEBASE_REPEAT, default 2)"
+	@echo "make load_worth  what knowing the load is worth (report/load_worth.*; LOAD_WORTH_REPEAT, default 2)"
 	@echo "make build  install what is missing and build the catkin workspace in .build/"
 	@echo "make rviz-screenshot  install rviz and Xvfb, build, retake doc/rviz_move_base.png"
 	@echo "make clean  remove .build/"
@@ -41,6 +42,13 @@ bench: build
 
 movebase_bench: build
 	@$(PYTHON) scripts/movebase_bench.py
+
+# What knowing the load is worth (issue 12, item 3): the symmetric and graded load cases headless,
+# then the report. About 10 min on one core with 2 seeds.
+LOAD_WORTH_REPEAT ?= 2
+load_worth: build
+	@.build/ws/devel/lib/energy_dwa_local_planner/load_worth --repeat $(LOAD_WORTH_REPEAT)
+	@$(PYTHON) scripts/load_worth_report.py --json report/load_worth.json
 
 # rviz and Xvfb come from their own list (deps/debian-packages-rviz.txt): nothing else needs them.
 rviz-screenshot: build

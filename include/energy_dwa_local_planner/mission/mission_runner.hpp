@@ -110,10 +110,12 @@ class MissionRunner {
   // its station. Progress lines go to `progress` when set.
   MissionResult run(const MissionVariant& variant, std::uint64_t seed,
                     const std::function<void(const std::string&)>& progress = {}) const;
+  // Why the motors cannot carry this load ('' when they can): cruising at max_vel_x or
+  // accelerating at acc_lim_x would need more than the motors' torque limit (a section with such
+  // a load is reported failed). load_worth finds the mass limit with it.
+  std::string overloadReason(const LoadedVehicle& loaded) const;
 
  private:
-  // Why the motors cannot carry this load ('' when they can).
-  std::string overloadReason(const LoadedVehicle& loaded) const;
   SgvConfig sgv_;
   SimParams sim_;
   PlannerParams planner_;
