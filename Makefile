@@ -44,10 +44,10 @@ movebase_bench: build
 	@$(PYTHON) scripts/movebase_bench.py
 
 # What knowing the load is worth (issue 12, item 3): the symmetric and graded load cases headless,
-# then the report. About 10 min on one core with 2 seeds.
+# then the report. About 25 min on a free core with 2 seeds (45 on a busy one).
 LOAD_WORTH_REPEAT ?= 2
 load_worth: build
-	@.build/ws/devel/lib/energy_dwa_local_planner/load_worth --repeat $(LOAD_WORTH_REPEAT)
+	@.build/ws/devel/lib/energy_dwa_local_planner/load_worth --repeat $(LOAD_WORTH_REPEAT) --variants E-nominal,E,E-oracle,E-norm,E-oracle-norm
 	@$(PYTHON) scripts/load_worth_report.py --json report/load_worth.json
 
 # rviz and Xvfb come from their own list (deps/debian-packages-rviz.txt): nothing else needs them.

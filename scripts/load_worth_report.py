@@ -302,7 +302,7 @@ def figure(summary: dict, out: pathlib.Path) -> None:
     ax.axhline(-1.0, color="grey", ls=":", lw=1)
     ax.set_xticks(list(xs))
     ax.set_xticklabels(labels, fontsize=7)
-    ax.set_ylabel("dearer option − cheaper option, % (pass: right − left; turn: away − towards)")
+    ax.set_ylabel("energy difference %\n(pass: right − left; turn: away − towards)")
     ax.set_title("symmetric choices with the load to one side")
     ax.legend(fontsize=8)
     for k, (world, pts) in enumerate(sorted(summary.get("mass", {}).items())):
@@ -310,6 +310,7 @@ def figure(summary: dict, out: pathlib.Path) -> None:
         pts.sort()
         m = [p[0] for p in pts]
         ax.plot(m, [p[1] for p in pts], "k-", marker="s", label="floor (true load)")
+        ax.plot(m, [p[1] * (1 + p[5] / 100) for p in pts], "k:", marker="x", label="unloaded floor's choice, true load")
         for v in VARIANTS:
             ax.plot(m, [p[2][v] for p in pts], marker="o", color=COLOURS[v], label=v)
         ax.set_xlabel("load mass kg (centred box)")
@@ -331,11 +332,30 @@ def figure(summary: dict, out: pathlib.Path) -> None:
 def main(argv: list[str] | None = None) -> int:
     p = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
     p.add_argument("--json", type=pathlib.Path, required=True, help="load_worth's JSON (report/load_worth.json)")
+    p.add_argument("--merge", type=pathlib.Path, action="append", default=[],
+                   help="another load_worth JSON of the same cases and seeds (more variants): its runs are added by "
+                        "case id and the merged JSON is written over --json")
     a = p.parse_args(argv)
     data = json.loads(a.json.read_text())
     if data.get("tool") != "load_worth":
         print(f"{a.json}: not a load_worth report (expected 'tool': 'load_worth')", file=sys.stderr)
         return 2
+    for extra in a.merge:
+        more = json.loads(extra.read_text())
+        if more.get("tool") != "load_worth" or more.get("seed") != data["seed"] or more.get("repeat") != data["repeat"]:
+            print(f"{extra}: not a load_worth report with the same seed and repeat as {a.json}", file=sys.stderr)
+            return 2
+        cases = by_id(data)
+        for c in more["cases"]:
+            if c["id"] not in cases:
+                print(f"{extra}: case {c['id']} is not in {a.json}", file=sys.stderr)
+                return 2
+            cases[c["id"]]["runs"] += [r for r in c["runs"] if r["variant"] not in data["variants"]]
+        data["variants"] += [v for v in more["variants"] if v not in data["variants"]]
+        data["wall_s"] += more["wall_s"]
+        data.setdefault("merged", []).append(str(extra))
+    if a.merge:
+        a.json.write_text(json.dumps(data, indent=1) + "\n")
     md = ["# What knowing the load is worth", "",
           f"`load_worth` (issue 12, item 3): {len(data['cases'])} cases × variants {', '.join(data['variants'])} × "
           f"{data['repeat']} noise seeds from {data['seed']}, δ = {data['energy_scale']}, power model `{data['power_model']}`, "

@@ -140,10 +140,21 @@ MissionResult MissionRunner::run(const MissionVariant& variant, std::uint64_t se
       out.sections.push_back(r);
       continue;
     }
+    // The planner's load, and with energy_scale_per_mass its δ for that load (reconfigure keeps the
+    // plan; it rebuilds the critics, so the load is set after it).
+    const auto assumeLoad = [&](const InertialParams* load) {
+      if (variant.energy_scale_per_mass) {
+        PlannerParams q = pp;
+        q.energy_scale = variant.energy_scale * vehicle.own.mass_kg / (load ? load->mass_kg : vehicle.own.mass_kg);
+        planner.reconfigure(q);
+      }
+      if (load) planner.setLoad(*load, true);
+      else planner.useNominalLoad();
+    };
     switch (variant.load) {
-      case LoadKnowledge::kOracle: planner.setLoad(lv.inertial, true); break;
+      case LoadKnowledge::kOracle: assumeLoad(&lv.inertial); break;
       case LoadKnowledge::kNominal:
-      case LoadKnowledge::kEstimated: planner.useNominalLoad(); break;
+      case LoadKnowledge::kEstimated: assumeLoad(nullptr); break;
     }
     session.start();
 
@@ -243,7 +254,7 @@ MissionResult MissionRunner::run(const MissionVariant& variant, std::uint64_t se
           r.est_mass_kg = e.inertial.mass_kg, r.est_com_x_m = e.inertial.com_x_m, r.est_com_y_m = e.inertial.com_y_m;
           r.est_quality = toString(e.quality);
           r.est_time_s = session.motionTime();
-          if (variant.load == LoadKnowledge::kEstimated && e.quality != EstimateQuality::kBad) planner.setLoad(e.inertial, true);
+          if (variant.load == LoadKnowledge::kEstimated && e.quality != EstimateQuality::kBad) assumeLoad(&e.inertial);
         }
       }
       if (chunk % 10 == 0) {

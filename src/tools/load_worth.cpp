@@ -45,9 +45,10 @@ void usage() {
       "                high: 6 containers stacked (top 1.08 m above the deck) or laid flat 3 x 2, the same CoM_l x, y\n"
       "  --repeat    noise seeds per case and variant, S .. S+N-1 (default 2)\n"
       "  --seed      the first seed S (default 1)\n"
-      "  --variants  comma list of E-nominal, E, E-oracle, E0, E-oracle-norm (default E-nominal,E,E-oracle);\n"
-      "              E-oracle-norm: the true load with δ × (unloaded mass / true mass), the energy term weighed\n"
-      "              against the other critics as unloaded\n"
+      "  --variants  comma list of E-nominal, E, E-oracle, E-norm, E-oracle-norm, E0 (default E-nominal,E,E-oracle);\n"
+      "              E-norm, E-oracle-norm: the estimated, the true load with δ × (unloaded mass / the load's mass)\n"
+      "              (MissionVariant::energy_scale_per_mass): the energy term weighs against the other critics as\n"
+      "              it does unloaded\n"
       "  --masses    the mass family's load masses in kg, comma list; 'limit' is the motors' limit (default\n"
       "              0,50,100,150,200,limit)\n"
       "  --out-dir   where load_worth.json goes (default: the package's report/)\n"
@@ -152,8 +153,9 @@ int run(int argc, char** argv) {
     else if (name == "E") variants.push_back({name, delta, EnergyPredictor::kPhysics, LoadKnowledge::kEstimated});
     else if (name == "E-oracle") variants.push_back({name, delta, EnergyPredictor::kPhysics, LoadKnowledge::kOracle});
     else if (name == "E0") variants.push_back({name, 0.0, EnergyPredictor::kPhysics, LoadKnowledge::kNominal});
-    else if (name == "E-oracle-norm") variants.push_back({name, delta, EnergyPredictor::kPhysics, LoadKnowledge::kOracle});
-    else throw InvalidInput("--variants", "'" + name + "'", "E-nominal, E, E-oracle, E-oracle-norm or E0");
+    else if (name == "E-norm") variants.push_back({name, delta, EnergyPredictor::kPhysics, LoadKnowledge::kEstimated, true});
+    else if (name == "E-oracle-norm") variants.push_back({name, delta, EnergyPredictor::kPhysics, LoadKnowledge::kOracle, true});
+    else throw InvalidInput("--variants", "'" + name + "'", "E-nominal, E, E-oracle, E-norm, E-oracle-norm or E0");
   }
 
   const Scenario obstacle = loadScenario(scenarioPath("obstacle"), sgv);
@@ -305,11 +307,8 @@ int run(int argc, char** argv) {
 
     const MissionRunner runner(sgv, sim, planner, c.sc, MissionOptions{});
     js.key("runs").beginArray();
-    for (MissionVariant v : variants)
+    for (const MissionVariant& v : variants)
       for (int rep = 0; rep < repeat; ++rep) {
-        // E-oracle-norm: the true load with δ scaled by the unloaded mass over the true mass, so
-        // the energy term weighs against the other critics as it does unloaded (a diagnostic).
-        if (v.name == "E-oracle-norm") v.energy_scale = delta * vehicle.own.mass_kg / lv.inertial.mass_kg;
         const MissionResult m = runner.run(v, seed + rep);
         ++runs_done;
         const SectionResult& r = m.sections.at(0);

@@ -15,6 +15,9 @@
 #include "energy_dwa_local_planner/dynamics/load_composition.hpp"
 #include "energy_dwa_local_planner/floor/energy_floor.hpp"
 #include "energy_dwa_local_planner/mission/load_worth.hpp"
+#include "energy_dwa_local_planner/mission/mission_runner.hpp"
+#include "energy_dwa_local_planner/planning/dwa_planner.hpp"
+#include "energy_dwa_local_planner/sim/sim_params.hpp"
 #include "energy_dwa_local_planner/sim/occupancy_map.hpp"
 
 namespace edwa {
@@ -102,6 +105,39 @@ TEST(LoadWorth, OnAMirroredPairTheTurnTowardsTheLoadCostsLessWithTheTrueLoad) {
       // The vehicle's own CoM_i (2 cm right of P) is not mirrored; the gap is much larger than
       // what that changes, so the two gaps agree in size to within a third.
       EXPECT_NEAR(l.floor.energy_j - r.floor.energy_j, gap_left_load, gap_left_load / 3.0);
+    }
+  }
+}
+
+// E-norm and E-oracle-norm (MissionVariant::energy_scale_per_mass): δ is energy_scale × unloaded
+// mass / the assumed load's mass from the moment the load is set: at the station for the oracle,
+// when the estimate arrives for E (the nominal δ until then).
+TEST(LoadWorth, EnergyScalePerMassFollowsTheAssumedLoad) {
+  const SgvConfig& sgv = test::shippedConfig();
+  Scenario sc = withLoads(obstacleWorld(), massBox(100.0, 0.30, 0.0, 0.40, 0.30, 0.25), "_short");
+  sc.obstacles.clear();
+  sc.sections[0].goal = {12.0, sc.start.y_m, 0.0};  // 10 m: the estimate arrives on the way
+  sc.sections[0].waypoints = {{4.0, sc.start.y_m}, {6.0, sc.start.y_m}, {8.0, sc.start.y_m}, {10.0, sc.start.y_m}, {12.0, sc.start.y_m}};
+  const double delta = 3.0, m0 = sgv.vehicle(sc.vehicle).own.mass_kg;
+  const double m = composeLoads(sgv.vehicle(sc.vehicle), sc.sections[0].loads).inertial.mass_kg;
+  for (const LoadKnowledge k : {LoadKnowledge::kOracle, LoadKnowledge::kEstimated}) {
+    std::vector<double> scales;
+    MissionOptions options;
+    options.cycle_observer = [&](const CycleView& v) { scales.push_back(v.planner.params().energy_scale); };
+    const MissionRunner runner(sgv, loadSimParams(defaultSimConfigPath()), shippedPlanner(), sc, options);
+    const MissionResult r = runner.run({"norm", delta, EnergyPredictor::kPhysics, k, true}, 1);
+    ASSERT_TRUE(r.sections.at(0).success) << r.sections[0].reason;
+    ASSERT_GT(scales.size(), 10u);
+    if (k == LoadKnowledge::kOracle) {
+      EXPECT_NEAR(scales.front(), delta * m0 / m, 1e-9);
+      EXPECT_NEAR(scales.back(), delta * m0 / m, 1e-9);
+    } else {
+      const SectionResult& s = r.sections[0];
+      ASSERT_TRUE(s.est_quality == "good" || s.est_quality == "weak") << s.est_quality;  // what the planner takes
+      EXPECT_NEAR(scales.front(), delta, 1e-9);                      // nominal until the estimate
+      EXPECT_NEAR(scales.back(), delta * m0 / s.est_mass_kg, 1e-9);  // then the estimate's mass
+      EXPECT_NEAR(s.est_mass_kg, m, 0.05 * m);
+      std::printf("estimate %.1f kg (%s) of %.1f kg: δ %.3f -> %.3f\n", s.est_mass_kg, s.est_quality.c_str(), m, scales.front(), scales.back());
     }
   }
 }

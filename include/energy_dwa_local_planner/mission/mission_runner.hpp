@@ -32,6 +32,11 @@ struct MissionVariant {
   double energy_scale = 0.0;       // δ of eq. 9
   EnergyPredictor predictor = EnergyPredictor::kPhysics;
   LoadKnowledge load = LoadKnowledge::kEstimated;
+  // When set, δ is energy_scale × (unloaded mass / assumed load's mass) whenever the planner's load
+  // is set (the oracle's at the station, the estimate when it arrives): the energy term then weighs
+  // against the other critics as it does unloaded, and the load changes only the shape of the
+  // energies (speed profile, turns), not their scale. load_worth's E-norm and E-oracle-norm.
+  bool energy_scale_per_mass = false;
 };
 
 struct SectionResult {
