@@ -44,7 +44,7 @@ movebase_bench: build
 	@$(PYTHON) scripts/movebase_bench.py
 
 # What knowing the load is worth (issue 12, item 3): the symmetric and graded load cases headless,
-# then the report. About 25 min on a free core with 2 seeds (45 on a busy one).
+# then the report. About 25 min on a free core with 2 seeds (50 on a busy one).
 LOAD_WORTH_REPEAT ?= 2
 load_worth: build
 	@.build/ws/devel/lib/energy_dwa_local_planner/load_worth --repeat $(LOAD_WORTH_REPEAT) --variants E-nominal,E,E-oracle,E-norm,E-oracle-norm

@@ -34,7 +34,7 @@ import matplotlib.pyplot as plt  # noqa: E402
 
 VARIANTS = ["E-nominal", "E", "E-oracle"]  # replaced by the JSON's own list in main()
 COLOURS = {"E0": "tab:red", "E": "tab:blue", "E-nominal": "tab:orange", "E-oracle": "tab:green",
-           "E-oracle-norm": "tab:purple", "floor": "black"}
+           "E-norm": "tab:cyan", "E-oracle-norm": "tab:purple", "floor": "black"}
 
 
 def nominal_price(case: dict) -> float:
@@ -222,8 +222,9 @@ def high_section(data: dict, md: list[str], summary: dict) -> None:
         return
     md += ["## Stacked high or laid flat (the same 111 kg, the same CoM_l x, y)", "",
            "Six table5_container in one stack (CoM_g high) or in a 3 × 2 layer on the deck. The planner's model and the "
-           "floor are planar (eq. 6, static support loads): the CoM's height does not enter them, so the floors are "
-           "equal; the simulator is 3-D (load transfer onto the front or rear casters as the SGV brakes or accelerates).", "",
+           "floor are planar (eq. 6, static support loads): the CoM's height does not enter them (the two floors differ "
+           "only by the spread layer's larger yaw inertia); the simulator is 3-D (load transfer between the supports "
+           "as the SGV brakes, accelerates and turns).", "",
            "| world | load | CoM_g height m | floor J | " + " | ".join(f"{v} J" for v in VARIANTS) +
            " | E-oracle saves on E-nominal % |",
            "|---|---|---|---|" + "---|" * len(VARIANTS) + "---|"]
@@ -233,8 +234,8 @@ def high_section(data: dict, md: list[str], summary: dict) -> None:
             if not c:
                 continue
             om, os_, _ = paired(c, "E-nominal", c, "E-oracle")
-            md.append(f"| {w} | {how} | {c['com_height_m']:.3f} | {j(c['floor']['energy_j'])} | {j(mean_energy(c, 'E-nominal'))} | "
-                      f"{j(mean_energy(c, 'E'))} | {j(mean_energy(c, 'E-oracle'))} | {pct(om, os_)} |")
+            md.append(f"| {w} | {how} | {c['com_height_m']:.3f} | {j(c['floor']['energy_j'])} | "
+                      + " | ".join(j(mean_energy(c, v)) for v in VARIANTS) + f" | {pct(om, os_)} |")
     md.append("")
 
 
@@ -262,8 +263,8 @@ def overall(data: dict, summary: dict) -> list[str]:
         heavy = max(mass, key=lambda c: c["load_mass_kg"])
         out.append(f"- **The mass** (a centred box, 0 to the motors' limit {data['motor_limit_load_kg']:.0f} kg): the "
                    f"floor the unloaded model would choose costs the loaded SGV "
-                   + ", ".join(f"{c['load_mass_kg']:.0f} kg {pct(nominal_price(c))} %" for c in sorted(mass, key=lambda c: (c['world'], c['load_mass_kg'])))
-                   + " more than its own floor (obstacle world, then corridor).")
+                   + ", ".join(f"{c['load_mass_kg']:.0f} kg {pct(nominal_price(c))}" for c in sorted(mass, key=lambda c: (c['world'], c['load_mass_kg'])))
+                   + " more than its own floor (corridor, then obstacle world; – where that profile cannot be driven with the load).")
         infeasible = [c["id"] for c in data["cases"] if not c.get("nominal_floor_with_true_load", {}).get("ok", True)]
         if infeasible:
             out.append(f"  The unloaded floor's profile cannot be driven at all with the true load (a torque or speed limit) in: "
@@ -301,7 +302,7 @@ def figure(summary: dict, out: pathlib.Path) -> None:
     ax.axhline(1.0, color="grey", ls=":", lw=1)
     ax.axhline(-1.0, color="grey", ls=":", lw=1)
     ax.set_xticks(list(xs))
-    ax.set_xticklabels(labels, fontsize=7)
+    ax.set_xticklabels(labels, fontsize=7, rotation=40, ha="right")
     ax.set_ylabel("energy difference %\n(pass: right − left; turn: away − towards)")
     ax.set_title("symmetric choices with the load to one side")
     ax.legend(fontsize=8)
@@ -363,7 +364,8 @@ def main(argv: list[str] | None = None) -> int:
           f"({100 * data['vehicle_com_x_m']:.0f}, {100 * data['vehicle_com_y_m']:.0f}) cm; max_vel_x {data['max_vel_x']} m/s, "
           f"acc_lim_x {data['acc_lim_x']} m/s². E-nominal: the planner assumes the unloaded vehicle; E: the load estimated "
           "from the first motion (LeastSquaresEstimator); E-oracle: the true load; floor: `energy_floor`'s least energy "
-          "with the true load (model, obstacles known). Regenerate: `make load_worth`.", ""]
+          "with the true load (model, obstacles known). Regenerate: `make load_worth`."
+          + (f" Merged here from {len(data['merged']) + 1} invocations with the same cases and seeds." if data.get("merged") else ""), ""]
     global VARIANTS
     VARIANTS = list(data["variants"])
     summary: dict = {}
