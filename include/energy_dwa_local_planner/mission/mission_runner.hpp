@@ -33,6 +33,11 @@ struct MissionVariant {
   double energy_scale = 0.0;       // δ of eq. 9
   EnergyPredictor predictor = EnergyPredictor::kPhysics;
   LoadKnowledge load = LoadKnowledge::kEstimated;
+  // When set, δ is energy_scale × (unloaded mass / assumed load's mass) whenever the planner's load
+  // is set (the oracle's at the station, the estimate when it arrives): the energy term then weighs
+  // against the other critics as it does unloaded, and the load changes only the shape of the
+  // energies (speed profile, turns), not their scale. load_worth's E-norm and E-oracle-norm.
+  bool energy_scale_per_mass = false;
 };
 
 struct SectionResult {
@@ -113,10 +118,12 @@ class MissionRunner {
   // its station. Progress lines go to `progress` when set.
   MissionResult run(const MissionVariant& variant, std::uint64_t seed,
                     const std::function<void(const std::string&)>& progress = {}) const;
+  // Why the motors cannot carry this load ('' when they can): cruising at max_vel_x or
+  // accelerating at acc_lim_x would need more than the motors' torque limit (a section with such
+  // a load is reported failed). load_worth finds the mass limit with it.
+  std::string overloadReason(const LoadedVehicle& loaded) const;
 
  private:
-  // Why the motors cannot carry this load ('' when they can).
-  std::string overloadReason(const LoadedVehicle& loaded) const;
   SgvConfig sgv_;
   SimParams sim_;
   PlannerParams planner_;
