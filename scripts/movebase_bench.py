@@ -52,6 +52,9 @@ VARIANTS: dict[str, dict] = {
     "dwa": {"planner": "dwa", "overrides": {}},
     "dwa-default": {"planner": "dwa",
                     "overrides": {"DWAPlannerROS": {"vx_samples": 3, "vth_samples": 20, "sim_granularity": 0.025}}},
+    # Tuned for the lab's U-turns (with sim_time 1.7 it aborts most lab loops "Robot is oscillating").
+    "dwa-sim-time-3": {"planner": "dwa", "overrides": {"DWAPlannerROS": {"vx_samples": 3, "vth_samples": 20,
+                                                                          "sim_granularity": 0.025, "sim_time": 3.0}}},
     "E0": {"planner": "energy", "overrides": {"EnergyDWAPlannerROS": {"energy_scale": 0.0}}},
     "E": {"planner": "energy", "overrides": {}},
     "E-mlp": {"planner": "energy", "overrides": {"EnergyDWAPlannerROS": {"energy_predictor": "mlp"}}},
@@ -373,7 +376,8 @@ def markdown(worlds: dict[str, list[dict]], args, machine: str, floors: dict[str
              "", f"Machine: {machine}.", "",
              "Variants: `dwa` = dwa_local_planner with our limits, sampling (20 x 40, sim_granularity 0.05) and weights "
              "under its names (`config/move_base_dwa.yaml`); `dwa-default` = the same at its default sampling (3 x 20, "
-             "0.025); `E0` = EnergyDWAPlannerROS with energy_scale 0 (the general DWA); `E` = its shipped defaults; "
+             "0.025); `dwa-sim-time-3` = dwa-default with sim_time 3.0 (tuned for the lab's U-turns); savings are against "
+             "the better dwa configuration of each world (more sections clean, then less energy); `E0` = EnergyDWAPlannerROS with energy_scale 0 (the general DWA); `E` = its shipped defaults; "
              "`E-mlp` = E with model 2. Cycle times are move_base's \"Full control cycle time\" (wall clock, "
              "everything move_base does in one control cycle including the local planner); \"> period\" is the share "
              "of cycles longer than the control period, i.e. that would miss the rate on this machine at real time; "
