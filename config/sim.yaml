@@ -22,6 +22,8 @@ controller:
   command_timeout_s: 0.5           # a command older than this brings the vehicle to a controlled stop
   accel_limit_mps2: 1.0            # the reference follows commands at most this fast
   angular_accel_limit_rps2: 2.0
+  max_speed_mps: 2.0               # m/s: a command faster than this is refused (as a motor driver's limit)
+  max_turn_rate_rps: 4.0           # rad/s: likewise for the turn rate
   asmc:
     lambda_v: 2.0                  # 1/s: s = e + λ∫e
     lambda_w: 2.0

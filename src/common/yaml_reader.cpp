@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <fstream>
+#include <set>
 #include <sstream>
 
 #include "energy_dwa_local_planner/common/invalid_input.hpp"
@@ -12,20 +13,60 @@ namespace edwa {
 YamlReader::YamlReader(YAML::Node node, std::string origin, std::string path)
     : node_(std::move(node)), origin_(std::move(origin)), path_(std::move(path)) {}
 
+namespace {
+
+// Walks the document as the readers will (aliases expanded), within `budget` nodes, and rejects
+// a key repeated within one mapping. Iterative: the depth is yaml-cpp's to bound.
+void checkDocument(const YAML::Node& root, const std::string& origin, std::size_t budget, std::size_t bytes) {
+  std::vector<std::pair<YAML::Node, std::string>> stack{{root, ""}};
+  std::size_t visited = 0;
+  while (!stack.empty()) {
+    const YAML::Node node = stack.back().first;
+    const std::string path = std::move(stack.back().second);
+    stack.pop_back();
+    if (++visited > budget)
+      throw InvalidInput(origin + ": document", "more than " + std::to_string(budget) + " nodes once its aliases are expanded",
+                         "at most " + std::to_string(budget) + " for its " + std::to_string(bytes) + " bytes");
+    if (node.IsMap()) {
+      std::set<std::string> keys;
+      for (const auto& kv : node) {
+        const std::string key = kv.first.IsScalar() ? kv.first.Scalar() : std::string("<non-scalar key>");
+        if (!keys.insert(key).second)
+          throw InvalidInput(origin + ": " + (path.empty() ? "" : path + ".") + key,
+                             "repeated (line " + std::to_string(kv.first.Mark().line + 1) + ")",
+                             "each key once per mapping (YAML keeps only one of them)");
+        stack.emplace_back(kv.second, path.empty() ? key : path + "." + key);
+      }
+    } else if (node.IsSequence()) {
+      for (std::size_t i = node.size(); i-- > 0;) stack.emplace_back(node[i], path + "[" + std::to_string(i) + "]");
+    }
+  }
+}
+
+}  // namespace
+
 YamlReader YamlReader::fromFile(const std::string& path) {
-  std::ifstream in(path);
+  std::ifstream in(path, std::ios::binary);
   if (!in) throw InvalidInput("file", "'" + path + "'", "a readable YAML file");
+  in.seekg(0, std::ios::end);
+  const std::streamoff size = in.tellg();
+  if (size > static_cast<std::streamoff>(kMaxBytes))
+    throw InvalidInput(path + ": file size", std::to_string(size) + " bytes", "at most " + std::to_string(kMaxBytes) + " bytes");
+  in.seekg(0, std::ios::beg);
   std::stringstream buffer;
   buffer << in.rdbuf();
   return fromString(buffer.str(), path);
 }
 
 YamlReader YamlReader::fromString(const std::string& text, const std::string& origin) {
+  if (text.size() > kMaxBytes)
+    throw InvalidInput(origin + ": size", std::to_string(text.size()) + " bytes", "at most " + std::to_string(kMaxBytes) + " bytes");
   try {
     YAML::Node root = YAML::Load(text);
     if (!root.IsMap())
       throw InvalidInput(origin + ": document", root.IsNull() ? "empty" : "not a mapping",
                          "a YAML mapping at the top level");
+    checkDocument(root, origin, kMinNodeBudget + kNodesPerByte * text.size(), text.size());
     return YamlReader(root, origin, "");
   } catch (const YAML::Exception& err) {
     throw InvalidInput(origin + ": YAML syntax", "line " + std::to_string(err.mark.line + 1),
@@ -83,6 +124,14 @@ double YamlReader::number(const std::string& key) const {
 double YamlReader::number(const std::string& key, double fallback) const {
   return has(key) ? number(key) : fallback;
 }
+
+int YamlReader::integer(const std::string& key) const {
+  const double x = number(key);
+  if (x != std::floor(x) || std::abs(x) > 2147483647.0) throw InvalidInput(where(key), formatNumber(x), "a whole number");
+  return static_cast<int>(x);
+}
+
+int YamlReader::integer(const std::string& key, int fallback) const { return has(key) ? integer(key) : fallback; }
 
 std::vector<double> YamlReader::numbers(const std::string& key, std::size_t count) const {
   if (!has(key)) throw InvalidInput(where(key), "missing", "a list of numbers");

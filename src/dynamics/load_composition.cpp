@@ -5,6 +5,7 @@
 #include <string>
 
 #include "energy_dwa_local_planner/common/invalid_input.hpp"
+#include "energy_dwa_local_planner/dynamics/physical_ranges.hpp"
 
 namespace edwa {
 namespace {
@@ -50,6 +51,28 @@ void requireNoOverlap(const std::vector<BoxLoad>& loads) {
   }
 }
 
+// Each box stands on the deck or on the top of a box under it (overlapping it in x and y): a box
+// in mid-air (z = 50 m) would tip the chassis in the simulator and is not a load anyone carries.
+void requireResting(const std::vector<BoxLoad>& loads) {
+  using physical_range::kRestingToleranceM;
+  for (std::size_t i = 0; i < loads.size(); ++i) {
+    const BoxLoad& a = loads[i];
+    const double bottom = a.z_m - 0.5 * a.height_m;
+    bool rests = bottom <= kRestingToleranceM;
+    for (std::size_t j = 0; j < loads.size() && !rests; ++j) {
+      const BoxLoad& b = loads[j];
+      rests = j != i && std::abs(bottom - (b.z_m + 0.5 * b.height_m)) <= kRestingToleranceM &&
+              overlap(a.x_m, 0.5 * a.length_m, b.x_m, 0.5 * b.length_m) > kTolerance &&
+              overlap(a.y_m, 0.5 * a.width_m, b.y_m, 0.5 * b.width_m) > kTolerance;
+    }
+    if (!rests)
+      throw InvalidInput(loadName(i) + ".z_m", formatNumber(a.z_m),
+                         "height_m/2 = " + formatNumber(0.5 * a.height_m) +
+                             " (standing on the deck) or resting on the top of a box below it (its bottom is " +
+                             formatNumber(bottom) + " m above the deck)");
+  }
+}
+
 }  // namespace
 
 LoadedVehicle composeLoads(const VehicleSpec& vehicle, const std::vector<BoxLoad>& loads) {
@@ -59,6 +82,12 @@ LoadedVehicle composeLoads(const VehicleSpec& vehicle, const std::vector<BoxLoad
     requireOnDeck(loads[i], vehicle, i);
   }
   requireNoOverlap(loads);
+  requireResting(loads);
+  double payload_kg = 0.0;
+  for (const BoxLoad& load : loads) payload_kg += load.mass_kg;
+  if (payload_kg > physical_range::kMaxPayloadKg)
+    throw InvalidInput("loads", "a payload of " + formatNumber(payload_kg) + " kg",
+                       "at most " + formatNumber(physical_range::kMaxPayloadKg) + " kg in one load set");
 
   // eqs 1-2: mass-weighted CoM, and the same for height.
   double mass = vehicle.own.mass_kg;

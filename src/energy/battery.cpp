@@ -3,12 +3,18 @@
 #include <algorithm>
 
 #include "energy_dwa_local_planner/common/invalid_input.hpp"
+#include "energy_dwa_local_planner/dynamics/physical_ranges.hpp"
 
 namespace edwa {
 
 void BatteryParams::validate(const std::string& prefix) const {
-  requirePositive(nominal_voltage_v, prefix + ".nominal_voltage_v");
-  requirePositive(capacity_ah, prefix + ".capacity_ah");
+  using namespace physical_range;
+  if (!(nominal_voltage_v > 0.0 && nominal_voltage_v <= kMaxVoltageV))
+    throw InvalidInput(prefix + ".nominal_voltage_v", formatNumber(nominal_voltage_v),
+                       "a finite value in (0, " + formatNumber(kMaxVoltageV) + "] V");
+  if (!(capacity_ah > 0.0 && capacity_ah <= kMaxCapacityAh))
+    throw InvalidInput(prefix + ".capacity_ah", formatNumber(capacity_ah),
+                       "a finite value in (0, " + formatNumber(kMaxCapacityAh) + "] Ah");
   requireInRange(initial_soc, 0.0, 1.0, prefix + ".initial_soc");
 }
 

@@ -3,6 +3,7 @@
 #include <cmath>
 
 #include "energy_dwa_local_planner/common/invalid_input.hpp"
+#include "energy_dwa_local_planner/dynamics/physical_ranges.hpp"
 
 namespace edwa {
 
@@ -17,12 +18,17 @@ const char* toString(PowerModelKind kind) {
 }
 
 void MotorParams::validate(const std::string& prefix) const {
-  requirePositive(torque_limit_nm, prefix + ".torque_limit_nm");
-  requirePositive(torque_constant_nm_per_a, prefix + ".torque_constant_nm_per_a");
-  requireNonNegative(winding_resistance_ohm, prefix + ".winding_resistance_ohm");
-  requireNonNegative(idle_power_w, prefix + ".idle_power_w");
+  using namespace physical_range;
+  const auto positive = [&](double v, double hi, const char* field, const char* unit) {
+    if (!(v > 0.0 && v <= hi))
+      throw InvalidInput(prefix + field, formatNumber(v), "a finite value in (0, " + formatNumber(hi) + "] " + unit);
+  };
+  positive(torque_limit_nm, kMaxTorqueNm, ".torque_limit_nm", "N m");
+  positive(torque_constant_nm_per_a, kMaxTorqueConstantNmPerA, ".torque_constant_nm_per_a", "N m/A");
+  requireInRange(winding_resistance_ohm, 0.0, kMaxWindingResistanceOhm, prefix + ".winding_resistance_ohm");
+  requireInRange(idle_power_w, 0.0, kMaxPowerW, prefix + ".idle_power_w");
   requireInRange(regen_efficiency, 0.0, 1.0, prefix + ".regen_efficiency");
-  requirePositive(paper_voltage_v, prefix + ".paper_voltage_v");
+  positive(paper_voltage_v, kMaxVoltageV, ".paper_voltage_v", "V");
 }
 
 PowerModel::PowerModel(PowerModelKind kind, const MotorParams& motor) : kind_(kind), motor_(motor) {

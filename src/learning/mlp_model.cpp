@@ -52,6 +52,10 @@ Eigen::VectorXf readVector(const YamlReader& node, const std::string& key, std::
   for (std::size_t i = 0; i < count; ++i) {
     const std::string field = node.where(key) + "[" + std::to_string(i) + "]";
     if (positive) requirePositive(values[i], field);
+    // A spread must stay positive in float32: 1e-300 becomes 0 there (and a subnormal divides to inf).
+    if (positive && values[i] < std::numeric_limits<float>::min())
+      throw InvalidInput(field, formatNumber(values[i]),
+                         "a value >= " + formatNumber(std::numeric_limits<float>::min()) + " (positive in float32)");
     out[static_cast<Eigen::Index>(i)] = toFloat(values[i], field);
   }
   return out;
@@ -66,7 +70,7 @@ void readNormalization(const YamlReader& root, const std::string& key, std::size
 }
 
 int readInteger(const YamlReader& node, const std::string& key, double lo, double hi) {
-  const double value = node.number(key);
+  const double value = node.number(key);  // (not integer(): the message gives the range)
   if (value != std::floor(value) || value < lo || value > hi)
     throw InvalidInput(node.where(key), formatNumber(value),
                        "an integer in [" + formatNumber(lo) + ", " + formatNumber(hi) + "]");

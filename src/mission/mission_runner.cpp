@@ -86,6 +86,7 @@ MissionResult MissionRunner::run(const MissionVariant& variant, std::uint64_t se
   out.seed = seed;
   const VehicleSpec& vehicle = sgv_.vehicle(scenario_.vehicle);
   auto map = std::make_shared<const OccupancyMap>(OccupancyMap::load(scenario_.map_path));
+  requireFreePoses(scenario_, *map, vehicle);
   SimParams sp = sim_;
   sp.seed = seed;
   sp.sensors.noise = options_.noise;

@@ -167,6 +167,7 @@ int main(int argc, char** argv) {
     std::shared_ptr<const edwa::OccupancyMap> map;
     if (!scenario.map_path.empty())
       map = std::make_shared<const edwa::OccupancyMap>(edwa::OccupancyMap::load(scenario.map_path));
+    if (map) edwa::requireFreePoses(scenario, *map, sgv.vehicle(scenario.vehicle));
     sim = std::make_unique<edwa::SgvSimulator>(sgv, params, sgv.vehicle(scenario.vehicle), map, scenario.obstacles);
   } catch (const std::exception& err) {  // InvalidInput names file, field and value; others are I/O
     std::cerr << "lcm_sim: " << err.what() << std::endl;

@@ -88,8 +88,9 @@ const Critic* DwaPlanner::critic(const std::string& name) const {
 
 bool DwaPlanner::setPlan(const std::vector<Pose2D>& plan, std::string* error) {
   plan_.clear();
+  plan_s_.clear();
   local_plan_.clear();
-  closest_ = 0;
+  closest_ = furthest_ = 0;
   latched_ = false;
   braking_ = false;
   goal_reached_ = false;
@@ -104,9 +105,23 @@ bool DwaPlanner::setPlan(const std::vector<Pose2D>& plan, std::string* error) {
     }
   // Dense enough that every plan cell seeds the path grid (scenario waypoints are metres apart).
   const double step = 0.5 * params_.sim_granularity;
+  // Bounded before anything is allocated: a goal 1e7 m away would otherwise fill gigabytes.
+  double points = 1.0;
+  for (std::size_t i = 1; i < plan.size() && points <= kMaxPlanPoints; ++i)
+    points += std::max(1.0, std::ceil(std::hypot(plan[i].x_m - plan[i - 1].x_m, plan[i].y_m - plan[i - 1].y_m) / step));
+  if (points > kMaxPlanPoints) {
+    double length_m = 0.0;
+    for (std::size_t i = 1; i < plan.size(); ++i)
+      length_m += std::hypot(plan[i].x_m - plan[i - 1].x_m, plan[i].y_m - plan[i - 1].y_m);
+    if (error)
+      *error = "plan length = " + formatNumber(length_m) + " m (" + std::to_string(plan.size()) +
+               " poses): expected at most " + formatNumber(kMaxPlanPoints * step) + " m (" +
+               formatNumber(kMaxPlanPoints) + " points every sim_granularity/2 = " + formatNumber(step) + " m)";
+    return false;
+  }
   const auto extendTo = [&](const Pose2D& b) {
     const Pose2D a = plan_.back();
-    const int n = static_cast<int>(std::ceil(std::hypot(b.x_m - a.x_m, b.y_m - a.y_m) / step));
+    const int n = static_cast<int>(std::ceil(std::hypot(b.x_m - a.x_m, b.y_m - a.y_m) / step));  // bounded above
     for (int k = 1; k < n; ++k) {
       const double t = static_cast<double>(k) / n;
       plan_.push_back({a.x_m + t * (b.x_m - a.x_m), a.y_m + t * (b.y_m - a.y_m), a.yaw_rad + t * wrapAngle(b.yaw_rad - a.yaw_rad)});
@@ -134,6 +149,10 @@ bool DwaPlanner::setPlan(const std::vector<Pose2D>& plan, std::string* error) {
   context_.goal_yaw_rad = g.yaw_rad;
   context_.yaw_tolerance_rad = params_.yaw_goal_tolerance;
   context_.plan_arrival_turn_rad = std::max(0.0, std::abs(wrapAngle(g.yaw_rad - heading)) - params_.yaw_goal_tolerance);
+  plan_s_.reserve(plan_.size());
+  plan_s_.push_back(0.0);
+  for (std::size_t i = 1; i < plan_.size(); ++i)
+    plan_s_.push_back(plan_s_.back() + std::hypot(plan_[i].x_m - plan_[i - 1].x_m, plan_[i].y_m - plan_[i - 1].y_m));
   local_plan_.reserve(plan_.size() + 1);  // the cycle only fills it
   goal_cell_.reserve(1);
   return true;
@@ -146,6 +165,10 @@ void DwaPlanner::setLoad(const InertialParams& load, bool estimated) {
 
 void DwaPlanner::useNominalLoad() { setLoad(vehicle_.own, false); }
 
+double DwaPlanner::remainingPlanM() const {
+  return plan_s_.empty() ? 0.0 : plan_s_[goal_index_] - plan_s_[std::min(furthest_, goal_index_)];
+}
+
 bool DwaPlanner::updateLocalPlan(const Pose2D& robot, const ObstacleField& field) {
   if (plan_.empty()) return false;
   // The closest plan point, searched forward from the last one (the plan is pruned as we pass).
@@ -157,6 +180,7 @@ bool DwaPlanner::updateLocalPlan(const Pose2D& robot, const ObstacleField& field
     if (d > best + 2.0) break;  // far past the closest stretch
   }
   if (params_.prune_plan) closest_ = best_i;
+  furthest_ = std::max(furthest_, std::min(best_i, goal_index_));
   local_plan_.clear();
   std::size_t goal_in_local = 0;  // one past the last local point that is not the extension
   for (std::size_t i = std::min(best_i, goal_index_); i < plan_.size(); ++i) {

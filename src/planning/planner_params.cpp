@@ -13,10 +13,18 @@
 
 namespace edwa {
 
+namespace {
+// (0, hi]: the upper bounds are physical (no wheeled SGV is faster), and keep the grids' index
+// arithmetic and the plan's extension finite (max_vel_x 1e300 crashed the obstacle critic).
+void requireUpTo(double v, double hi, const std::string& field) {
+  if (!(v > 0.0 && v <= hi)) throw InvalidInput(field, formatNumber(v), "a finite value in (0, " + formatNumber(hi) + "]");
+}
+}  // namespace
+
 void PlannerParams::validate(const std::string& p) const {
   requireFinite(max_vel_x, p + "max_vel_x");
   requireFinite(min_vel_x, p + "min_vel_x");
-  if (!(max_vel_x > 0.0)) throw InvalidInput(p + "max_vel_x", formatNumber(max_vel_x), "a finite value > 0");
+  requireUpTo(max_vel_x, 100.0, p + "max_vel_x");
   // No reversing: the rollouts, the oscillation guard and the energy model plan forward motion, and
   // the SGV's lidar looks forward. A dwa_local_planner configuration with min_vel_x < 0 is refused
   // rather than quietly driven forwards only.
@@ -24,21 +32,21 @@ void PlannerParams::validate(const std::string& p) const {
     throw InvalidInput(p + "min_vel_x", formatNumber(min_vel_x),
                        "a finite value >= 0 (this planner does not drive backwards: set min_vel_x to 0)");
   if (!(min_vel_x <= max_vel_x)) throw InvalidInput(p + "min_vel_x", formatNumber(min_vel_x), "<= max_vel_x (" + formatNumber(max_vel_x) + ")");
-  requirePositive(max_vel_trans, p + "max_vel_trans");
+  requireUpTo(max_vel_trans, 100.0, p + "max_vel_trans");
   requireNonNegative(min_vel_trans, p + "min_vel_trans");
   if (min_vel_trans > max_vel_trans)
     throw InvalidInput(p + "min_vel_trans", formatNumber(min_vel_trans), "<= max_vel_trans (" + formatNumber(max_vel_trans) + ")");
-  requirePositive(max_vel_theta, p + "max_vel_theta");
+  requireUpTo(max_vel_theta, 100.0, p + "max_vel_theta");
   requireNonNegative(min_vel_theta, p + "min_vel_theta");
   if (min_vel_theta > max_vel_theta)
     throw InvalidInput(p + "min_vel_theta", formatNumber(min_vel_theta), "<= max_vel_theta (" + formatNumber(max_vel_theta) + ")");
-  requirePositive(acc_lim_x, p + "acc_lim_x");
-  requirePositive(acc_lim_theta, p + "acc_lim_theta");
+  requireUpTo(acc_lim_x, 1000.0, p + "acc_lim_x");
+  requireUpTo(acc_lim_theta, 1000.0, p + "acc_lim_theta");
   requireNonNegative(trans_stopped_vel, p + "trans_stopped_vel");
   requireNonNegative(theta_stopped_vel, p + "theta_stopped_vel");
   requireInRange(sim_time, 0.1, 10.0, p + "sim_time");
-  requirePositive(sim_granularity, p + "sim_granularity");
-  requirePositive(angular_sim_granularity, p + "angular_sim_granularity");
+  requireUpTo(sim_granularity, 10.0, p + "sim_granularity");
+  requireUpTo(angular_sim_granularity, 10.0, p + "angular_sim_granularity");
   requireInRange(sim_dt, 0.005, 1.0, p + "sim_dt");
   if (vx_samples < 1 || vx_samples > 200) throw InvalidInput(p + "vx_samples", std::to_string(vx_samples), "an integer in [1, 200]");
   if (vth_samples < 1 || vth_samples > 400) throw InvalidInput(p + "vth_samples", std::to_string(vth_samples), "an integer in [1, 400]");
@@ -47,22 +55,28 @@ void PlannerParams::validate(const std::string& p) const {
   requireNonNegative(goal_distance_bias, p + "goal_distance_bias");
   requireNonNegative(occdist_scale, p + "occdist_scale");
   requireNonNegative(twirling_scale, p + "twirling_scale");
-  requireNonNegative(forward_point_distance, p + "forward_point_distance");
+  requireInRange(forward_point_distance, 0.0, 10.0, p + "forward_point_distance");
   requireNonNegative(forward_velocity_scale, p + "forward_velocity_scale");
   requireNonNegative(energy_scale, p + "energy_scale");
   requireInRange(footprint_padding, 0.0, 1.0, p + "footprint_padding");
-  requireNonNegative(inflation_radius, p + "inflation_radius");
-  requireNonNegative(cost_scaling_factor, p + "cost_scaling_factor");
+  requireInRange(inflation_radius, 0.0, 10.0, p + "inflation_radius");
+  requireInRange(cost_scaling_factor, 0.0, 1000.0, p + "cost_scaling_factor");
   requireInRange(stop_time_buffer, 0.0, 10.0, p + "stop_time_buffer");
-  requireNonNegative(scaling_speed, p + "scaling_speed");
+  requireInRange(scaling_speed, 0.0, 100.0, p + "scaling_speed");
   requireInRange(max_scaling_factor, 0.0, 10.0, p + "max_scaling_factor");
   requireNonNegative(oscillation_reset_dist, p + "oscillation_reset_dist");
   requireNonNegative(oscillation_reset_angle, p + "oscillation_reset_angle");
-  requirePositive(xy_goal_tolerance, p + "xy_goal_tolerance");
-  requirePositive(yaw_goal_tolerance, p + "yaw_goal_tolerance");
-  requirePositive(no_valid_patience_s, p + "no_valid_patience_s");
-  requirePositive(standstill_patience_s, p + "standstill_patience_s");
+  requireUpTo(xy_goal_tolerance, 100.0, p + "xy_goal_tolerance");
+  requireUpTo(yaw_goal_tolerance, 10.0, p + "yaw_goal_tolerance");
+  requireUpTo(no_valid_patience_s, 3600.0, p + "no_valid_patience_s");
+  requireUpTo(standstill_patience_s, 3600.0, p + "standstill_patience_s");
   if (steps() > 1000) throw InvalidInput(p + "sim_time", formatNumber(sim_time), "at most 1000 rollout steps of sim_dt");
+  // The rollouts are arrays of batch x steps poses, allocated at configuration: bounded.
+  const long long poses = static_cast<long long>(batchSize()) * steps();
+  if (poses > kMaxRolloutPoses)
+    throw InvalidInput(p + "vx_samples x vth_samples x steps", std::to_string(vx_samples) + " x " + std::to_string(vth_samples) +
+                           " x " + std::to_string(steps()) + " = " + std::to_string(poses) + " rollout poses",
+                       "at most " + std::to_string(kMaxRolloutPoses) + " (fewer samples, a shorter sim_time or a longer sim_dt)");
 }
 
 double PlannerParams::stepDt() const {
@@ -102,11 +116,7 @@ namespace {
 
 void readField(const YamlReader& y, const char* key, double& v) { v = y.number(key, v); }
 void readField(const YamlReader& y, const char* key, bool& v) { v = y.flag(key, v); }
-void readField(const YamlReader& y, const char* key, int& v) {
-  const double x = y.number(key, v);
-  if (x != std::floor(x) || std::abs(x) > 1e9) throw InvalidInput(y.where(key), formatNumber(x), "a whole number");
-  v = static_cast<int>(x);
-}
+void readField(const YamlReader& y, const char* key, int& v) { v = y.integer(key, v); }
 
 }  // namespace
 

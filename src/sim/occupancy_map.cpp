@@ -86,6 +86,27 @@ bool OccupancyMap::occupiedAt(double x_m, double y_m) const {
   return !inside(i, j) || occupied(i, j);
 }
 
+std::string OccupancyMap::bodyProblem(const Pose2D& pose, double length_m, double width_m) const {
+  const auto point = [](double x, double y) { return "(" + formatNumber(x) + ", " + formatNumber(y) + ")"; };
+  const double c = std::cos(pose.yaw_rad), s = std::sin(pose.yaw_rad);
+  const double hl = 0.5 * length_m, hw = 0.5 * width_m;
+  const double reach_x = std::abs(c) * hl + std::abs(s) * hw, reach_y = std::abs(s) * hl + std::abs(c) * hw;
+  const double x0 = origin_x_m_, x1 = origin_x_m_ + width_ * resolution_m_;
+  const double y0 = origin_y_m_, y1 = origin_y_m_ + height_ * resolution_m_;
+  if (!std::isfinite(pose.x_m) || !std::isfinite(pose.y_m) || !std::isfinite(pose.yaw_rad) || pose.x_m - reach_x < x0 ||
+      pose.x_m + reach_x > x1 || pose.y_m - reach_y < y0 || pose.y_m + reach_y > y1)
+    return "the body reaches outside the map, which spans [" + formatNumber(x0) + ", " + formatNumber(x1) + "] x [" +
+           formatNumber(y0) + ", " + formatNumber(y1) + "] m";
+  for (int j = std::max(0, cellY(pose.y_m - reach_y)); j <= std::min(height_ - 1, cellY(pose.y_m + reach_y)); ++j)
+    for (int i = std::max(0, cellX(pose.x_m - reach_x)); i <= std::min(width_ - 1, cellX(pose.x_m + reach_x)); ++i) {
+      if (!occupied(i, j)) continue;
+      const double dx = centerX(i) - pose.x_m, dy = centerY(j) - pose.y_m;
+      if (std::abs(c * dx + s * dy) <= hl && std::abs(-s * dx + c * dy) <= hw)
+        return "the body covers the occupied map cell at " + point(centerX(i), centerY(j)) + " m";
+    }
+  return "";
+}
+
 std::vector<OccupancyMap::CellRect> OccupancyMap::occupiedRectangles() const {
   std::vector<CellRect> done;
   std::vector<CellRect> open;  // runs of the previous row that may still grow upward

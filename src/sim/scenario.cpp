@@ -7,6 +7,7 @@
 #include "energy_dwa_local_planner/common/invalid_input.hpp"
 #include "energy_dwa_local_planner/common/yaml_reader.hpp"
 #include "energy_dwa_local_planner/dynamics/load_composition.hpp"
+#include "energy_dwa_local_planner/sim/occupancy_map.hpp"
 
 #ifndef EDWA_SOURCE_DIR
 #define EDWA_SOURCE_DIR "."
@@ -175,6 +176,19 @@ Scenario loadScenario(const std::string& path, const SgvConfig& sgv) {
       sc.obstacles.push_back(std::move(obstacle));
     }
   return sc;
+}
+
+void requireFreePoses(const Scenario& scenario, const OccupancyMap& map, const VehicleSpec& vehicle) {
+  const auto check = [&](const Pose2D& p, const std::string& field) {
+    const std::string problem = map.bodyProblem(p, vehicle.body_length_m, vehicle.body_width_m);
+    if (!problem.empty())
+      throw InvalidInput(scenario.path + ": " + field,
+                         "(" + formatNumber(p.x_m) + ", " + formatNumber(p.y_m) + ", " + formatNumber(p.yaw_rad) + ")",
+                         "a pose where the SGV '" + vehicle.name + "' stands on free cells of " + map.source() + " (" +
+                             problem + ")");
+  };
+  check(scenario.start, "start");
+  for (const Section& s : scenario.sections) check(s.goal, "sections." + s.name + ".goal");
 }
 
 std::string scenarioPath(const std::string& world_or_path) {

@@ -191,7 +191,7 @@ SgvSimulator::SgvSimulator(const SgvConfig& sgv, const SimParams& params, const 
     lidar_period_steps_ = std::max(1, static_cast<int>(std::lround(1.0 / (params_.lidar.rate_hz * params_.physics.step_s))));
   }
   setSection("");
-  reset(Pose2D{});
+  restart(Pose2D{});  // unchecked: hosts reset() to their start pose next
 }
 
 SgvSimulator::~SgvSimulator() {
@@ -331,6 +331,18 @@ void SgvSimulator::buildVehicle(const Pose2D& pose, const BodyVelocity& velocity
 }
 
 void SgvSimulator::reset(const Pose2D& pose) {
+  if (map_) {
+    const std::string problem = map_->bodyProblem(pose, vehicle_.body_length_m, vehicle_.body_width_m);
+    if (!problem.empty())
+      throw InvalidInput("start pose", "(" + formatNumber(pose.x_m) + ", " + formatNumber(pose.y_m) + ", " +
+                                           formatNumber(pose.yaw_rad) + ")",
+                         "a pose where the SGV stands on the map's free cells (" + problem + ", map " +
+                             map_->source() + ")");
+  }
+  restart(pose);
+}
+
+void SgvSimulator::restart(const Pose2D& pose) {
   rng_.seed(params_.seed);
   ode_seed_ = static_cast<unsigned long>(params_.seed);
   time_s_ = 0.0;
@@ -407,7 +419,9 @@ void SgvSimulator::setSection(const std::string& section) {
 }
 
 bool SgvSimulator::commandVelocity(const BodyVelocity& command) {
-  if (!std::isfinite(command.v_mps) || !std::isfinite(command.omega_rps)) {
+  // (also false for NaN)
+  if (!(std::abs(command.v_mps) <= params_.control.max_speed_mps) ||
+      !(std::abs(command.omega_rps) <= params_.control.max_turn_rate_rps)) {
     ++ignored_commands_;
     return false;
   }

@@ -33,6 +33,8 @@ void ControlParams::validate(const std::string& p) const {
   requirePositive(command_timeout_s, p + ".command_timeout_s");
   requirePositive(accel_limit_mps2, p + ".accel_limit_mps2");
   requirePositive(angular_accel_limit_rps2, p + ".angular_accel_limit_rps2");
+  requireInRange(max_speed_mps, 0.01, 100.0, p + ".max_speed_mps");
+  requireInRange(max_turn_rate_rps, 0.01, 100.0, p + ".max_turn_rate_rps");
   asmc.validate(p + ".asmc");
   pi.validate(p + ".pi");
 }
@@ -54,7 +56,7 @@ SimParams loadSimParams(const std::string& path) {
   PhysicsParams& p = s.physics;
   p.step_s = ph.number("step_s", p.step_s);
   p.solver = ph.text("solver", p.solver);
-  p.solver_iterations = static_cast<int>(ph.number("solver_iterations", p.solver_iterations));
+  p.solver_iterations = ph.integer("solver_iterations", p.solver_iterations);
   p.contact_stiffness_n_per_m = ph.number("contact_stiffness_n_per_m", p.contact_stiffness_n_per_m);
   p.contact_damping_n_s_per_m = ph.number("contact_damping_n_s_per_m", p.contact_damping_n_s_per_m);
   p.wheel_friction_mu = ph.number("wheel_friction_mu", p.wheel_friction_mu);
@@ -66,13 +68,16 @@ SimParams loadSimParams(const std::string& path) {
   p.validate(path + ": physics");
 
   const YamlReader c = root.child("controller");
-  c.allowOnly({"type", "rate_hz", "command_timeout_s", "accel_limit_mps2", "angular_accel_limit_rps2", "asmc", "pi"});
+  c.allowOnly({"type", "rate_hz", "command_timeout_s", "accel_limit_mps2", "angular_accel_limit_rps2", "max_speed_mps",
+               "max_turn_rate_rps", "asmc", "pi"});
   ControlParams& cp = s.control;
   cp.type = c.text("type", cp.type);
   cp.rate_hz = c.number("rate_hz", cp.rate_hz);
   cp.command_timeout_s = c.number("command_timeout_s", cp.command_timeout_s);
   cp.accel_limit_mps2 = c.number("accel_limit_mps2", cp.accel_limit_mps2);
   cp.angular_accel_limit_rps2 = c.number("angular_accel_limit_rps2", cp.angular_accel_limit_rps2);
+  cp.max_speed_mps = c.number("max_speed_mps", cp.max_speed_mps);
+  cp.max_turn_rate_rps = c.number("max_turn_rate_rps", cp.max_turn_rate_rps);
   if (c.has("asmc")) {
     const YamlReader a = c.child("asmc");
     a.allowOnly({"lambda_v", "lambda_w", "k_v", "k_w", "eta_v", "eta_w", "boundary_v", "boundary_w", "gamma_mass",
@@ -105,7 +110,7 @@ SimParams loadSimParams(const std::string& path) {
   s.sensors.noise = parseNoiseType(se.text("noise", "none"), se.where("noise"));
   s.sensors.reference_wheel_speed_std_rps = se.number("reference_wheel_speed_std_rps", s.sensors.reference_wheel_speed_std_rps);
   s.sensors.reference_torque_std_nm = se.number("reference_torque_std_nm", s.sensors.reference_torque_std_nm);
-  s.sensors.encoder_ticks_per_rev = static_cast<int>(se.number("encoder_ticks_per_rev", 0));
+  s.sensors.encoder_ticks_per_rev = se.integer("encoder_ticks_per_rev", 0);
   s.sensors.validate(path + ": sensors");
 
   const YamlReader l = root.child("lidar");
@@ -118,7 +123,7 @@ SimParams loadSimParams(const std::string& path) {
   lp.z_m = l.number("z_m", lp.z_m);
   lp.yaw_rad = l.number("yaw_rad", lp.yaw_rad);
   lp.fov_rad = l.number("fov_deg", lp.fov_rad * 180.0 / M_PI) * M_PI / 180.0;
-  lp.rays = static_cast<int>(l.number("rays", lp.rays));
+  lp.rays = l.integer("rays", lp.rays);
   lp.range_min_m = l.number("range_min_m", lp.range_min_m);
   lp.range_max_m = l.number("range_max_m", lp.range_max_m);
   lp.rate_hz = l.number("rate_hz", lp.rate_hz);

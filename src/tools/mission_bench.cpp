@@ -96,6 +96,8 @@ int run(int argc, char** argv) {
       std::printf("%-14s rep %d: %7.1f s %7.1f m %8.0f J, %d collision(s), %d failed section(s), %.1f s wall, planner %.2f ms median\n",
                   v.name.c_str(), rep + 1, m.totalTimeS(), m.totalDistanceM(), m.totalEnergyJ(), m.totalCollisions(),
                   m.failedSections(), m.wall_s, m.planner_cycle_median_ms);
+      for (const SectionResult& s : m.sections)  // the reason, not only the count (it is in the JSON too)
+        if (!s.success) std::printf("%-14s rep %d: section %s failed: %s\n", v.name.c_str(), rep + 1, s.name.c_str(), s.reason.c_str());
     }
   }
   const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();

@@ -113,7 +113,7 @@ TEST(LoadComposition, Table3RealComFollowsFromContainers) {
 TEST(LoadComposition, RejectsNonPositiveOrNonFiniteMass) {
   const VehicleSpec& sgv = shippedConfig().vehicle();
   expectInvalid([&] { composeLoads(sgv, {box(1.0, 0, 0), box(-2.0, 0.4, 0)}); },
-                {"loads[1].mass_kg", "-2", "> 0"});
+                {"loads[1].mass_kg", "-2", "(0, 2000] kg"});
   expectInvalid([&] { composeLoads(sgv, {box(0.0, 0, 0)}); }, {"loads[0].mass_kg", "= 0"});
   expectInvalid([&] { composeLoads(sgv, {box(NAN, 0, 0)}); }, {"loads[0].mass_kg", "nan"});
   BoxLoad inf = box(5.0, 0, 0);
@@ -134,6 +134,26 @@ TEST(LoadComposition, RejectsOverlappingButAcceptsStackedLoads) {
   EXPECT_NO_THROW(composeLoads(sgv, {box(5, 0, 0, 0.09), box(5, 0, 0, 0.27)}));  // stacked
   EXPECT_NO_THROW(composeLoads(sgv, {box(5, 0, 0), box(5, 0.30, 0)}));          // side by side
   expectInvalid([&] { composeLoads(sgv, {box(5, 0, 0, 0.05)}); }, {"loads[0].z_m", "0.05", "0.09"});
+}
+
+TEST(LoadComposition, RejectsPhysicallyImpossibleLoadsNamingTheField) {
+  const VehicleSpec& sgv = shippedConfig().vehicle();
+  // Was accepted: the simulator diverged (exit 3, and with it the whole stack).
+  expectInvalid([&] { composeLoads(sgv, {box(1e20, 0, 0)}); }, {"loads[0].mass_kg = 1e+20", "(0, 2000] kg"});
+  expectInvalid([&] { composeLoads(sgv, {box(10000, 0, 0)}); }, {"loads[0].mass_kg = 10000"});
+  expectInvalid([&] { composeLoads(sgv, {box(1500, 0, 0), box(1500, 0.30, 0)}); },
+                {"loads = a payload of 3000 kg", "at most 2000 kg"});
+  BoxLoad huge = box(5, 0, 0);
+  huge.height_m = 1e300;
+  huge.z_m = 1e300;
+  expectInvalid([&] { composeLoads(sgv, {huge}); }, {"loads[0].height_m = 1e+300", "(0, 10] m"});
+  // Floating: nothing under it (was accepted, and the chassis tipped in the simulator).
+  expectInvalid([&] { composeLoads(sgv, {box(5, 0, 0, 50.0)}); }, {"loads[0].z_m = 50", "resting on the top of a box"});
+  expectInvalid([&] { composeLoads(sgv, {box(5, 0, 0, 0.27)}); }, {"loads[0].z_m = 0.27"});
+  // On a box beside it, not under it.
+  expectInvalid([&] { composeLoads(sgv, {box(5, 0, 0, 0.09), box(5, 0.4, 0, 0.27)}); }, {"loads[1].z_m = 0.27"});
+  EXPECT_NO_THROW(composeLoads(sgv, {box(5, 0, 0, 0.27), box(5, 0.05, 0, 0.09)}));  // on the one listed after it
+  EXPECT_NO_THROW(composeLoads(sgv, {box(2000, 0, 0)}));                         // the heaviest allowed
 }
 
 TEST(SupportLoads, BalanceForceAndMomentsAndShiftToTheLoadedSide) {

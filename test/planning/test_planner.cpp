@@ -638,7 +638,43 @@ TEST(DwaPlanner, BadPlansAndParametersAreRejectedWithReasons) {
   rejects([](PlannerParams& q) { q.energy_scale = NAN; }, "energy_scale = nan");
   rejects([](PlannerParams& q) { q.acc_lim_theta = 0; }, "acc_lim_theta = 0");
   rejects([](PlannerParams& q) { q.min_vel_x = 2.0; }, "min_vel_x = 2");
+  // Each within its range, together 16 million rollout poses (was accepted: one command per 4-6 s).
+  rejects([](PlannerParams& q) { q.vx_samples = 200, q.vth_samples = 400, q.sim_time = 10.0; },
+          "vx_samples x vth_samples x steps = 200 x 400 x 200 = 16000000 rollout poses: expected at most 4000000");
   EXPECT_EQ(planner.params().max_vel_x, p.max_vel_x);  // unchanged after the rejections
+}
+
+TEST(DwaPlanner, RemainingPlanShrinksAsTheRobotAdvancesAndNeverGrowsBack) {
+  Floor floor(8, 6);
+  DwaPlanner planner(params(), cfg().vehicle(), cfg(), physics());
+  ASSERT_TRUE(planner.setPlan(straightPlan(1.0, 5.0, 3.0), nullptr));
+  EXPECT_NEAR(planner.remainingPlanM(), 4.0, 1e-9);
+  planner.computeVelocity({2.0, 3.0, 0.0}, {0.3, 0.0}, floor);
+  EXPECT_NEAR(planner.remainingPlanM(), 3.0, 0.03);
+  planner.computeVelocity({1.5, 3.0, 0.0}, {0.3, 0.0}, floor);  // pushed back: the furthest point counts
+  EXPECT_NEAR(planner.remainingPlanM(), 3.0, 0.03);
+}
+
+TEST(DwaPlanner, AGoalTenThousandKilometresAwayIsRejectedWithoutFillingMemory) {
+  PlannerParams p = params();
+  DwaPlanner planner(p, cfg().vehicle(), cfg(), physics());
+  std::string why;
+  EXPECT_FALSE(planner.setPlan({{1.0, 1.0, 0.0}, {1e7, 1.0, 0.0}}, &why));  // was 9.6 GB of poses, bad_alloc
+  EXPECT_NE(why.find("plan length = 9999999 m (2 poses): expected at most 10000 m"), std::string::npos) << why;
+  EXPECT_FALSE(planner.setPlan({{0.0, 0.0, 0.0}, {1e300, 0.0, 0.0}}, &why));  // no int overflow either
+  EXPECT_NE(why.find("plan length = 1e+300 m"), std::string::npos) << why;
+  // Many short segments add up the same way.
+  std::vector<Pose2D> zigzag;
+  for (int i = 0; i < 20001; ++i) zigzag.push_back({0.0, i % 2 ? 1.0 : 0.0, 0.0});
+  EXPECT_FALSE(planner.setPlan(zigzag, &why));
+  EXPECT_NE(why.find("plan length = 20000 m (20001 poses)"), std::string::npos) << why;
+  // The planner keeps working: a plan of the allowed length, then a short one it drives.
+  EXPECT_TRUE(planner.setPlan({{1.0, 1.0, 0.0}, {9001.0, 1.0, 0.0}}, &why)) << why;
+  Floor floor(8, 6);
+  ASSERT_TRUE(planner.setPlan(straightPlan(1.0, 5.0, 3.0), &why)) << why;
+  const PlanningResult r = planner.computeVelocity({1.0, 3.0, 0.0}, {0.0, 0.0}, floor);
+  EXPECT_EQ(r.status, PlannerStatus::kFollowing);
+  EXPECT_GT(r.command.v_mps, 0.0);
 }
 
 }  // namespace

@@ -291,7 +291,7 @@ TEST(DwaParams, WrongTypesAndInvalidValuesNameTheParameterAndTheValueTyped) {
   EXPECT_NE(one("vx_samples", 20.5).find("vx_samples = 20.5: expected an integer"), std::string::npos);
   EXPECT_NE(one("vx_samples", 0).find("vx_samples = 0: expected an integer in [1, 200]"), std::string::npos);
   EXPECT_NE(one("max_vel_x", std::string("fast")).find("max_vel_x = 'fast': expected a number"), std::string::npos);
-  EXPECT_NE(one("max_vel_x", -1.0).find("max_vel_x = -1: expected a finite value > 0"), std::string::npos);
+  EXPECT_NE(one("max_vel_x", -1.0).find("max_vel_x = -1: expected a finite value in (0, 100]"), std::string::npos);
   EXPECT_NE(one("use_dwa", 1).find("use_dwa = 1: expected true or false"), std::string::npos);
   EXPECT_NE(one("energy_predictor", std::string("gpu")).find("energy_predictor = 'gpu': expected mlp or physics"),
             std::string::npos);

@@ -113,7 +113,7 @@ void reconfigureOnTheWay(const std::string& planner, MoveBaseLog& log) {
   const double t1 = ros::Time::now().toSec();
   ASSERT_TRUE(reconfigure<dynamic_reconfigure::DoubleParameter>(planner, "max_vel_x", -1.0, reported));
   EXPECT_DOUBLE_EQ(reportedDouble(reported, "max_vel_x"), 0.8) << "max_vel_x -1 must be rejected";
-  EXPECT_TRUE(waitForLog(log, "max_vel_x = -1: expected a finite value > 0", t1, &line)) << line;
+  EXPECT_TRUE(waitForLog(log, "max_vel_x = -1: expected a finite value in (0, 100]", t1, &line)) << line;
   int vx = 0;
   EXPECT_TRUE(nh.getParam(planner + "/vx_samples", vx));
   EXPECT_EQ(vx, 20);

@@ -240,6 +240,10 @@ TEST(ParameterDefaults, TheCfgClampsNothingAndItsStatedRangesAreWhatValidationAc
     if (std::regex_search(range, b, std::regex(R"(^\[([-0-9.]+), ([-0-9.]+)\])"))) {
       const double a = std::stod(b[1]), z = std::stod(b[2]);
       accepts(a), accepts(z), rejects(a - step), rejects(z + step), rejects(a - 1000);
+    } else if (std::regex_search(range, b, std::regex(R"(^\(([-0-9.]+), ([-0-9.]+)\])"))) {
+      const double a = std::stod(b[1]), z = std::stod(b[2]);
+      // (the ends are not always accepted alone: max_vel_x 100 takes more than 1000 rollout steps)
+      rejects(a), rejects(z + step), rejects(z * 10), rejects(a - 1000);
     } else if (std::regex_search(range, b, std::regex(R"(^>= ([-0-9.]+))"))) {
       accepts(std::stod(b[1])), rejects(std::stod(b[1]) - step), rejects(std::stod(b[1]) - 1);
     } else if (std::regex_search(range, b, std::regex(R"(^> ([-0-9.]+))"))) {

@@ -127,6 +127,51 @@ TEST(Scenario, ShippedWorldsLoadWithValidLoadSets) {
   EXPECT_GE(wh.obstacles.size(), 5u);
 }
 
+TEST(Scenario, ShippedWorldsStartsAndGoalsHaveRoomForTheBody) {
+  const SgvConfig& cfg = test::shippedConfig();
+  for (const char* world : {"obstacle", "corridor", "warehouse", "lab"}) {
+    const Scenario sc = loadScenario(scenarioPath(world), cfg);
+    EXPECT_NO_THROW(requireFreePoses(sc, OccupancyMap::load(sc.map_path), cfg.vehicle(sc.vehicle))) << world;
+  }
+}
+
+TEST(Scenario, AStartInAWallOrOffTheMapIsRejectedAtLoad) {
+  const SgvConfig& cfg = test::shippedConfig();
+  Scenario sc = loadScenario(scenarioPath("obstacle"), cfg);
+  const OccupancyMap map = OccupancyMap::load(sc.map_path);
+  const VehicleSpec& v = cfg.vehicle(sc.vehicle);
+  // A wall cell of the map: the first occupied one.
+  int wi = -1, wj = -1;
+  for (int j = 0; j < map.height() && wi < 0; ++j)
+    for (int i = 0; i < map.width() && wi < 0; ++i)
+      if (map.occupied(i, j)) wi = i, wj = j;
+  ASSERT_GE(wi, 0);
+  Scenario in_wall = sc;
+  in_wall.start = {map.centerX(wi), map.centerY(wj), 0.0};
+  std::string msg = errorOf([&] { requireFreePoses(in_wall, map, v); });
+  EXPECT_NE(msg.find(": start = ("), std::string::npos) << msg;
+  EXPECT_TRUE(msg.find("covers the occupied map cell") != std::string::npos || msg.find("outside the map") != std::string::npos)
+      << msg;
+  Scenario off_map = sc;
+  off_map.sections.back().goal = {1e6, 0.0, 0.0};
+  msg = errorOf([&] { requireFreePoses(off_map, map, v); });
+  EXPECT_NE(msg.find("sections." + sc.sections.back().name + ".goal = (1e+06, 0, 0)"), std::string::npos) << msg;
+  EXPECT_NE(msg.find("the body reaches outside the map"), std::string::npos) << msg;
+  // A 1 x 1 map has no room for the SGV anywhere.
+  const OccupancyMap tiny(1, 1, 0.05, 0.0, 0.0, {OccupancyMap::Cell::kFree});
+  EXPECT_NE(errorOf([&] { requireFreePoses(sc, tiny, v); }).find("outside the map"), std::string::npos);
+  // The body, not just its centre: 0.3 m from a wall the 0.76 m wide SGV covers it, sideways.
+  const OccupancyMap strip(100, 40, 0.05, 0.0, 0.0, [] {
+    std::vector<OccupancyMap::Cell> cells(4000, OccupancyMap::Cell::kFree);
+    for (int i = 0; i < 100; ++i) cells[20 * 100 + i] = OccupancyMap::Cell::kOccupied;  // a wall along y = 1.0
+    return cells;
+  }());
+  EXPECT_EQ(strip.bodyProblem({2.5, 0.55, 0.0}, 1.65, 0.76), "");
+  EXPECT_NE(strip.bodyProblem({2.5, 0.70, 0.0}, 1.65, 0.76).find("the body covers the occupied map cell at (1.67"), std::string::npos);
+  EXPECT_NE(strip.bodyProblem({2.5, 0.55, M_PI / 2}, 1.65, 0.76), "");  // turned, it reaches the wall
+  EXPECT_NE(strip.bodyProblem({NAN, 0.5, 0.0}, 1.65, 0.76), "");
+}
+
 TEST(Scenario, LabCarriesTable3LoadSets) {
   const SgvConfig& cfg = test::shippedConfig();
   const Scenario lab = loadScenario(scenarioPath("lab"), cfg);

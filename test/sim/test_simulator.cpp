@@ -9,7 +9,9 @@
 #include "energy_dwa_local_planner/dynamics/kinetic_model.hpp"
 #include "energy_dwa_local_planner/dynamics/rk4_integrator.hpp"
 #include "energy_dwa_local_planner/dynamics/support_loads.hpp"
+#include "energy_dwa_local_planner/sim/occupancy_map.hpp"
 #include "energy_dwa_local_planner/sim/pure_pursuit.hpp"
+#include "energy_dwa_local_planner/sim/scenario.hpp"
 #include "energy_dwa_local_planner/sim/sgv_simulator.hpp"
 
 namespace edwa {
@@ -57,6 +59,28 @@ TEST(Simulator, SameSeedAndInputsGiveBitIdenticalRuns) {
   ASSERT_EQ(a->scan().ranges.size(), b->scan().ranges.size());
   EXPECT_EQ(0, std::memcmp(a->scan().ranges.data(), b->scan().ranges.data(), a->scan().ranges.size() * sizeof(float)));
   EXPECT_GT(ga.pose.x_m, sc.start.x_m + 1.0);  // it did move
+}
+
+TEST(Simulator, ResetToAPoseInAWallIsRefusedAndTheRunGoesOn) {
+  const Scenario sc = loadScenario(scenarioPath("obstacle"), cfg());
+  auto map = std::make_shared<const OccupancyMap>(OccupancyMap::load(sc.map_path));
+  SgvSimulator sim(cfg(), params(), cfg().vehicle(sc.vehicle), map, {});
+  sim.reset(sc.start);
+  sim.commandVelocity({0.4, 0.0});
+  sim.run(1.0);
+  const double x = sim.groundTruth().pose.x_m, t = sim.time();
+  try {
+    sim.reset({map->originX() - 5.0, 0.0, 0.0});  // was accepted: ODE "LCP internal error" later
+    ADD_FAILURE() << "accepted a start off the map";
+  } catch (const InvalidInput& err) {
+    EXPECT_NE(std::string(err.what()).find("start pose = (" + formatNumber(map->originX() - 5.0) + ", 0, 0)"),
+              std::string::npos) << err.what();
+  }
+  EXPECT_EQ(sim.time(), t);  // nothing changed
+  EXPECT_EQ(sim.groundTruth().pose.x_m, x);
+  sim.commandVelocity({0.4, 0.0});
+  sim.run(0.5);
+  EXPECT_GT(sim.groundTruth().pose.x_m, x + 0.05);
 }
 
 TEST(Simulator, StaticWheelLoadsMatchTheSupportModel) {
@@ -322,9 +346,9 @@ TEST(Simulator, LidarMeasuresTheDistanceToWallsAndObstacles) {
 
 TEST(Simulator, RunawayStateStopsTheRunNamingTheBody) {
   SgvConfig strong = cfg();
-  strong.motor.torque_limit_nm = 1e9;
+  strong.motor.torque_limit_nm = 1e4;  // the most physical_ranges.hpp allows
   SgvSimulator sim(strong, params(), strong.vehicle(), nullptr, {});
-  sim.commandTorques({1e8, -1e8});
+  sim.commandTorques({1e4, -1e4});
   try {
     sim.run(1.0);
     FAIL() << "expected SimulationDiverged";

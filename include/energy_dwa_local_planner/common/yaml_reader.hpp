@@ -12,7 +12,15 @@ namespace edwa {
 
 class YamlReader {
  public:
-  // Throws InvalidInput when the file cannot be read or is not valid YAML.
+  // Bounds on what a document may make us read: its size, and its node count with every alias
+  // expanded (an alias-amplified 412 KB file would otherwise expand to millions of nodes).
+  static constexpr std::size_t kMaxBytes = 16u << 20;
+  static constexpr std::size_t kNodesPerByte = 1;  // expanded nodes allowed per byte of text, plus:
+  static constexpr std::size_t kMinNodeBudget = 10000;
+
+  // Throws InvalidInput when the file cannot be read, is larger than kMaxBytes, is not valid
+  // YAML, repeats a key within a mapping (yaml-cpp would keep the first silently), or expands to
+  // more nodes than its size allows.
   static YamlReader fromFile(const std::string& path);
   static YamlReader fromString(const std::string& text, const std::string& origin);
 
@@ -26,6 +34,9 @@ class YamlReader {
 
   double number(const std::string& key) const;                  // required, finite
   double number(const std::string& key, double fallback) const;  // optional, finite if present
+  // A whole number (`rays: 2.5` is an error, not 2) within int's range; ranges are validate()'s.
+  int integer(const std::string& key) const;
+  int integer(const std::string& key, int fallback) const;
   // Required list of finite numbers; `count` > 0 also requires exactly that many.
   std::vector<double> numbers(const std::string& key, std::size_t count = 0) const;
   // This node itself as a list of numbers (for lists of lists, e.g. waypoints).

@@ -45,8 +45,12 @@ class DwaPlanner {
   DwaPlanner(const PlannerParams& params, const VehicleSpec& vehicle, const SgvConfig& sgv,
              std::unique_ptr<TorquePredictor> predictor);
 
+  // Longest plan setPlan accepts, in points of its densified line (every sim_granularity/2:
+  // 10 km at the default 0.05 m); a longer one is rejected, naming its length.
+  static constexpr double kMaxPlanPoints = 4e5;
+
   // A new global plan in the planning frame. Returns false with `error` set when it is unusable
-  // (empty, non-finite); the previous plan is then dropped.
+  // (empty, non-finite, longer than kMaxPlanPoints); the previous plan is then dropped.
   bool setPlan(const std::vector<Pose2D>& plan, std::string* error);
   // The load the energy critic assumes: the estimate when trusted, else the nominal unloaded SGV.
   void setLoad(const InertialParams& load, bool estimated);
@@ -58,6 +62,9 @@ class DwaPlanner {
   // odometry's velocity; the host sends the result's command (zero when !ok()).
   PlanningResult computeVelocity(const Pose2D& robot, const BodyVelocity& measured, const CostmapView& view);
   bool goalReached() const { return goal_reached_; }
+  // Length of the plan from the furthest point the robot has been closest to, to the goal (m):
+  // what a progress watchdog watches (a route that loops away from its goal still progresses).
+  double remainingPlanM() const;
   // The deceleration of the stop at the goal (m/s²): the energy model's cheapest with the energy
   // term on, acc_lim_x without.
   double stopDeceleration() const;
@@ -100,7 +107,9 @@ class DwaPlanner {
   PlanningContext context_;
   std::vector<Pose2D> plan_, local_plan_, goal_cell_;
   GridDistance path_grid_, goal_grid_;
+  std::vector<double> plan_s_;  // arc length along plan_ (m)
   std::size_t closest_ = 0;
+  std::size_t furthest_ = 0;  // the furthest plan point the robot was closest to
   std::size_t goal_index_ = 0;  // the goal in plan_ (followed by a short extension)
   bool latched_ = false, goal_reached_ = false;
   bool braking_ = false;  // braking onto the goal from the braking point

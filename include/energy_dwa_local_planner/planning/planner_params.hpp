@@ -88,6 +88,8 @@ struct PlannerParams {
 
   // Throws InvalidInput naming the parameter, its value and the allowed range.
   void validate(const std::string& prefix = "") const;
+  // validate(): batchSize() × steps() poses at most (each ~30 bytes in the rollout arrays).
+  static constexpr long long kMaxRolloutPoses = 4000000;
   int batchSize() const { return vx_samples * vth_samples; }
   int steps() const;      // rollout steps over sim_time
   double stepDt() const;  // s per step

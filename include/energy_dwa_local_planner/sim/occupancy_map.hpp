@@ -7,6 +7,8 @@
 #include <string>
 #include <vector>
 
+#include "energy_dwa_local_planner/common/pose2d.hpp"
+
 namespace edwa {
 
 class OccupancyMap {
@@ -35,6 +37,10 @@ class OccupancyMap {
   double centerY(int j) const { return origin_y_m_ + (j + 0.5) * resolution_m_; }
   // Occupied at a world point; outside the map counts as occupied.
   bool occupiedAt(double x_m, double y_m) const;
+  // Why a body of `length_m` × `width_m` centred on `pose` (x along its yaw) cannot stand there:
+  // part of it is outside the map, or it covers an occupied cell (named); "" when it can. The one
+  // check of start poses (SgvSimulator::reset) and goals (planner_node).
+  std::string bodyProblem(const Pose2D& pose, double length_m, double width_m) const;
   const std::vector<Cell>& cells() const { return cells_; }
   const std::string& source() const { return source_; }
 

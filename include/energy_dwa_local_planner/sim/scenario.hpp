@@ -66,6 +66,13 @@ struct Scenario {
 // overlap). Throws InvalidInput naming file, field and value.
 Scenario loadScenario(const std::string& path, const SgvConfig& sgv);
 
+class OccupancyMap;
+// The start and every section's goal against the map: the SGV's body there must lie inside the
+// map and on no occupied cell (OccupancyMap::bodyProblem). Throws InvalidInput naming the pose.
+// Hosts call it once they have loaded the map (a 1x1 map or a start in a wall then fails at load,
+// not as an ODE error or a timeout later).
+void requireFreePoses(const Scenario& scenario, const OccupancyMap& map, const VehicleSpec& vehicle);
+
 // worlds/<name>/scenario.yaml of this package, or a path given as is (contains '/' or '.yaml').
 std::string scenarioPath(const std::string& world_or_path);
 

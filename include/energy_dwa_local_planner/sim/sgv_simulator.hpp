@@ -91,7 +91,8 @@ class SgvSimulator {
   SgvSimulator& operator=(const SgvSimulator&) = delete;
 
   // --- inputs
-  // Velocity command, stamped with the current time. Non-finite commands are ignored (false).
+  // Velocity command, stamped with the current time. Non-finite commands, and commands beyond
+  // controller.max_speed_mps / max_turn_rate_rps, are ignored (false).
   bool commandVelocity(const BodyVelocity& command);
   // Open-loop wheel torques (bypass the controller) until the next velocity command.
   void commandTorques(const WheelPair& torque_nm);
@@ -102,6 +103,8 @@ class SgvSimulator {
   // Which unexpected obstacles are present (those listing `section`, and those listing none).
   void setSection(const std::string& section);
   // Vehicle at rest at `pose`; clock, energy, odometry, battery and collision counts restart.
+  // Throws InvalidInput, before anything changes, when the body at `pose` would reach outside the
+  // map or cover an occupied cell (OccupancyMap::bodyProblem; ODE failed much later on that).
   void reset(const Pose2D& pose);
   // Vehicle at rest at `pose` (carried there), everything else kept: a mission that gave up on a
   // section goes on from the next station.
@@ -148,6 +151,7 @@ class SgvSimulator {
  struct Ode;  // ODE handles, defined in the .cpp so no ODE header leaks into users
 
  private:
+  void restart(const Pose2D& pose);  // reset() without the check of the pose
   void buildVehicle(const Pose2D& pose, const BodyVelocity& velocity);
   void destroyVehicle();
   void updateReference(double dt);

@@ -35,6 +35,10 @@ struct ControlParams {
   double command_timeout_s = 0.5;       // older commands bring the vehicle to a controlled stop
   double accel_limit_mps2 = 1.0;        // reference shaping of the commanded (v, ω)
   double angular_accel_limit_rps2 = 2.0;
+  // The base's speed limits, as a motor driver's: a command beyond them is refused (ignored and
+  // counted like a non-finite one; the previous command holds until command_timeout_s).
+  double max_speed_mps = 2.0;
+  double max_turn_rate_rps = 4.0;
   AsmcGains asmc;
   PiGains pi;
   void validate(const std::string& prefix = "controller") const;
