@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <exception>
 #include <iostream>
 
 #include "energy_dwa_local_planner/common/invalid_input.hpp"
@@ -101,8 +102,8 @@ LcmSimBridge::LcmSimBridge(lcm::LCM& lcm, SgvSimulator& sim, const SgvConfig& sg
       std::max({state_msg_.getEncodedSize(), torques_msg_.getEncodedSize(), power_msg_.getEncodedSize(),
                 scan_msg_.getEncodedSize() + 4 * std::max(0, lidar.rays)}) + 256));
 
-  subscriptions_.push_back(lcm_.subscribe(options_.channels.cmd_vel, &LcmSimBridge::onCommand, this));
-  subscriptions_.push_back(lcm_.subscribe(options_.channels.set_loads, &LcmSimBridge::onLoadSet, this));
+  subscriptions_.push_back(lcm_.subscribe(options_.channels.cmd_vel, &LcmSimBridge::onCommandPacket, this));
+  subscriptions_.push_back(lcm_.subscribe(options_.channels.set_loads, &LcmSimBridge::onLoadSetPacket, this));
 }
 
 LcmSimBridge::~LcmSimBridge() {
@@ -319,21 +320,80 @@ void LcmSimBridge::publishLoadChanged(std::int32_t request_id, const std::string
   publish(options_.channels.load_changed, m, counters_.load_changed);
 }
 
-void LcmSimBridge::onCommand(const lcm::ReceiveBuffer*, const std::string& channel,
-                             const edwa_lcm::velocity_command_t* msg) {
+void LcmSimBridge::rejectPacket(const std::string& channel, const std::string& why) {
+  ++counters_.bad_packets;
+  if (!packet_warning_.allow(options_.warning_interval_s)) return;
+  log_ << "lcm_sim: warning: dropped a packet on " << channel << ": " << why << "; " << counters_.bad_packets
+       << " dropped so far";
+  if (packet_warning_.suppressed > 0) log_ << ", " << packet_warning_.suppressed << " not shown";
+  log_ << std::endl;
+  packet_warning_.suppressed = 0;
+}
+
+void LcmSimBridge::onCommandPacket(const lcm::ReceiveBuffer* rbuf, const std::string& channel) {
+  edwa_lcm::velocity_command_t msg;
+  if (msg.decode(rbuf->data, 0, static_cast<int>(rbuf->data_size)) < 0)
+    return rejectPacket(channel, std::to_string(rbuf->data_size) + " bytes that are not an edwa_lcm.velocity_command_t");
+  onCommand(channel, msg);
+}
+
+void LcmSimBridge::onLoadSetPacket(const lcm::ReceiveBuffer* rbuf, const std::string& channel) {
+  // lcm-gen's decoder trusts the sizes it reads: num_loads (resize(-1), resize(2e9)) and each
+  // string's length (a length of INT_MIN copies 2 GB past the packet). So the packet's framing is
+  // walked first: the station, num_loads, then each box's preset string and its 7 doubles. Each
+  // box takes at least 61 bytes (an empty preset and 7 doubles).
+  const auto* data = static_cast<const std::uint8_t*>(rbuf->data);
+  const int size = static_cast<int>(rbuf->data_size);
+  const auto int32At = [&](int pos, std::int32_t& out) {
+    return __int32_t_decode_array(data, pos, size - pos, &out, 1) == 4;
+  };
+  constexpr int kHeader = 8 + 8 + 4;  // fingerprint, utime, request_id
+  std::int32_t station_bytes = 0, count = 0;
+  const bool framed = size >= kHeader + 4 && int32At(kHeader, station_bytes) && station_bytes >= 1 &&
+                      station_bytes <= size - kHeader - 8 && int32At(kHeader + 4 + station_bytes, count);
+  if (!framed) return rejectPacket(channel, std::to_string(size) + " bytes that are not an edwa_lcm.load_set_t");
+  constexpr int kMinBoxBytes = 4 + 1 + 7 * 8;
+  const int room = (size - kHeader - 8 - station_bytes) / kMinBoxBytes;
+  if (count < 0 || count > kMaxLoadsPerSet || count > room)
+    return rejectPacket(channel, "load set num_loads = " + std::to_string(count) + ": expected 0 to " +
+                                     std::to_string(std::min(kMaxLoadsPerSet, std::max(room, 0))) +
+                                     " (at most " + std::to_string(kMaxLoadsPerSet) + " boxes, and what its " +
+                                     std::to_string(size) + " bytes hold)");
+  int pos = kHeader + 4 + station_bytes + 4;
+  for (std::int32_t i = 0; i < count; ++i) {
+    std::int32_t preset_bytes = 0;
+    if (!int32At(pos, preset_bytes) || preset_bytes < 1 || preset_bytes > size - pos - 4 - 7 * 8)
+      return rejectPacket(channel, "load set loads[" + std::to_string(i) + "].preset length = " +
+                                       std::to_string(preset_bytes) + ": expected 1 to what the packet holds");
+    pos += 4 + preset_bytes + 7 * 8;
+  }
+  edwa_lcm::load_set_t msg;
+  int decoded = -1;
+  try {  // a string length of 0 (no room for its NUL) makes the decoder's assign() throw
+    decoded = msg.decode(rbuf->data, 0, size);
+  } catch (const std::exception&) {
+    decoded = -1;
+  }
+  if (decoded < 0) return rejectPacket(channel, std::to_string(size) + " bytes that are not an edwa_lcm.load_set_t");
+  onLoadSet(channel, msg);
+}
+
+void LcmSimBridge::onCommand(const std::string& channel, const edwa_lcm::velocity_command_t& msg) {
   ++counters_.commands;
-  if (sim_.commandVelocity({msg->v_mps, msg->omega_rps})) return;
+  if (sim_.commandVelocity({msg.v_mps, msg.omega_rps})) return;
   ++counters_.ignored_commands;
   if (!command_warning_.allow(options_.warning_interval_s)) return;
-  log_ << "lcm_sim: warning: ignored a non-finite velocity command on " << channel << " (v_mps = "
-       << formatNumber(msg->v_mps) << ", omega_rps = " << formatNumber(msg->omega_rps) << "); "
-       << counters_.ignored_commands << " ignored so far";
+  log_ << "lcm_sim: warning: ignored a velocity command on " << channel << " (v_mps = " << formatNumber(msg.v_mps)
+       << ", omega_rps = " << formatNumber(msg.omega_rps) << "): expected finite values within controller.max_speed_mps "
+       << formatNumber(sim_.params().control.max_speed_mps) << " and max_turn_rate_rps "
+       << formatNumber(sim_.params().control.max_turn_rate_rps) << "; " << counters_.ignored_commands << " ignored so far";
   if (command_warning_.suppressed > 0) log_ << ", " << command_warning_.suppressed << " not shown";
   log_ << std::endl;
   command_warning_.suppressed = 0;
 }
 
-void LcmSimBridge::onLoadSet(const lcm::ReceiveBuffer*, const std::string& channel, const edwa_lcm::load_set_t* msg) {
+void LcmSimBridge::onLoadSet(const std::string& channel, const edwa_lcm::load_set_t& load_set) {
+  const edwa_lcm::load_set_t* msg = &load_set;
   ++counters_.load_sets;
   try {
     std::vector<BoxLoad> loads;
@@ -348,9 +408,13 @@ void LcmSimBridge::onLoadSet(const lcm::ReceiveBuffer*, const std::string& chann
   } catch (const InvalidInput& err) {
     ++counters_.rejected_load_sets;
     last_rejection_ = err.what();
+    if (!load_set_warning_.allow(options_.warning_interval_s)) return;
     log_ << "lcm_sim: rejected load set " << msg->request_id << " on " << channel
          << (msg->station.empty() ? "" : " (" + msg->station + ")") << ": " << err.what()
-         << "; the load set is unchanged" << std::endl;
+         << "; the load set is unchanged";
+    if (load_set_warning_.suppressed > 0) log_ << " (" << load_set_warning_.suppressed << " rejections not shown)";
+    log_ << std::endl;
+    load_set_warning_.suppressed = 0;
     return;
   }
   publishLoadChanged(msg->request_id, msg->station);

@@ -8,6 +8,7 @@
 #include <fstream>
 #include <limits>
 #include <new>
+#include <random>
 #include <sstream>
 #include <string>
 #include <vector>
@@ -271,6 +272,115 @@ TEST_F(LcmSimBridgeTest, InvalidLoadSetIsRejectedAndNothingChanges) {
   EXPECT_DOUBLE_EQ(loads_before[0].x_m, sim_->loads()[0].x_m);
 }
 
+TEST_F(LcmSimBridgeTest, MalformedPacketsAreDroppedWithOneThrottledWarningAndTheBridgeKeepsRunning) {
+  // A valid one-box set, then the same bytes with num_loads patched (big-endian int32 after the
+  // fingerprint, utime, request_id and the station string).
+  const edwa_lcm::load_set_t good = loadSet(7, {container(0.3, 0.15, 0.0)});
+  std::vector<std::uint8_t> bytes(static_cast<std::size_t>(good.getEncodedSize()));
+  ASSERT_EQ(good.encode(bytes.data(), 0, static_cast<int>(bytes.size())), static_cast<int>(bytes.size()));
+  const std::size_t count_at = 8 + 8 + 4 + 4 + good.station.size() + 1;
+  const auto withCount = [&](std::int32_t n) {
+    std::vector<std::uint8_t> b = bytes;
+    const auto u = static_cast<std::uint32_t>(n);
+    for (int k = 0; k < 4; ++k) b[count_at + k] = static_cast<std::uint8_t>(u >> (24 - 8 * k));
+    return b;
+  };
+  const std::string& channel = bridge_->options().channels.set_loads;
+  const auto send = [&](const std::vector<std::uint8_t>& b) {
+    lcm_.publish(channel, b.data(), static_cast<unsigned int>(b.size()));
+  };
+  send(withCount(-1));  // was vector::_M_default_append, exit 1
+  bridge_->handleIncoming();
+  EXPECT_NE(std::string::npos, log_.str().find("num_loads = -1: expected 0 to 1")) << log_.str();
+  send(withCount(2000000000));  // was std::bad_alloc
+  send(withCount(2));           // more boxes than the bytes hold
+  send(std::vector<std::uint8_t>(bytes.begin(), bytes.begin() + 10));  // truncated
+  std::vector<std::uint8_t> no_nul = bytes;  // the preset's length 0: the decoder would assign(-1 chars)
+  for (int k = 0; k < 4; ++k) no_nul[count_at + 4 + k] = 0;
+  std::vector<std::uint8_t> garbage(300, 0xff);
+  send(no_nul);
+  for (int k = 0; k < 1000; ++k) send(garbage);  // a burst
+  edwa_lcm::velocity_command_t c{};
+  std::vector<std::uint8_t> cmd(static_cast<std::size_t>(c.getEncodedSize()));
+  c.encode(cmd.data(), 0, static_cast<int>(cmd.size()));
+  cmd[0] ^= 0x55;  // another type's fingerprint
+  lcm_.publish(bridge_->options().channels.cmd_vel, cmd.data(), static_cast<unsigned int>(cmd.size()));
+  run(0.1);
+  EXPECT_EQ(1006u, bridge_->counters().bad_packets);
+  EXPECT_EQ(0u, bridge_->counters().load_sets);
+  EXPECT_EQ(0u, bridge_->counters().commands);
+  EXPECT_EQ(1, countLines(log_.str(), "dropped a packet")) << log_.str();
+  EXPECT_TRUE(sim_->loads().empty());
+  // Still running: the well-formed set is taken, and after the warning interval the next bad
+  // packet is reported with the count of those not shown.
+  send(bytes);
+  run(0.1);
+  EXPECT_EQ(1u, bridge_->counters().load_sets);
+  ASSERT_EQ(1u, sim_->loads().size());
+  ASSERT_EQ(1u, inbox_.load_changes.size());
+  EXPECT_EQ(7, inbox_.load_changes.back().request_id);
+}
+
+// Fuzz (issue 16, Deliver 4): seeded random mutations of well-formed load sets and commands
+// (bytes flipped, cut, repeated; int32 fields set to hostile counts). Every packet is either
+// taken, dropped as malformed or rejected as invalid; the bridge keeps running and accepts a good
+// set afterwards.
+TEST_F(LcmSimBridgeTest, FuzzedPacketsNeverStopTheBridge) {
+  std::mt19937_64 rng(16);
+  const edwa_lcm::load_set_t set = loadSet(5, {container(0.3, 0.15, 0.0), container(0.3, 0.15, 0.27), container(-0.3, -0.15, 0.0)});
+  std::vector<std::uint8_t> good(static_cast<std::size_t>(set.getEncodedSize()));
+  set.encode(good.data(), 0, static_cast<int>(good.size()));
+  edwa_lcm::velocity_command_t c{0, 0.4, 0.1};
+  std::vector<std::uint8_t> cmd(static_cast<std::size_t>(c.getEncodedSize()));
+  c.encode(cmd.data(), 0, static_cast<int>(cmd.size()));
+  const std::int32_t hostile[] = {-1, 0, 1, 2, 64, 65, 1000, 2000000000, -2147483647 - 1, 2147483647};
+  const auto pick = [&](std::size_t n) { return static_cast<std::size_t>(rng() % n); };
+  int cases = 0;
+  for (int k = 0; k < 3000; ++k) {
+    const bool load_set = k % 3 != 2;
+    std::vector<std::uint8_t> b = load_set ? good : cmd;
+    const int edits = 1 + static_cast<int>(rng() % 4);
+    for (int e = 0; e < edits && !b.empty(); ++e) {
+      const std::size_t at = pick(b.size());
+      switch (rng() % 5) {
+        case 0: b[at] = static_cast<std::uint8_t>(rng()); break;
+        case 1: b.erase(b.begin() + static_cast<long>(at), b.begin() + static_cast<long>(std::min(b.size(), at + 1 + pick(16)))); break;
+        case 2: b.insert(b.begin() + static_cast<long>(at), b.begin(), b.begin() + static_cast<long>(std::min(b.size(), 1 + pick(32)))); break;
+        case 3: b.resize(at); break;
+        default:
+          if (at + 4 <= b.size()) {
+            const auto u = static_cast<std::uint32_t>(hostile[pick(std::size(hostile))]);
+            for (int i = 0; i < 4; ++i) b[at + i] = static_cast<std::uint8_t>(u >> (24 - 8 * i));
+          }
+      }
+    }
+    lcm_.publish(load_set ? bridge_->options().channels.set_loads : bridge_->options().channels.cmd_vel, b.data(),
+                 static_cast<unsigned int>(b.size()));
+    ++cases;
+    if (k % 50 == 0) run(0.01);
+  }
+  run(0.1);
+  const LcmSimBridge::Counters& n = bridge_->counters();
+  std::printf("fuzz lcm packets: %d cases: %lu dropped as malformed, %lu load sets (%lu rejected), %lu commands (%lu ignored)\n",
+              cases, static_cast<unsigned long>(n.bad_packets), static_cast<unsigned long>(n.load_sets),
+              static_cast<unsigned long>(n.rejected_load_sets), static_cast<unsigned long>(n.commands),
+              static_cast<unsigned long>(n.ignored_commands));
+  EXPECT_EQ(static_cast<std::uint64_t>(cases), n.bad_packets + n.load_sets + n.commands);
+  EXPECT_TRUE(std::isfinite(sim_->groundTruth().pose.x_m));
+  sendLoads(loadSet(77, {container(0.3, 0.15, 0.0)}));
+  run(0.05);
+  ASSERT_FALSE(inbox_.load_changes.empty());
+  EXPECT_EQ(77, inbox_.load_changes.back().request_id);
+}
+
+TEST_F(LcmSimBridgeTest, ABurstOfInvalidLoadSetsIsReportedOncePerInterval) {
+  edwa_lcm::box_load_t heavy = container(0.3, 0.15, 0.0);
+  heavy.mass_kg = -1.0;
+  for (int k = 0; k < 200; ++k) sendLoads(loadSet(k, {heavy}));
+  EXPECT_EQ(200u, bridge_->counters().rejected_load_sets);
+  EXPECT_EQ(1, countLines(log_.str(), "rejected load set")) << log_.str();
+}
+
 TEST_F(LcmSimBridgeTest, NonFiniteCommandIsIgnoredWithOneThrottledWarning) {
   drive(0.5, 0.0, 0.5);
   for (int k = 0; k < 10; ++k) {  // a burst of bad commands, one per step
@@ -281,12 +391,27 @@ TEST_F(LcmSimBridgeTest, NonFiniteCommandIsIgnoredWithOneThrottledWarning) {
   run(0.1);
   EXPECT_EQ(11u, bridge_->counters().ignored_commands);
   EXPECT_EQ(11u, sim_->ignoredCommands());
-  EXPECT_EQ(1, countLines(log_.str(), "non-finite velocity command")) << log_.str();
+  EXPECT_EQ(1, countLines(log_.str(), "ignored a velocity command")) << log_.str();
   EXPECT_NE(std::string::npos, log_.str().find("v_mps = nan")) << log_.str();
   // The last good command still holds: the reference did not become NaN or drop to 0.
   EXPECT_NEAR(0.5, inbox_.states.back().reference_v_mps, 1e-9);
   EXPECT_TRUE(std::isfinite(inbox_.states.back().v_mps));
   EXPECT_GT(inbox_.states.back().v_mps, 0.2);
+}
+
+TEST_F(LcmSimBridgeTest, ACommandBeyondTheSpeedLimitsIsIgnoredAndTheLastGoodOneHolds) {
+  drive(0.5, 0.0, 0.5);
+  command(1e300, 0.0);  // was followed: the SGV accelerated at its torque limit into the wall
+  run(0.2);
+  command(0.5, -50.0);
+  run(0.2);
+  EXPECT_EQ(2u, bridge_->counters().ignored_commands);
+  EXPECT_NE(std::string::npos, log_.str().find("v_mps = 1e+300, omega_rps = 0): expected finite values within "
+                                               "controller.max_speed_mps 2 and max_turn_rate_rps 4"))
+      << log_.str();
+  EXPECT_NEAR(0.5, inbox_.states.back().reference_v_mps, 1e-9);
+  EXPECT_LT(inbox_.states.back().v_mps, 0.7);
+  EXPECT_LT(sim_->speedPeaks().command_v_mps, 0.51);
 }
 
 TEST_F(LcmSimBridgeTest, MissedPeriodsArePublishedOnceNotRepeated) {

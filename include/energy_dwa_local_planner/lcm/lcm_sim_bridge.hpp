@@ -8,7 +8,10 @@
 //   EDWA_LOAD_CHANGED  edwa_lcm.load_changed_t   after every change of the load set
 // Subscribes:
 //   EDWA_CMD_VEL       edwa_lcm.velocity_command_t  → SgvSimulator::commandVelocity
-//   EDWA_SET_LOADS     edwa_lcm.load_set_t          → SgvSimulator::setLoads
+//   EDWA_SET_LOADS     edwa_lcm.load_set_t          → SgvSimulator::setLoads (at most kMaxLoadsPerSet)
+// A packet that does not decode, or a load set announcing a negative count, more than
+// kMaxLoadsPerSet boxes or more than its bytes can hold, is dropped and counted (bad_packets); the
+// warnings about them are rate-limited to one per warning_interval_s, with the number not shown.
 //
 // Single-threaded: incoming messages are handled (and act on the simulator) inside
 // handleIncoming(), between physics steps. The publishing path reuses its messages and encode
@@ -37,6 +40,9 @@ namespace edwa {
 
 class LcmSimBridge {
  public:
+  // Boxes one load set may carry (a deck of 1.65 x 0.76 m holds far fewer real ones).
+  static constexpr std::int32_t kMaxLoadsPerSet = 64;
+
   struct Channels {
     std::string state = "EDWA_STATE";
     std::string scan = "EDWA_SCAN";
@@ -69,6 +75,7 @@ class LcmSimBridge {
     std::uint64_t load_sets = 0;         // load sets received
     std::uint64_t rejected_load_sets = 0;
     std::uint64_t publish_errors = 0;    // lcm publish() failures
+    std::uint64_t bad_packets = 0;       // packets that did not decode (or announced too many loads)
   };
 
   // References `lcm`, `sim` and `sgv` (for load presets), which must outlive the bridge.
@@ -109,10 +116,14 @@ class LcmSimBridge {
     bool allow(double interval_s);
   };
 
-  void onCommand(const lcm::ReceiveBuffer* rbuf, const std::string& channel,
-                 const edwa_lcm::velocity_command_t* msg);
-  void onLoadSet(const lcm::ReceiveBuffer* rbuf, const std::string& channel,
-                 const edwa_lcm::load_set_t* msg);
+  // Raw subscriptions: the bridge decodes itself, so a malformed packet is counted and reported
+  // (rate-limited) instead of reaching lcm-gen's decoder unchecked (it resizes `loads` to any
+  // num_loads it reads: -1 or 2e9 ended lcm_sim in std::bad_alloc).
+  void onCommandPacket(const lcm::ReceiveBuffer* rbuf, const std::string& channel);
+  void onLoadSetPacket(const lcm::ReceiveBuffer* rbuf, const std::string& channel);
+  void onCommand(const std::string& channel, const edwa_lcm::velocity_command_t& msg);
+  void onLoadSet(const std::string& channel, const edwa_lcm::load_set_t& msg);
+  void rejectPacket(const std::string& channel, const std::string& why);
   void publishState(std::int64_t utime);
   void publishTorques(std::int64_t utime);
   void publishPower(std::int64_t utime);
@@ -147,6 +158,8 @@ class LcmSimBridge {
   std::string last_rejection_;
   Throttle command_warning_;
   Throttle publish_warning_;
+  Throttle packet_warning_;
+  Throttle load_set_warning_;
 };
 
 }  // namespace edwa
