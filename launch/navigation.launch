@@ -10,6 +10,7 @@
   <arg name="estimator" default="least_squares"/>
   <arg name="noise" default="1"/>
   <arg name="auto_stations" default="true"/>
+  <arg name="sim_required" default="true" doc="roslaunch ends everything when sim_node ends"/>
   <arg name="rviz" default="false" doc="also start RViz with rviz_config (needs the rviz package: deps/debian-packages-rviz.txt)"/>
   <arg name="rviz_config" default="$(find energy_dwa_local_planner)/rviz/planner_node.rviz"/>
   <include file="$(find energy_dwa_local_planner)/launch/sim.launch">
@@ -17,6 +18,7 @@
     <arg name="realtime_factor" value="$(arg realtime_factor)"/>
     <arg name="noise" value="$(arg noise)"/>
     <arg name="auto_stations" value="$(arg auto_stations)"/>
+    <arg name="required" value="$(arg sim_required)"/>
   </include>
   <include file="$(find energy_dwa_local_planner)/launch/estimator.launch">
     <arg name="method" value="$(arg estimator)"/>

@@ -17,6 +17,9 @@
     <param if="$(eval energy_predictor != '')" name="energy_predictor" value="$(arg energy_predictor)"/>
     <param name="odom_timeout_s" value="0.5"/>     <!-- stop when odometry is older than this, s -->
     <param name="scan_timeout_s" value="1.0"/>     <!-- stop when the scan is older than this, s -->
+    <param name="input_timeout_wall_s" value="1.0"/>  <!-- no odometry for this long, wall s: the simulator or driver is dead -->
+    <param name="max_cycle_s" value="0.5"/>        <!-- a planning cycle longer than this is an overrun, s -->
+    <param name="progress_timeout_s" value="60.0"/>  <!-- abort a goal whose plan left has not shrunk for this long, s (0 = never) -->
     <param name="local_window_m" value="8.0"/>     <!-- side of the local costmap window, m -->
     <param name="obstacle_range_m" value="6.0"/>   <!-- lidar hits within this mark obstacles, m -->
     <param name="raytrace_range_m" value="8.0"/>   <!-- lidar rays clear free space up to this, m -->

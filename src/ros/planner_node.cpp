@@ -1,11 +1,14 @@
 #include "energy_dwa_local_planner/ros/planner_node.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <limits>
 
 #include <sensor_msgs/PointCloud2.h>
 #include <std_msgs/String.h>
 #include <tf2/utils.h>
+#include <tf2_geometry_msgs/tf2_geometry_msgs.h>
 #include <visualization_msgs/MarkerArray.h>
 
 #include "energy_dwa_local_planner/common/invalid_input.hpp"
@@ -17,6 +20,9 @@
 namespace edwa {
 
 namespace {
+
+constexpr double kGoalTfTimeoutS = 0.2;  // a goal in another frame waits this long for its transform
+constexpr double kJumpM = 1.0;           // m between two cycles: the robot was moved (reset), not driven
 
 template <typename T>
 T param(ros::NodeHandle& nh, const std::string& name, const T& fallback) {
@@ -58,6 +64,12 @@ PlannerNode::PlannerNode(ros::NodeHandle& nh, ros::NodeHandle& pnh)
   scan_timeout_s_ = param<double>(pnh_, "scan_timeout_s", 1.0);
   requirePositive(odom_timeout_s_, "~odom_timeout_s");
   requirePositive(scan_timeout_s_, "~scan_timeout_s");
+  input_timeout_wall_s_ = param<double>(pnh_, "input_timeout_wall_s", input_timeout_wall_s_);
+  requireInRange(input_timeout_wall_s_, 0.05, 3600.0, "~input_timeout_wall_s");
+  max_cycle_s_ = param<double>(pnh_, "max_cycle_s", max_cycle_s_);
+  requireInRange(max_cycle_s_, 0.001, 60.0, "~max_cycle_s");
+  progress_timeout_s_ = param<double>(pnh_, "progress_timeout_s", progress_timeout_s_);
+  requireInRange(progress_timeout_s_, 0.0, 1e6, "~progress_timeout_s");
   grid_params_.window_m = param<double>(pnh_, "local_window_m", grid_params_.window_m);
   grid_params_.obstacle_range_m = param<double>(pnh_, "obstacle_range_m", grid_params_.obstacle_range_m);
   grid_params_.raytrace_range_m = param<double>(pnh_, "raytrace_range_m", grid_params_.raytrace_range_m);
@@ -89,6 +101,8 @@ PlannerNode::PlannerNode(ros::NodeHandle& nh, ros::NodeHandle& pnh)
   reconfigure_->setCallback([this](auto& config, uint32_t level) { onReconfigure(config, level); });
   reconfigure_ready_ = true;
   timer_ = nh_.createTimer(ros::Duration(1.0 / params_.controller_frequency), &PlannerNode::cycle, this);
+  // On wall time: with /use_sim_time a dead simulator also stops the clock, and with it timer_.
+  watchdog_ = nh_.createWallTimer(ros::WallDuration(0.1), &PlannerNode::watchdog, this);
   char started[512];
   std::snprintf(started, sizeof(started), "%d x %d samples over %.2f s at %.0f Hz, energy_scale %g (%s, %s), vehicle %s%s",
                 params_.vx_samples, params_.vth_samples, params_.sim_time, params_.controller_frequency,
@@ -126,7 +140,9 @@ void PlannerNode::onReconfigure(energy_dwa_local_planner::EnergyDWAPlannerConfig
 
 void PlannerNode::onMap(const nav_msgs::OccupancyGrid::ConstPtr& msg) {
   try {
-    grid_ = std::make_unique<LocalGrid>(std::make_shared<const OccupancyMap>(toMap(*msg)), grid_params_);
+    auto map = std::make_shared<const OccupancyMap>(toMap(*msg));
+    grid_ = std::make_unique<LocalGrid>(map, grid_params_);
+    map_ = std::move(map);
     ROS_INFO("planner_node: map %u x %u at %.3f m", msg->info.width, msg->info.height, msg->info.resolution);
   } catch (const InvalidInput& err) {
     ROS_ERROR("planner_node: unusable map: %s", err.what());
@@ -162,6 +178,7 @@ void PlannerNode::onOdom(const nav_msgs::Odometry::ConstPtr& msg) {
   }
   velocity_ = {v, w};
   last_odom_ = msg->header.stamp;
+  last_odom_wall_ = ros::WallTime::now();
 }
 
 void PlannerNode::onLoadEstimate(const energy_dwa_local_planner::LoadEstimate::ConstPtr& msg) {
@@ -191,18 +208,78 @@ void PlannerNode::onPath(const nav_msgs::Path::ConstPtr& msg) {
 void PlannerNode::onSimpleGoal(const geometry_msgs::PoseStamped::ConstPtr& msg) {
   if (action_.isActive()) action_.setPreempted(move_base_msgs::MoveBaseResult(), "a new goal on move_base_simple/goal");
   action_goal_ = false;
-  startGoal(ros_conv::fromPose(msg->pose));
+  newGoal(*msg);
 }
 
 void PlannerNode::onActionGoal() {
   const auto goal = action_.acceptNewGoal();
   action_goal_ = true;
-  startGoal(ros_conv::fromPose(goal->target_pose.pose));
+  newGoal(goal->target_pose);
+}
+
+void PlannerNode::newGoal(const geometry_msgs::PoseStamped& target) {
+  Pose2D goal;
+  std::string why;
+  if (!goalInMap(target, goal, why) || !goalOnMap(goal, why)) {
+    ROS_ERROR("planner_node: goal rejected: %s", why.c_str());
+    active_ = true;  // so that finish() ends it (and an action goal gets the reason)
+    finish(false, "goal rejected: " + why);
+    return;
+  }
+  progress_since_ = ros::Time::now();
+  best_distance_m_ = std::numeric_limits<double>::infinity();
+  have_last_robot_ = false;
+  halted_ = false;
+  goal_wall_ = ros::WallTime::now();
+  startGoal(goal);
+}
+
+// The goal in map_frame_: as given when it is in that frame (or in none), else transformed with
+// tf2 at its stamp (the latest transform for stamp 0); a frame tf2 cannot reach is an error.
+bool PlannerNode::goalInMap(const geometry_msgs::PoseStamped& target, Pose2D& goal, std::string& why) {
+  const geometry_msgs::Pose& p = target.pose;
+  const double q = p.orientation.x * p.orientation.x + p.orientation.y * p.orientation.y +
+                   p.orientation.z * p.orientation.z + p.orientation.w * p.orientation.w;
+  if (!std::isfinite(p.position.x) || !std::isfinite(p.position.y) || !std::isfinite(q) || q < 1e-6) {
+    why = "target_pose = (" + formatNumber(p.position.x) + ", " + formatNumber(p.position.y) +
+          "): expected finite coordinates and a non-zero orientation quaternion";
+    return false;
+  }
+  std::string frame = target.header.frame_id;
+  if (!frame.empty() && frame[0] == '/') frame.erase(0, 1);
+  if (frame.empty() || frame == map_frame_) {
+    goal = ros_conv::fromPose(p);
+    return true;
+  }
+  try {
+    geometry_msgs::PoseStamped in = target, out;
+    in.header.frame_id = frame;
+    tf_.transform(in, out, map_frame_, ros::Duration(kGoalTfTimeoutS));
+    goal = ros_conv::fromPose(out.pose);
+    ROS_INFO("planner_node: goal in frame '%s' is (%.2f, %.2f, %.2f) in %s", frame.c_str(), goal.x_m, goal.y_m,
+             goal.yaw_rad, map_frame_.c_str());
+    return true;
+  } catch (const tf2::TransformException& err) {
+    why = "target_pose.header.frame_id = '" + target.header.frame_id + "': expected " + map_frame_ +
+          " or a frame with a transform to it (" + err.what() + ")";
+    return false;
+  }
+}
+
+// The SGV must be able to stand at the goal: inside the map and off its occupied cells.
+bool PlannerNode::goalOnMap(const Pose2D& goal, std::string& why) const {
+  if (!map_) return true;  // checked against the lidar as it drives
+  const std::string problem = map_->bodyProblem(goal, vehicle_.body_length_m, vehicle_.body_width_m);
+  if (problem.empty()) return true;
+  why = "goal = (" + formatNumber(goal.x_m) + ", " + formatNumber(goal.y_m) + ", " + formatNumber(goal.yaw_rad) +
+        "): expected a pose where the SGV can stand (" + problem + ")";
+  return false;
 }
 
 void PlannerNode::onPreempt() {
   stop();
   active_ = false;
+  halted_ = false;
   action_.setPreempted();
 }
 
@@ -259,8 +336,38 @@ bool PlannerNode::robotPose(Pose2D& out) {
 
 void PlannerNode::stop() { cmd_pub_.publish(geometry_msgs::Twist()); }
 
-void PlannerNode::finish(bool success, const std::string& why) {
+void PlannerNode::halt(const std::string& why) {
+  if (halted_) return;
+  halted_ = true;
   stop();
+  ROS_WARN("planner_node: stopped (zero velocity published once, then none until it can plan): %s", why.c_str());
+}
+
+void PlannerNode::fail(const ros::Time& now, const std::string& why) {
+  if (invalid_since_.isZero()) invalid_since_ = now;
+  if ((now - invalid_since_).toSec() > params_.no_valid_patience_s)
+    finish(false, "aborted after failing for " + formatNumber(params_.no_valid_patience_s) + " s: " + why);
+}
+
+void PlannerNode::watchdog(const ros::WallTimerEvent&) {
+  if (!active_) return;
+  const ros::WallTime now = ros::WallTime::now();
+  const ros::WallTime since = std::max(last_odom_wall_, goal_wall_);
+  const double silent_s = (now - since).toSec();
+  if (silent_s <= input_timeout_wall_s_) return;
+  char why[256];
+  std::snprintf(why, sizeof(why),
+                "no odometry for %.1f s of wall time (input_timeout_wall_s %s): the simulator or the base driver is "
+                "dead, or the clock stopped",
+                silent_s, formatNumber(input_timeout_wall_s_).c_str());
+  halt(why);
+  if (silent_s > input_timeout_wall_s_ + params_.no_valid_patience_s)
+    finish(false, "aborted after failing for " + formatNumber(params_.no_valid_patience_s) + " s: " + why);
+}
+
+void PlannerNode::finish(bool success, const std::string& why) {
+  if (!halted_) stop();
+  halted_ = false;
   active_ = false;
   if (action_goal_ && action_.isActive()) {
     if (success) action_.setSucceeded(move_base_msgs::MoveBaseResult(), why);
@@ -277,17 +384,68 @@ void PlannerNode::cycle(const ros::TimerEvent&) {
   const ros::Time now = ros::Time::now();
   const auto stale = [&](const ros::Time& t, double limit) { return t.isZero() || (now - t).toSec() > limit; };
   Pose2D robot;
+  std::string missing;  // an input is missing or stale: zero velocity once, then silence
+  if (!grid_) missing = "no map yet";
+  else if (stale(last_odom_, odom_timeout_s_))
+    missing = "odometry is stale (odom_timeout_s " + formatNumber(odom_timeout_s_) + ")";
+  else if (stale(last_scan_, scan_timeout_s_))
+    missing = "the scan is stale (scan_timeout_s " + formatNumber(scan_timeout_s_) + ")";
+  else if (!robotPose(robot)) missing = "no robot pose";
+  if (!missing.empty()) {
+    halt(missing);
+    fail(now, missing);
+    return;
+  }
+  // A jump no drive makes in one cycle (a simulator reset, a relocalisation): plan again from here,
+  // so that nothing of the old approach (a latched goal tolerance) carries over, and forget the
+  // lidar's obstacles (scans stamped across the jump were placed with a pose tf2 interpolated
+  // between the old and the new one: phantom walls).
+  if (have_last_robot_ && std::hypot(robot.x_m - last_robot_.x_m, robot.y_m - last_robot_.y_m) > kJumpM) {
+    ROS_WARN("planner_node: the robot moved %.2f m between two cycles (a reset?): planning again from here, lidar "
+             "obstacles cleared",
+             std::hypot(robot.x_m - last_robot_.x_m, robot.y_m - last_robot_.y_m));
+    grid_->clearObstacles();
+    startGoal(goal_);
+    if (!active_) return;
+    best_distance_m_ = std::numeric_limits<double>::infinity();
+    progress_since_ = now;
+  }
+  last_robot_ = robot;
+  have_last_robot_ = true;
   std::string blocked;
-  if (!grid_) blocked = "no map yet";
-  else if (stale(last_odom_, odom_timeout_s_)) blocked = "odometry is stale";
-  else if (stale(last_scan_, scan_timeout_s_)) blocked = "the scan is stale";
-  else if (!robotPose(robot)) blocked = "no robot pose";
   PlanningResult result;
-  if (blocked.empty()) {
+  {
     grid_->update(robot.x_m, robot.y_m);
     result = planner_->computeVelocity(robot, velocity_, *grid_);
+    const double took_s = (ros::Time::now() - now).toSec();
+    if (took_s > max_cycle_s_) {  // the command is for a robot that has moved on: not sent
+      char why[192];
+      std::snprintf(why, sizeof(why), "planner overrun: the cycle took %.2f s (max_cycle_s %s); reduce vx_samples, "
+                    "vth_samples or sim_time", took_s, formatNumber(max_cycle_s_).c_str());
+      halt(why);
+      fail(ros::Time::now(), why);
+      return;
+    }
+    if (took_s > 1.0 / params_.controller_frequency)
+      ROS_WARN_THROTTLE(5.0, "planner_node: the cycle took %.3f s, longer than its period %.3f s (controller_frequency): "
+                        "commands come late", took_s, 1.0 / params_.controller_frequency);
     if (result.status == PlannerStatus::kGoalReached) {
       finish(true, "goal reached");
+      return;
+    }
+    // Every goal ends: one whose plan left to drive has not shrunk by xy_goal_tolerance for
+    // progress_timeout_s is aborted (at the goal, stopping and turning are progress).
+    const double remaining = planner_->remainingPlanM();
+    if (remaining < best_distance_m_ - params_.xy_goal_tolerance || result.status == PlannerStatus::kStoppingAtGoal ||
+        result.status == PlannerStatus::kRotatingToGoal) {
+      best_distance_m_ = std::min(best_distance_m_, remaining);
+      progress_since_ = now;
+    } else if (progress_timeout_s_ > 0.0 && (now - progress_since_).toSec() > progress_timeout_s_) {
+      char why[256];
+      std::snprintf(why, sizeof(why), "aborted: no progress for %s s (progress_timeout_s): %.2f m of the plan left, as "
+                    "%s s ago; %.2f m from the goal", formatNumber(progress_timeout_s_).c_str(), remaining,
+                    formatNumber(progress_timeout_s_).c_str(), std::hypot(goal_.x_m - robot.x_m, goal_.y_m - robot.y_m));
+      finish(false, why);
       return;
     }
     // No admissible trajectory, or standing still away from the goal beyond standstill_patience_s:
@@ -303,17 +461,16 @@ void PlannerNode::cycle(const ros::TimerEvent&) {
                  verdict.reason.c_str(), formatNumber(params_.no_valid_patience_s).c_str());
       blocked = verdict.reason;
     }
-  } else {
-    ROS_WARN_THROTTLE(1.0, "planner_node: stopped: %s", blocked.c_str());
   }
   if (!blocked.empty()) {
-    stop();
-    if (invalid_since_.isZero()) invalid_since_ = now;
-    if ((now - invalid_since_).toSec() > params_.no_valid_patience_s)
-      finish(false, "aborted after failing for " + formatNumber(params_.no_valid_patience_s) + " s: " + blocked);
+    stop();  // the planner fails: zero every cycle, as move_base does while its controller fails
+    halted_ = false;
+    fail(now, blocked);
     return;
   }
   invalid_since_ = ros::Time();
+  if (halted_) ROS_INFO("planner_node: planning again");
+  halted_ = false;
   ROS_DEBUG_THROTTLE(1.0, "planner_node: %s, cmd (%.3f, %.3f), %d admissible, v %.3f", toString(result.status),
                      result.command.v_mps, result.command.omega_rps, result.admissible, velocity_.v_mps);
   geometry_msgs::Twist cmd;

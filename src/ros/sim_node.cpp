@@ -45,6 +45,7 @@ SimNode::SimNode(ros::NodeHandle& nh, ros::NodeHandle& pnh) : nh_(nh), pnh_(pnh)
   const std::string world = param<std::string>(pnh_, "world", "warehouse");
   scenario_ = loadScenario(scenarioPath(world), sgv_);
   map_ = std::make_shared<const OccupancyMap>(OccupancyMap::load(scenario_.map_path));
+  requireFreePoses(scenario_, *map_, sgv_.vehicle(scenario_.vehicle));
   sim_params.lidar.enabled = param<bool>(pnh_, "lidar", sim_params.lidar.enabled);
   const std::string noise = param<std::string>(pnh_, "noise", "");
   if (!noise.empty()) sim_params.sensors.noise = parseNoiseType(noise, "~noise");
@@ -100,12 +101,14 @@ void SimNode::restart() { restartAt(0); }
 
 void SimNode::restartAt(std::size_t k) {
   // ROS time must not run backwards: the simulator's clock restarts at 0, ours carries on.
-  time_offset_s_ += sim_->time();
-  sim_->reset(scenario_.sectionStart(k));
+  const double elapsed_s = sim_->time();
+  sim_->reset(scenario_.sectionStart(k));  // throws InvalidInput for a pose off the map's free cells, unchanged
+  time_offset_s_ += elapsed_s;
   last_command_s_ = -1.0;
   commands_flowing_ = false;
   section_index_ = k;
   stopped_since_s_ = -1.0;
+  repace_ = true;  // the pacing's anchors belong to the old episode (its clock was not 0 then)
   enterSection(k);
   publishClock();
 }
@@ -114,7 +117,14 @@ bool SimNode::onSetSection(energy_dwa_local_planner::SetSection::Request& req,
                            energy_dwa_local_planner::SetSection::Response& res) {
   for (std::size_t k = 0; k < scenario_.sections.size(); ++k)
     if (scenario_.sections[k].name == req.section) {
-      restartAt(k);
+      try {
+        restartAt(k);
+      } catch (const InvalidInput& err) {
+        res.success = false;
+        res.message = err.what();
+        ROS_ERROR("sim_node: set_section rejected: %s", err.what());
+        return true;
+      }
       res.success = true;
       res.message = "at the start of section " + req.section;
       return true;
@@ -140,8 +150,10 @@ void SimNode::onCommand(const geometry_msgs::Twist::ConstPtr& msg) {
   last_command_s_ = sim_->time();
   commands_flowing_ = true;
   if (!sim_->commandVelocity({msg->linear.x, msg->angular.z}))
-    ROS_WARN_THROTTLE(1.0, "sim_node: ignoring non-finite /cmd_vel (linear.x %g, angular.z %g); %lu ignored so far",
-                      msg->linear.x, msg->angular.z, static_cast<unsigned long>(sim_->ignoredCommands()));
+    ROS_WARN_THROTTLE(1.0, "sim_node: ignoring /cmd_vel (linear.x %g, angular.z %g): expected finite values within "
+                      "controller.max_speed_mps %g and max_turn_rate_rps %g; %lu ignored so far",
+                      msg->linear.x, msg->angular.z, sim_->params().control.max_speed_mps,
+                      sim_->params().control.max_turn_rate_rps, static_cast<unsigned long>(sim_->ignoredCommands()));
 }
 
 bool SimNode::onSetLoads(energy_dwa_local_planner::SetLoads::Request& req,
@@ -364,7 +376,9 @@ void SimNode::publishScan() {
 
 int SimNode::spin() {
   // Pacing: simulated time from an anchor runs at most `rate` x wall time. Re-anchored when the
-  // rate changes or the simulator restarts (a reset puts its clock back to 0).
+  // rate changes or the simulator restarts (reset, set_section: its clock goes back to 0, which
+  // need not be below the old anchor — the first episode's anchor is 0 itself — so restartAt()
+  // says so; before, the reset episode ran unpaced until it caught up with the old wall anchor).
   auto wall_anchor = std::chrono::steady_clock::now();
   double sim_anchor = sim_->time(), rate = 0.0;
   std::uint64_t last_scan = sim_->scanSequence();
@@ -374,9 +388,9 @@ int SimNode::spin() {
       const std::uint64_t n = sim_->stepCount();
       if (n % static_cast<std::uint64_t>(odom_steps_) == 0) publishState();
       if (n % static_cast<std::uint64_t>(power_steps_) == 0) publishPower();
-      if (sim_->scanSequence() != last_scan) {
+      if (sim_->scanSequence() != last_scan) {  // (a reset puts it back to 0, with no scan yet)
         last_scan = sim_->scanSequence();
-        publishScan();
+        if (last_scan > 0) publishScan();
       }
       if (n % static_cast<std::uint64_t>(clock_steps_) == 0) {
         publishClock();
@@ -387,7 +401,8 @@ int SimNode::spin() {
         // time runs at most at real time, as a robot waits for its planners.
         double want = realtime_factor_;
         if (command_sync_ && !commands_flowing_) want = want > 0.0 ? std::min(want, 1.0) : 1.0;
-        if (want != rate || sim_->time() < sim_anchor) {
+        if (want != rate || repace_ || sim_->time() < sim_anchor) {
+          repace_ = false;
           rate = want;
           wall_anchor = std::chrono::steady_clock::now();
           sim_anchor = sim_->time();

@@ -45,9 +45,8 @@ TEST(Navigation, ReachesSectionAGoalWithoutCollision) {
               gt.response.pose.y, gt.response.sim_time_s, gt.response.total_energy_j, gt.response.collisions);
 }
 
-// After the section: a goal beyond the hall's wall (straight-line plan through it). planner_node
-// must not stand there for ever: it stops, logs why, and aborts the goal with the reason after
-// standstill_patience_s + no_valid_patience_s (3 + 2 s by default), well within the limit here.
+// After the section: a goal beyond the hall's wall. planner_node must not drive at it for ever: it
+// refuses it at once, with the reason (the SGV's body there would be off the map).
 TEST(Navigation, AGoalBeyondAWallIsAbortedWithTheReasonInBoundedTime) {
   ros::NodeHandle nh;
   double x = 0.0, y = 0.0;
@@ -65,10 +64,11 @@ TEST(Navigation, AGoalBeyondAWallIsAbortedWithTheReasonInBoundedTime) {
   const double took = (ros::Time::now() - t0).toSec();
   EXPECT_EQ(client.getState(), actionlib::SimpleClientGoalState::ABORTED) << client.getState().getText();
   const std::string text = client.getState().getText();
-  EXPECT_EQ(text.rfind("aborted after failing for 2 s: ", 0), 0u) << text;
-  EXPECT_TRUE(text.find("standing still for") != std::string::npos || text.find("no admissible trajectory") != std::string::npos ||
-              text.find("no plan around the robot") != std::string::npos)
-      << text;
+  // Beyond the hall's wall is off the map: refused at once, where the SGV cannot stand (before
+  // issue 16 it drove at the wall and aborted after failing for 2 s).
+  EXPECT_EQ(text.rfind("goal rejected: goal = (", 0), 0u) << text;
+  EXPECT_NE(text.find("the body reaches outside the map"), std::string::npos) << text;
+  EXPECT_LT(took, 1.0);
   std::printf("goal (%.1f, %.1f) beyond the wall: %s '%s' after %.1f s of sim time\n", x, y, client.getState().toString().c_str(),
               text.c_str(), took);
 }

@@ -85,6 +85,7 @@ class SimNode {
   double stopped_since_s_ = -1.0;
   bool left_station_ = false;  // the SGV has been away from the section's goal since entering it
   double time_offset_s_ = 0.0;
+  bool repace_ = false;  // restartAt(): spin() re-anchors its real-time pacing
   bool command_sync_ = false;
   double command_period_s_ = 0.05, command_sync_max_wait_s_ = 0.025;
   double last_command_s_ = -1.0;  // sim time of the last command received (this episode's clock)
