@@ -11,6 +11,7 @@
   <arg name="noise" default="1"/>
   <arg name="auto_stations" default="true"/>
   <arg name="sim_required" default="true" doc="roslaunch ends everything when sim_node ends"/>
+  <arg name="progress_timeout_s" default="60.0" doc="planner_node: abort a goal not progressing this long, s (0 = never)"/>
   <arg name="rviz" default="false" doc="also start RViz with rviz_config (needs the rviz package: deps/debian-packages-rviz.txt)"/>
   <arg name="rviz_config" default="$(find energy_dwa_local_planner)/rviz/planner_node.rviz"/>
   <include file="$(find energy_dwa_local_planner)/launch/sim.launch">
@@ -28,6 +29,7 @@
     <arg name="world" value="$(arg world)"/>
     <arg name="energy_scale" value="$(arg energy_scale)"/>
     <arg name="energy_predictor" value="$(arg energy_predictor)"/>
+    <arg name="progress_timeout_s" value="$(arg progress_timeout_s)"/>
   </include>
   <node if="$(arg rviz)" pkg="rviz" type="rviz" name="rviz" args="-d $(arg rviz_config)"/>
 </launch>

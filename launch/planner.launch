@@ -9,6 +9,7 @@
   <arg name="energy_scale" default="" doc="delta of eq. 9; 0 = the general DWA (E0) ('' = planner.yaml's)"/>
   <arg name="energy_predictor" default="" doc="mlp (model 2) | physics (inverse dynamics) ('' = planner.yaml's)"/>
   <arg name="config_dir" default="$(find energy_dwa_local_planner)/config"/>
+  <arg name="progress_timeout_s" default="60.0" doc="abort a goal whose plan left has not shrunk for this long, s (0 = never)"/>
   <node pkg="energy_dwa_local_planner" type="planner_node" name="planner_node" output="screen">
     <param name="config_dir" value="$(arg config_dir)"/>
     <param name="world" value="$(arg world)"/>
@@ -19,7 +20,7 @@
     <param name="scan_timeout_s" value="1.0"/>     <!-- stop when the scan is older than this, s -->
     <param name="input_timeout_wall_s" value="1.0"/>  <!-- no odometry for this long, wall s: the simulator or driver is dead -->
     <param name="max_cycle_s" value="0.5"/>        <!-- a planning cycle longer than this is an overrun, s -->
-    <param name="progress_timeout_s" value="60.0"/>  <!-- abort a goal whose plan left has not shrunk for this long, s (0 = never) -->
+    <param name="progress_timeout_s" value="$(arg progress_timeout_s)"/>
     <param name="local_window_m" value="8.0"/>     <!-- side of the local costmap window, m -->
     <param name="obstacle_range_m" value="6.0"/>   <!-- lidar hits within this mark obstacles, m -->
     <param name="raytrace_range_m" value="8.0"/>   <!-- lidar rays clear free space up to this, m -->

@@ -442,9 +442,9 @@ void PlannerNode::cycle(const ros::TimerEvent&) {
       progress_since_ = now;
     } else if (progress_timeout_s_ > 0.0 && (now - progress_since_).toSec() > progress_timeout_s_) {
       char why[256];
-      std::snprintf(why, sizeof(why), "aborted: no progress for %s s (progress_timeout_s): %.2f m of the plan left, as "
-                    "%s s ago; %.2f m from the goal", formatNumber(progress_timeout_s_).c_str(), remaining,
-                    formatNumber(progress_timeout_s_).c_str(), std::hypot(goal_.x_m - robot.x_m, goal_.y_m - robot.y_m));
+      std::snprintf(why, sizeof(why), "aborted: no progress for %s s (progress_timeout_s): still %.2f m of the plan to "
+                    "drive, %.2f m from the goal", formatNumber(progress_timeout_s_).c_str(), remaining,
+                    std::hypot(goal_.x_m - robot.x_m, goal_.y_m - robot.y_m));
       finish(false, why);
       return;
     }

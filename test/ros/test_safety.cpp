@@ -1,7 +1,8 @@
 // rostests of planner_node's and sim_node's safety behaviour (issue 16): goals it must refuse,
 // a simulator reset in the middle of a goal, and a simulator that dies under a moving SGV.
 // navigation_safety.test runs the Goals and Reset cases, navigation_dead_sim.test the DeadSim one
-// (it kills sim_node: its launch does not make sim_node required).
+// (it kills sim_node: its launch does not make sim_node required), navigation_progress.test the
+// Progress one (with progress_timeout_s 2).
 #include <chrono>
 #include <cmath>
 #include <cstdio>
@@ -20,6 +21,7 @@
 #include <xmlrpcpp/XmlRpcClient.h>
 
 #include "energy_dwa_local_planner/GetGroundTruth.h"
+#include "energy_dwa_local_planner/common/invalid_input.hpp"
 #include "energy_dwa_local_planner/ros/conversions.hpp"
 #include "energy_dwa_local_planner/sim/occupancy_map.hpp"
 #include "energy_dwa_local_planner/sim/scenario.hpp"
@@ -156,6 +158,26 @@ TEST(Reset, AResetMidGoalRestartsThePacingAndTheNextGoalEndsAtItsGoal) {
     std::printf("goal %d after a reset: %s, %.3f m from the goal, %d collisions\n", goal, client.getState().toString().c_str(),
                 off, after.response.collisions);
   }
+}
+
+TEST(Progress, AGoalInsideAnUnexpectedObstacleIsAbortedWhenItStopsProgressing) {
+  const edwa::Scenario sc = scenario();
+  ASSERT_FALSE(sc.obstacles.empty());
+  const edwa::Obstacle& box = sc.obstacles.front();
+  double timeout = 0.0;
+  ros::NodeHandle().param("/planner_node/progress_timeout_s", timeout, 2.0);  // navigation_progress.test: 2
+  Client client("move_base", true);
+  ASSERT_TRUE(client.waitForServer(ros::Duration(30.0)));
+  ros::Duration(1.0).sleep();
+  const ros::Time t0 = ros::Time::now();
+  client.sendGoal(goalAt({box.x_m, box.y_m, 0.0}));
+  ASSERT_TRUE(waitDone(client, 60.0)) << "the goal inside the box never ended";
+  const double took = (ros::Time::now() - t0).toSec();
+  EXPECT_EQ(client.getState(), State::ABORTED) << client.getState().getText();
+  const std::string text = client.getState().getText();
+  EXPECT_EQ(text.rfind("aborted: no progress for " + edwa::formatNumber(timeout) + " s (progress_timeout_s)", 0), 0u) << text;
+  std::printf("goal inside the box at (%.1f, %.1f): %s after %.1f s of sim time: '%s'\n", box.x_m, box.y_m,
+              client.getState().toString().c_str(), took, text.c_str());
 }
 
 // Asks the master for `node`'s URI and calls its XML-RPC shutdown (what `rosnode kill` does).
