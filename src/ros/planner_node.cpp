@@ -79,6 +79,7 @@ PlannerNode::PlannerNode(ros::NodeHandle& nh, ros::NodeHandle& pnh)
   cloud_frame_ = param<std::string>(pnh_, "global_frame_id", map_frame_);
   const std::string odom_topic = param<std::string>(pnh_, "odom_topic", "odom");
   planner_ = std::make_unique<DwaPlanner>(params_, vehicle_, sgv_, makeTorquePredictor(params_, vehicle_, sgv_));
+  cycle_timer_.configure("planner_node cycle", {"local grid"}, planner_->stageNames(), {"progress and publish"});
 
   cmd_pub_ = nh_.advertise<geometry_msgs::Twist>("cmd_vel", 5);
   local_plan_pub_ = pnh_.advertise<nav_msgs::Path>("local_plan", 2);
@@ -365,6 +366,15 @@ void PlannerNode::watchdog(const ros::WallTimerEvent&) {
     finish(false, "aborted after failing for " + formatNumber(params_.no_valid_patience_s) + " s: " + why);
 }
 
+void PlannerNode::logProfile(bool force) {
+  if (!force && !cycle_timer_.logDue(30.0)) return;
+  const std::uint64_t cycles = cycle_timer_.profile().cycles(0);
+  if (cycles == 0) return;
+  cycle_timer_.profile().format(profile_line_, sizeof profile_line_);
+  ROS_INFO("planner_node: cycle stages over %llu cycles (median/p99 ms): %s", static_cast<unsigned long long>(cycles),
+           profile_line_);
+}
+
 void PlannerNode::finish(bool success, const std::string& why) {
   if (!halted_) stop();
   halted_ = false;
@@ -414,9 +424,19 @@ void PlannerNode::cycle(const ros::TimerEvent&) {
   have_last_robot_ = true;
   std::string blocked;
   PlanningResult result;
+  cycle_timer_.begin();
+  struct CycleEnd {  // every return of this planning cycle is timed
+    PlannerNode& self;
+    ~CycleEnd() {
+      self.cycle_timer_.end();
+      self.logProfile(false);
+    }
+  } cycle_end{*this};
   {
     grid_->update(robot.x_m, robot.y_m);
+    cycle_timer_.markBefore(0);
     result = planner_->computeVelocity(robot, velocity_, *grid_);
+    cycle_timer_.plannerDone(planner_->lastStages());
     const double took_s = (ros::Time::now() - now).toSec();
     if (took_s > max_cycle_s_) {  // the command is for a robot that has moved on: not sent
       char why[192];
@@ -431,6 +451,7 @@ void PlannerNode::cycle(const ros::TimerEvent&) {
                         "commands come late", took_s, 1.0 / params_.controller_frequency);
     if (result.status == PlannerStatus::kGoalReached) {
       finish(true, "goal reached");
+      logProfile(true);  // where the cycles' time went, up to this goal
       return;
     }
     // Every goal ends: one whose plan left to drive has not shrunk by xy_goal_tolerance for
@@ -454,6 +475,7 @@ void PlannerNode::cycle(const ros::TimerEvent&) {
         monitor_.update(now.toSec(), robot, std::hypot(goal_.x_m - robot.x_m, goal_.y_m - robot.y_m), result,
                         planner_->rollouts().batch);
     publishDebug(robot, result, verdict.failing);
+    cycle_timer_.markAfter(0);
     if (verdict.resumed) ROS_INFO("planner_node: making progress again");
     if (verdict.failing) {
       if (verdict.first)

@@ -22,6 +22,8 @@
 //             Also publishes dwa_local_planner's ~trajectory_cloud and ~cost_cloud with
 //             publish_traj_pc / publish_cost_grid_pc, and ~parameter_report (std_msgs/String, latched:
 //             the start-up line, then the older-names and ignored-parameters lines if any).
+// Profile     at each goal reached and every 30 s of wall time, one INFO line "cycle stages over N
+//             cycles (median/p99 ms): ..." (the local grid's update, the planner's stages, publishing)
 #pragma once
 
 #include <memory>
@@ -82,6 +84,10 @@ class PlannerNode {
   PlannerParams params_, start_params_;  // start_params_: what restore_defaults goes back to
   std::unique_ptr<DwaPlanner> planner_;
   ProgressMonitor monitor_{PlannerParams()};
+  // Where each planning cycle's time goes (logged at each goal reached and every 30 s of wall time).
+  HostCycleTimer cycle_timer_;
+  char profile_line_[2048] = {};
+  void logProfile(bool force);
   bool publish_traj_pc_ = false, publish_cost_grid_pc_ = false;
   std::string cloud_frame_;
   std::unique_ptr<LocalGrid> grid_;
