@@ -37,7 +37,8 @@ void writeEnergyBreakdown(JsonWriter& js, const EnergyBreakdown& b) {
 }
 
 MissionReportWriter::MissionReportWriter(const std::string& stem, const Scenario& scenario, double energy_scale,
-                                         int repeat, const std::string& power_model)
+                                         int repeat, const std::string& power_model,
+                                         const std::vector<std::string>& planner_overrides)
     : stem_(stem), scenario_(scenario), trace_(stem + "_trace.csv") {
   if (!trace_) throw InvalidInput("report stem", "'" + stem + "'", "a path in a writable folder");
   trace_ << "variant,section,t_s,x_m,y_m,v_mps,omega_rps,power_right_w,power_left_w\n";
@@ -46,8 +47,10 @@ MissionReportWriter::MissionReportWriter(const std::string& stem, const Scenario
       .field("energy_scale", energy_scale)
       .field("repeat", repeat)
       .field("power_model", power_model)
-      .key("runs")
+      .key("planner_overrides")
       .beginArray();
+  for (const std::string& o : planner_overrides) js_.value(o);
+  js_.endArray().key("runs").beginArray();
 }
 
 void MissionReportWriter::add(const MissionResult& m, bool with_trace) {

@@ -122,8 +122,11 @@ const std::vector<std::string>& plannerParamNames() {
   return names;
 }
 
-PlannerParams loadPlannerParams(const std::string& path) {
-  const YamlReader y = YamlReader::fromFile(path);
+namespace {
+
+// The parameters of `y` over `p` (a name absent from `y` keeps p's value), validated; errors name
+// `origin` and the field.
+PlannerParams readPlannerParams(const YamlReader& y, PlannerParams p, const std::string& origin) {
   const std::vector<std::string>& known = plannerParamNames();
   for (const std::string& key : y.keys())
     if (std::find(known.begin(), known.end(), key) == known.end()) {
@@ -131,7 +134,6 @@ PlannerParams loadPlannerParams(const std::string& path) {
       for (const std::string& k : known) list += (list.empty() ? "" : ", ") + k;
       throw InvalidInput(y.where(key), "unknown field", "one of: " + list);
     }
-  PlannerParams p;
 #define EDWA_READ(name) readField(y, #name, p.name);
   EDWA_PLANNER_PARAMS(EDWA_READ)
 #undef EDWA_READ
@@ -140,8 +142,32 @@ PlannerParams loadPlannerParams(const std::string& path) {
   p.energy_normalization = parseEnergyNormalization(y.text("energy_normalization", toString(p.energy_normalization)),
                                                     y.where("energy_normalization"));
   p.energy_model_path = y.text("energy_model_path", p.energy_model_path);
-  p.validate(path + ": ");
+  p.validate(origin + ": ");
   return p;
+}
+
+}  // namespace
+
+PlannerParams loadPlannerParams(const std::string& path) {
+  return readPlannerParams(YamlReader::fromFile(path), PlannerParams{}, path);
+}
+
+PlannerParams overridePlannerParams(const PlannerParams& base, const std::vector<std::string>& assignments,
+                                    const std::string& origin) {
+  // Built as a YAML node and emitted, so a value is one scalar whatever it contains; then read by
+  // the same code as config/planner.yaml, with its checks.
+  YAML::Node node(YAML::NodeType::Map);
+  for (const std::string& a : assignments) {
+    const std::size_t eq = a.find('=');
+    if (eq == std::string::npos || eq == 0 || eq + 1 == a.size())
+      throw InvalidInput(origin, "'" + a + "'", "NAME=VALUE with NAME a planner parameter (config/planner.yaml)");
+    const std::string name = a.substr(0, eq);
+    if (node[name]) throw InvalidInput(origin + ": " + name, "given twice", "each parameter at most once");
+    node[name] = a.substr(eq + 1);
+  }
+  YAML::Emitter out;
+  out << node;
+  return readPlannerParams(YamlReader::fromString(out.c_str(), origin), base, origin);
 }
 
 std::string defaultPlannerConfigPath() {

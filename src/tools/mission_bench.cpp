@@ -10,6 +10,8 @@
 #include <fstream>
 #include <iostream>
 #include <sstream>
+#include <string>
+#include <vector>
 
 #include "energy_dwa_local_planner/common/invalid_input.hpp"
 #include "energy_dwa_local_planner/common/tool_main.hpp"
@@ -21,7 +23,7 @@ namespace {
 
 void usage() {
   std::cout << "usage: mission_bench [--world warehouse|lab|PATH] [--repeat N] [--variants LIST] [--energy-scale D]\n"
-               "                     [--out-dir DIR] [--seed S]\n"
+               "                     [--param NAME=VALUE ...] [--out-dir DIR] [--seed S]\n"
                "  --world         scenario: warehouse (Table 2, sections a-f), lab (Table 3, attempts 1-6, each a loop\n"
                "                  station -> waypoint 1 -> waypoint 2 -> station with its own load set) or a scenario.yaml\n"
                "                  (default warehouse)\n"
@@ -30,6 +32,9 @@ void usage() {
                "  --variants      comma list of E0, E, E-nominal, E-oracle, E-mlp, E-mlp-nominal, E-mlp-oracle\n"
                "                  (default: all; the mlp ones use model 2, the others the inverse dynamics)\n"
                "  --energy-scale  delta of the energy-aware variants (default: config/planner.yaml's, else 1)\n"
+               "  --param         NAME=VALUE: a planner parameter of config/planner.yaml set for every variant, e.g.\n"
+               "                  --param path_distance_bias=16 (may repeat; checked as the file is; not energy_scale,\n"
+               "                  energy_predictor or controller_frequency, which the variants and the mission set)\n"
                "  --out-dir       where the JSON and trace go (default: the package's report/)\n"
                "  --seed          the first noise seed S (default 1)\n"
                "A failed section is reported with its reason and the run goes on. Then:\n"
@@ -41,6 +46,7 @@ int run(int argc, char** argv) {
   int repeat = 1;
   double delta = -1.0;
   std::uint64_t seed = 1;
+  std::vector<std::string> params;
   for (int i = 1; i < argc; ++i) {
     const std::string a = argv[i];
     const auto next = [&]() -> std::string {
@@ -51,6 +57,7 @@ int run(int argc, char** argv) {
     else if (a == "--repeat") repeat = std::atoi(next().c_str());
     else if (a == "--variants") list = next();
     else if (a == "--energy-scale") delta = std::atof(next().c_str());
+    else if (a == "--param") params.push_back(next());
     else if (a == "--out-dir") out_dir = next();
     else if (a == "--seed") seed = std::strtoull(next().c_str(), nullptr, 10);
     else if (a == "-h" || a == "--help") return usage(), 0;
@@ -59,7 +66,13 @@ int run(int argc, char** argv) {
   if (repeat < 1) throw InvalidInput("--repeat", std::to_string(repeat), ">= 1");
   const SgvConfig sgv = loadSgvConfig(defaultSgvConfigPath());
   const SimParams sim = loadSimParams(defaultSimConfigPath());
-  const PlannerParams planner = loadPlannerParams(defaultPlannerConfigPath());
+  for (const std::string& a : params)
+    for (const char* set_elsewhere : {"energy_scale", "energy_predictor", "controller_frequency"})
+      if (a.rfind(std::string(set_elsewhere) + "=", 0) == 0)
+        throw InvalidInput("--param", "'" + a + "'",
+                           std::string("a parameter other than ") + set_elsewhere +
+                               " (--energy-scale sets energy_scale, the variant the predictor, the mission 20 Hz)");
+  const PlannerParams planner = overridePlannerParams(loadPlannerParams(defaultPlannerConfigPath()), params, "--param");
   const Scenario sc = loadScenario(scenarioPath(world), sgv);
   if (delta < 0) delta = planner.energy_scale > 0 ? planner.energy_scale : 1.0;
   requireFinite(delta, "--energy-scale");
@@ -86,7 +99,7 @@ int run(int argc, char** argv) {
 
   const MissionRunner runner(sgv, sim, planner, sc, MissionOptions{});
   const std::string stem = out_dir + "/mission" + (sc.name == "warehouse" ? "" : "_" + sc.name);
-  MissionReportWriter report(stem, sc, delta, repeat, toString(sgv.power_model));
+  MissionReportWriter report(stem, sc, delta, repeat, toString(sgv.power_model), params);
   const auto start = std::chrono::steady_clock::now();
   for (const MissionVariant& v : variants) {
     for (int rep = 0; rep < repeat; ++rep) {

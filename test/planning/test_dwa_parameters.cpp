@@ -196,6 +196,45 @@ TEST(DwaParameters, ReversingAndInconsistentMinimaAreRefusedNamingTheValue) {
   EXPECT_NE(error([](PlannerParams& p) { p.standstill_patience_s = 0; }).find("standstill_patience_s = 0"), std::string::npos);
 }
 
+// mission_bench --param (scripts/sweep.py's E0 weights): NAME=VALUE over the loaded file, read and
+// checked as the file is.
+TEST(DwaParameters, OverridesSetNamedParametersAndRefuseBadOnesNamingThem) {
+  const PlannerParams base = params();
+  const PlannerParams p = overridePlannerParams(
+      base, {"path_distance_bias=16", "goal_distance_bias=48.5", "vx_samples=10", "use_dwa=true", "energy_normalization=per_metre"},
+      "--param");
+  EXPECT_EQ(p.path_distance_bias, 16.0);
+  EXPECT_EQ(p.goal_distance_bias, 48.5);
+  EXPECT_EQ(p.vx_samples, 10);
+  EXPECT_TRUE(p.use_dwa);
+  EXPECT_EQ(p.energy_normalization, EnergyNormalization::kPerMetre);
+  EXPECT_EQ(p.max_vel_x, base.max_vel_x);  // the rest as loaded
+  EXPECT_EQ(p.energy_scale, base.energy_scale);
+  EXPECT_EQ(overridePlannerParams(base, {}, "--param").sim_time, base.sim_time);
+  const auto error = [&](std::vector<std::string> a) {
+    try {
+      overridePlannerParams(base, a, "--param");
+    } catch (const InvalidInput& e) {
+      return std::string(e.what());
+    }
+    return std::string("accepted");
+  };
+  EXPECT_NE(error({"path_distance_bias"}).find("--param = 'path_distance_bias': expected NAME=VALUE"), std::string::npos)
+      << error({"path_distance_bias"});
+  EXPECT_NE(error({"=3"}).find("expected NAME=VALUE"), std::string::npos);
+  EXPECT_NE(error({"path_distance_bias="}).find("expected NAME=VALUE"), std::string::npos);
+  EXPECT_NE(error({"path_bias=3"}).find("--param: path_bias = unknown field: expected one of: max_vel_x"), std::string::npos)
+      << error({"path_bias=3"});
+  EXPECT_NE(error({"path_distance_bias=-1"}).find("--param: path_distance_bias = -1"), std::string::npos)
+      << error({"path_distance_bias=-1"});
+  EXPECT_NE(error({"max_vel_x=fast"}).find("max_vel_x"), std::string::npos) << error({"max_vel_x=fast"});
+  EXPECT_NE(error({"vx_samples=2.5"}).find("vx_samples"), std::string::npos);
+  EXPECT_NE(error({"sim_time=1", "sim_time=2"}).find("--param: sim_time = given twice"), std::string::npos)
+      << error({"sim_time=1", "sim_time=2"});
+  // A value is one scalar, not YAML that could set another field.
+  EXPECT_NE(error({"sim_time=1\nmax_vel_x: 5"}).find("sim_time"), std::string::npos);
+}
+
 // ----- ProgressMonitor
 
 PlanningResult following(double v, double w, int admissible = 700) {

@@ -1,6 +1,7 @@
 // MissionReportWriter: the one writer of mission results, shared by mission_bench (headless) and
 // mission_node (through ROS), so scripts/mission_report.py reads both. It writes
-//   <stem>.json        {world, energy_scale, repeat, power_model, runs: [{variant, ..., sections: [...]}], wall_s}
+//   <stem>.json        {world, energy_scale, repeat, power_model, planner_overrides: ["NAME=VALUE", ...],
+//                       runs: [{variant, ..., sections: [...]}], wall_s}
 //   <stem>_trace.csv   variant,section,t_s,x_m,y_m,v_mps,omega_rps,power_right_w,power_left_w (10 Hz)
 // The JSON is written by close(); the trace as runs are added.
 //
@@ -18,6 +19,7 @@
 
 #include <fstream>
 #include <string>
+#include <vector>
 
 #include "energy_dwa_local_planner/common/json_writer.hpp"
 #include "energy_dwa_local_planner/mission/mission_runner.hpp"
@@ -30,8 +32,9 @@ void writeEnergyBreakdown(JsonWriter& js, const EnergyBreakdown& b);
 class MissionReportWriter {
  public:
   // Throws InvalidInput naming `stem` when <stem>_trace.csv cannot be opened for writing.
+  // `planner_overrides`: the planner parameters the runs set over config/planner.yaml (mission_bench --param).
   MissionReportWriter(const std::string& stem, const Scenario& scenario, double energy_scale, int repeat,
-                      const std::string& power_model);
+                      const std::string& power_model, const std::vector<std::string>& planner_overrides = {});
   // Appends one run; its trace goes to the CSV when `with_trace` (mission_bench: the first repetition).
   void add(const MissionResult& run, bool with_trace);
   // Writes <stem>.json; throws InvalidInput when it cannot.

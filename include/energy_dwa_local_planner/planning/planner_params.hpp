@@ -150,6 +150,11 @@ const char* toString(EnergyNormalization n);
 
 // Reads config/planner.yaml (a flat map of the names above); unknown names are errors.
 PlannerParams loadPlannerParams(const std::string& path);
+// `base` with each "NAME=VALUE" of `assignments` applied (NAME one of plannerParamNames()), read
+// and validated as config/planner.yaml is; throws InvalidInput naming `origin` and the field for a
+// malformed assignment, an unknown name, a name given twice or a value out of range.
+PlannerParams overridePlannerParams(const PlannerParams& base, const std::vector<std::string>& assignments,
+                                    const std::string& origin);
 std::string defaultPlannerConfigPath();
 
 }  // namespace edwa
