@@ -198,6 +198,12 @@ if(CATKIN_ENABLE_TESTING)
   target_link_libraries(test_mission_runner edwa_mission)
   target_link_libraries(test_mission_failures edwa_mission)
   target_link_libraries(test_speed_limits edwa_mission)
+  # scripts/sweep.py (issue 12, item 4): a Python unittest on /usr/bin/python3, its JUnit XML
+  # written by rosunit beside the gtests'; it runs the real mission_bench on the corridor.
+  catkin_run_tests_target(pyunit test_sweep pyunit-test_sweep.xml
+    COMMAND /usr/bin/python3 ${PROJECT_SOURCE_DIR}/test/scripts/test_sweep.py
+            --gtest_output=xml:${CATKIN_TEST_RESULTS_DIR}/${PROJECT_NAME}/pyunit-test_sweep.xml
+    DEPENDENCIES mission_bench)
 endif()
 
 # -----------------------------------------------------------------------------------------------

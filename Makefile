@@ -11,7 +11,7 @@ export EDWA_ROOT := $(CURDIR)
 JOBS ?= $(shell nproc)
 export JOBS
 
-.PHONY: all deps build test demo bench movebase_bench rviz-screenshot clean help
+.PHONY: all deps build test demo bench movebase_bench sweep rviz-screenshot clean help
 
 all: build
 
@@ -20,6 +20,7 @@ help:
 	@echo "make test   install what is missing, build, run every test (gtest and rostest)"
 	@echo "make bench  install what is missing, build, run every benchmark and refresh report/"
 	@echo "make movebase_bench  the planners inside the real move_base (report/movebase.*; MOVEBASE_REPEAT, default 2)"
+	@echo "make sweep  the energy-time sweep that picks energy_scale, then its check in move_base (report/sweep.*; SWEEP_JOBS, default 1)"
 	@echo "make build  install what is missing and build the catkin workspace in .build/"
 	@echo "make rviz-screenshot  install rviz and Xvfb, build, retake doc/rviz_move_base.png"
 	@echo "make clean  remove .build/"
@@ -41,6 +42,11 @@ bench: build
 
 movebase_bench: build
 	@$(PYTHON) scripts/movebase_bench.py
+
+# The energy-time sweep (scripts/sweep.py): energy_scale for E and E0's weights headless, the pick
+# then checked in the real move_base (ROS master ports from SWEEP_PORT, default 11800).
+sweep: build
+	@$(PYTHON) scripts/sweep.py -j $(or $(SWEEP_JOBS),1) --confirm-movebase --port $(or $(SWEEP_PORT),11800)
 
 # rviz and Xvfb come from their own list (deps/debian-packages-rviz.txt): nothing else needs them.
 rviz-screenshot: build
