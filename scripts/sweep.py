@@ -340,7 +340,7 @@ def world_panel(ax, w: str, summary: Mapping, e_pts: Sequence[Point], e0_pts: Se
     ax.set_xlabel("time (s)")
     ax.set_ylabel("energy (J)")
     ax.grid(alpha=0.3)
-    ax.legend(fontsize=7, loc="upper left" if fl else "best")
+    ax.legend(fontsize=7, loc="lower right" if fl else "best")
 
 
 def plot(out: pathlib.Path, summary: Mapping, points: Sequence[Point], worlds: Sequence[str], floors: Mapping,
@@ -358,14 +358,15 @@ def plot(out: pathlib.Path, summary: Mapping, points: Sequence[Point], worlds: S
         for row, with_floor in ((0, True), (1, False)):
             world_panel(axes[row][col], w, summary, e_pts, e0_pts, floors if with_floor else {}, choice, shipped,
                         label_e0=not with_floor)
-    axes[1][-1].axis("off")
+    # Bottom right: E's front alone (δ > 0) in the first world, where its points crowd.
+    world_panel(axes[1][-1], worlds[0], summary, [p for p in e_pts if p.energy_scale > 0], [], {}, choice, shipped,
+                label_e0=False)
+    axes[1][-1].set_title(f"{worlds[0]}: E's front alone (δ > 0)", fontsize=10)
     pick = choice.get("pick")
-    text = ("The rule: among the δ whose every run is clean and whose mean time is\n"
-            f"no longer than {REFERENCE}'s in every world, the least energy relative\n"
-            f"to {REFERENCE} (mean over the worlds); within {choice.get('tie_pct', TIE_PCT):g} % of it, the smallest δ.\n\n"
-            + (f"Picked: δ = {choice['energy_scale']:g}" if pick else "Picked: none eligible")
-            + f"   (shipped before: δ = {shipped:g})")
-    axes[1][-1].text(0.02, 0.9, text, va="top", fontsize=8.5, family="monospace", transform=axes[1][-1].transAxes)
+    fig.suptitle("Energy-time sweep: picked δ = " + (f"{choice['energy_scale']:g}" if pick else "none") +
+                 f" (shipped before: δ = {shipped:g}); the rule: every run clean, time no longer than {REFERENCE}'s in "
+                 f"every world, least energy vs {REFERENCE} (mean over the worlds), ties within "
+                 f"{choice.get('tie_pct', TIE_PCT):g} % to the smallest δ", fontsize=9)
     ax = axes[0][-1]
     cands = choice.get("candidates", {})
     names = [p.name for p in e_pts if p.name in cands and not math.isnan(cands[p.name]["score"])]
@@ -388,7 +389,7 @@ def plot(out: pathlib.Path, summary: Mapping, points: Sequence[Point], worlds: S
     ax.set_title("the rule: least energy, time no worse than E0 (x: not eligible)", fontsize=10)
     ax.grid(alpha=0.3)
     ax.legend(fontsize=7)
-    fig.tight_layout()
+    fig.tight_layout(rect=(0, 0, 1, 0.97))
     fig.savefig(out, dpi=110)
     plt.close(fig)
 
@@ -420,7 +421,7 @@ def markdown(meta: Mapping, summary: Mapping, points: Sequence[Point], worlds: M
              "; ".join(f"`E0 {k}` " + (", ".join(f"{a} {b:g}" for a, b in sorted(v.items())) if v else "config/planner.yaml")
                        for k, v in E0_SETTINGS.items() if f"E0 {k}" in summary) + ". " +
              (f"E0's settings other than the shipped one ran on " + ", ".join(f"{w} ({n} seed(s))" for w, n in
-               meta.get("e0_worlds", {}).items()) + " only (the machine's time); they do not enter the rule. "
+               meta.get("e0_worlds", {}).items()) + " only, to save machine time; they do not enter the rule."
               if meta.get("e0_worlds") is not None and meta.get("e0_worlds") != dict(worlds) else ""), "",
              "## The rule", "",
              f"1. **Eligible**: every run of δ in every world is clean (all sections reached, no collision), and in every "
@@ -437,9 +438,9 @@ def markdown(meta: Mapping, summary: Mapping, points: Sequence[Point], worlds: M
                   f"than `{REFERENCE}`, {100 * (1 - c['time_ratio']):.1f} % less time, mean over the worlds). "
                   + (f"The least score is `{choice['best']}`; tied within {choice['tie_pct']:g} %: "
                      + ", ".join(f"`{n}`" for n in choice["tied"]) + ". " if len(choice["tied"]) > 1 else "")
-                  + (f"It is the value shipped before (δ = {shipped:g})." if math.isclose(choice["energy_scale"], shipped)
-                     else f"**It differs from the value shipped before (δ = {shipped:g})**: every report that ran E "
-                          "with the shipped default needs regenerating."), ""]
+                  + (f"It is the value shipped when the sweep ran (δ = {shipped:g})." if math.isclose(choice["energy_scale"], shipped)
+                     else f"**It differs from the value shipped when the sweep ran (δ = {shipped:g})**: every report "
+                          "that ran E with the shipped default needs regenerating."), ""]
     else:
         lines += [f"**No δ is eligible**: none drove every run clean without being slower than `{REFERENCE}`; the "
                   f"shipped δ = {shipped:g} is not confirmed by this sweep.", ""]
@@ -524,6 +525,7 @@ def markdown(meta: Mapping, summary: Mapping, points: Sequence[Point], worlds: M
                f" | {base:.0f} ({ref[w]['time_s']:.1f}) | " + (cell(pick) + " | " if pick else "") +
                cell(f"E δ={shipped:g}") + " | " + (f"{e0_best}: " + cell(e0_best) if e0_best else "– | –") + " |")
         lines.append(row)
+    lines += ["", "## Reading", ""] + reading(summary, points, world_list, choice, shipped, movebase)
     lines += ["", "![energy-time plane](sweep_energy_time.png)", "",
               "Left panels: each point's mean mission time and energy (± sd over seeds, clean runs), E's front by δ in "
               "blue (\"!\": some run not clean), E0's settings in red (filled: the shipped weights), the pick ringed in "
@@ -533,6 +535,60 @@ def markdown(meta: Mapping, summary: Mapping, points: Sequence[Point], worlds: M
     if movebase:
         lines += movebase_lines(movebase)
     return "\n".join(lines)
+
+
+def reading(summary: Mapping, points: Sequence[Point], worlds: Sequence[str], choice: Mapping, shipped: float,
+            movebase: Mapping | None) -> list[str]:
+    """What the numbers say, computed from them: where E's energy is least per world, E against E0's best
+    setting, the pick against the value shipped before, and in move_base."""
+    out = []
+    pick = choice.get("pick")
+    e_pts = [p for p in points if p.family == "E" and p.energy_scale > 0]
+    for w in worlds:
+        have = [p for p in e_pts if summary.get(p.name, {}).get(w, {}).get("clean")]
+        if not have:
+            continue
+        least = min(have, key=lambda p: summary[p.name][w]["energy_j"])
+        fastest = min(have, key=lambda p: summary[p.name][w]["time_s"])
+        line = (f"- {w}: E's energy is least at δ = {least.energy_scale:g} ({summary[least.name][w]['energy_j']:.0f} J) and "
+                f"its time at δ = {fastest.energy_scale:g} ({summary[fastest.name][w]['time_s']:.1f} s); every δ > 0 "
+                f"runs from {min(summary[p.name][w]['energy_j'] for p in have):.0f} to "
+                f"{max(summary[p.name][w]['energy_j'] for p in have):.0f} J against {summary[REFERENCE][w]['energy_j']:.0f} J "
+                f"for {REFERENCE}.")
+        e0 = [p for p in points if p.family == "E0" and p.name != REFERENCE and summary.get(p.name, {}).get(w, {}).get("clean")]
+        if e0 and pick and summary.get(pick, {}).get(w, {}).get("clean"):
+            best = min(e0, key=lambda p: summary[p.name][w]["energy_j"])
+            b, q, r = summary[best.name][w], summary[pick][w], summary[REFERENCE][w]
+            line += (f" E0's best setting, `{best.name}`, saves {100 * (1 - b['energy_j'] / r['energy_j']):.1f} % of "
+                     f"{REFERENCE}'s energy ({b['time_s']:.1f} s): re-weighting the general DWA alone gets "
+                     f"{100 * (r['energy_j'] - b['energy_j']) / (r['energy_j'] - q['energy_j']):.0f} % of what the pick saves; "
+                     f"the pick uses {100 * (1 - q['energy_j'] / b['energy_j']):.1f} % less than it.")
+        out.append(line)
+    if pick:
+        c = choice["candidates"][pick]
+        sh = choice["candidates"].get(f"E δ={shipped:g}")
+        if sh and not math.isclose(c["energy_scale"], shipped) and not math.isnan(sh["score"]):
+            out.append(f"- The pick against δ = {shipped:g}: {100 * (sh['score'] - c['score']):+.2f} percentage points of "
+                       f"E0's energy and {100 * (sh['time_ratio'] - c['time_ratio']):+.2f} of its time in the pick's favour "
+                       f"(± {100 * math.hypot(c['score_se'], sh['score_se']):.2f} from the seeds): a small difference, "
+                       "inside the tie band, and the pick is the least score outright." if choice["best"] == pick else
+                       f"- The pick against δ = {shipped:g}: see the table; the tie rule chose the smaller δ.")
+    if movebase:
+        per = movebase["summary"].get("warehouse", {})
+        e0 = per.get("E0")
+        rows = {v: s for v, s in per.items() if isinstance(s, dict) and v != "E0" and s.get("energy_j")}
+        if e0 and e0.get("energy_j") and rows:
+            slower = [v for v, s in rows.items() if s["time_s"] > e0["time_s"]]
+            least = min(rows, key=lambda v: rows[v]["energy_j"])
+            out.append(f"- In the real move_base (warehouse): the least energy is `{least}` "
+                       f"({100 * (1 - rows[least]['energy_j'] / e0['energy_j']):.1f} % below E0); "
+                       + (f"every E variant is slower than E0 there ({', '.join(f'`{v}`' for v in slower)}), so the "
+                          "rule's time condition would admit none of them in move_base (headless, much of E's saving is "
+                          "distance, the corners of the waypoint route E cuts; navfn's plan gives E0 a route about as "
+                          "short: the distances in report/sweep_movebase/movebase.md)."
+                          if len(slower) == len(rows) else
+                          f"slower than E0: {', '.join(f'`{v}`' for v in slower) or 'none'}."))
+    return out
 
 
 def movebase_lines(mb: Mapping) -> list[str]:
@@ -669,6 +725,7 @@ def main() -> int:
     t0 = time.monotonic()
     if args.from_json:
         old = json.loads(args.from_json.read_text())
+        shipped = old.get("shipped_energy_scale", shipped)  # what config/planner.yaml had when the sweep ran
         records = old["records"]
         meta = old["meta"]
         worlds = {w: int(n) for w, n in old["worlds"].items()}
