@@ -58,7 +58,7 @@ EnergyDWAPlannerROS:
   prune_plan: true
   odom_topic: odom
   # --- ours: the energy term (delta of eq. 9; 0 = the general DWA) and the load
-  energy_scale: 3.0             # config/planner.yaml's, chosen by mission_bench
+  energy_scale: 2.0             # config/planner.yaml's, chosen by scripts/sweep.py (report/sweep.md)
   energy_predictor: physics     # physics (the kinetic model's inverse dynamics) | mlp (model 2)
   energy_normalization: to_goal     # to_goal (J to the local goal) | per_metre | per_horizon
   energy_model_path: ''         # model 2 file for mlp; '' = the package's models/model2_extended.json

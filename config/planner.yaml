@@ -35,7 +35,7 @@ occdist_scale: 0.01
 twirling_scale: 0.0          # weight of the sample's |turn rate| (dwa's twirling cost)
 forward_point_distance: 0.325
 forward_velocity_scale: 0.0  # γ of eq. 9
-energy_scale: 3.0            # δ of eq. 9 (cost per J); 0 is the general DWA (E0). Chosen by mission_bench
+energy_scale: 2.0            # δ of eq. 9 (cost per J); 0 is the general DWA (E0). Chosen by scripts/sweep.py (report/sweep.md)
 
 # --- obstacles
 footprint_padding: 0.02      # m around the SGV's 1.65 × 0.76 m body

@@ -50,7 +50,8 @@ struct PlannerParams {
   double twirling_scale = 0.0;            // weight of |ω| of the sample (dwa's twirling cost)
   double forward_point_distance = 0.325;  // m, the point the alignment terms look at
   double forward_velocity_scale = 0.0;    // γ of eq. 8/9: cost γ (1 − v / max_vel_x)
-  double energy_scale = 3.0;              // δ of eq. 9; 0 is the paper's general DWA (E0)
+  // δ of eq. 9; 0 is the paper's general DWA (E0). Chosen by scripts/sweep.py (report/sweep.md)
+  double energy_scale = 2.0;
   // --- obstacles (the footprint comes from the SGV's size)
   double footprint_padding = 0.02;        // m added around the body
   double inflation_radius = 0.55;         // m beyond the footprint where obstacle cost falls to 0
