@@ -201,8 +201,8 @@ if(CATKIN_ENABLE_TESTING)
   # scripts/sweep.py (issue 12, item 4): a Python unittest on /usr/bin/python3, its JUnit XML
   # written by rosunit beside the gtests'; it runs the real mission_bench on the corridor.
   catkin_run_tests_target(pyunit test_sweep pyunit-test_sweep.xml
-    COMMAND /usr/bin/python3 ${PROJECT_SOURCE_DIR}/test/scripts/test_sweep.py
-            --gtest_output=xml:${CATKIN_TEST_RESULTS_DIR}/${PROJECT_NAME}/pyunit-test_sweep.xml
+    # One shell command line (catkin's run_tests.py runs each COMMAND item as one).
+    COMMAND "/usr/bin/python3 ${PROJECT_SOURCE_DIR}/test/scripts/test_sweep.py --gtest_output=xml:${CATKIN_TEST_RESULTS_DIR}/${PROJECT_NAME}/pyunit-test_sweep.xml"
     DEPENDENCIES mission_bench)
 endif()
 

@@ -168,8 +168,10 @@ class ShippedDefault(unittest.TestCase):
         picked = data["choice"]["energy_scale"]
         self.assertIsNotNone(picked, "report/sweep.json picked nothing")
         self.assertEqual(sweep.shipped_energy_scale(), picked)
-        for path in ("config/move_base_energy_dwa.yaml", "README.md"):
-            self.assertIn("chosen by scripts/sweep.py", (ROOT / path).read_text(), path)
+        for path, text in (("config/planner.yaml", "Chosen by scripts/sweep.py (report/sweep.md)"),
+                           ("config/move_base_energy_dwa.yaml", "chosen by scripts/sweep.py (report/sweep.md)"),
+                           ("README.md", "Chosen by `scripts/sweep.py` (`report/sweep.md`)")):
+            self.assertTrue(text in (ROOT / path).read_text(), f"{path} does not say '{text}'")
 
 
 if __name__ == "__main__":
