@@ -52,6 +52,7 @@ from dataclasses import dataclass, field
 
 ROOT = pathlib.Path(__file__).resolve().parent.parent
 sys.path.insert(0, str(ROOT / "scripts"))
+import movebase_bench  # noqa: E402  (machine: the line every report names its machine with)
 WS = ROOT / ".build" / "ws"
 PKG = "energy_dwa_local_planner"
 MISSION_BENCH = WS / "devel" / "lib" / PKG / "mission_bench"
@@ -632,18 +633,6 @@ def paired_vs(runs: Sequence[Mapping], base: str, other: str) -> tuple[float, fl
     return (statistics.fmean(e) if e else math.nan), (statistics.fmean(t) if t else math.nan)
 
 
-def machine() -> str:
-    cpu = "?"
-    try:
-        for line in open("/proc/cpuinfo"):
-            if line.startswith("model name"):
-                cpu = line.split(":", 1)[1].strip()
-                break
-    except OSError:
-        pass
-    return f"{cpu}, {os.cpu_count()} cores (shared), {time.strftime('%Y-%m-%d %H:%M')}"
-
-
 def confirm_movebase(args: argparse.Namespace, shipped: float, picked: float | None) -> dict | None:
     """E0, E at the shipped δ and E at the picked δ through real move_base (movebase_bench) on --movebase-worlds."""
     deltas = [shipped] + ([picked] if picked is not None and not math.isclose(picked, shipped) else [])
@@ -782,7 +771,7 @@ def main() -> int:
         order = {(p.name, w, s): k for k, (p, w, s) in enumerate((j.point, j.world, j.seed) for j in jobs)}
         records.sort(key=lambda r: order[(r["point"], r["world"], r["seed"])])
         meta = {"command": "`scripts/sweep.py " + " ".join(a if " " not in a else f"'{a}'" for a in sys.argv[1:]) + "`",
-                "machine": machine(), "wall_s": time.monotonic() - t0, "jobs": args.jobs, "runs": len(records),
+                "machine": movebase_bench.machine(), "wall_s": time.monotonic() - t0, "jobs": args.jobs, "runs": len(records),
                 "seed": args.seed, "run_wall_sum_s": sum(r["wall_s"] for r in records),
                 "kept_from_earlier": len(done_keys), "e0_worlds": e0_worlds, "zero_aliased": not args.run_zero}
     summary = summarise(records)
