@@ -28,6 +28,8 @@ if(nav_core_FOUND AND costmap_2d_FOUND)
     foreach(t move_base_energy_obstacle move_base_energy_corridor move_base_energy_turtlebot_style move_base_dwa_obstacle)
       add_rostest(test/ros/${t}.test DEPENDENCIES test_move_base energy_dwa_planner_ros sim_node estimator_node)
     endforeach()
+    # Hostile messages on the plugin's and the simulator's inputs (test_hostile_messages: ros_nodes.cmake).
+    add_rostest(test/ros/hostile_move_base.test DEPENDENCIES test_hostile_messages energy_dwa_planner_ros sim_node estimator_node)
     # rviz/energy_dwa.rviz and rviz/move_base_dwa.rviz name what these stacks advertise (no RViz needed).
     foreach(t rviz_move_base rviz_move_base_dwa)
       add_rostest(test/ros/${t}.test DEPENDENCIES energy_dwa_planner_ros sim_node estimator_node)

@@ -4,6 +4,7 @@
 
 #include "energy_dwa_local_planner/common/invalid_input.hpp"
 #include "energy_dwa_local_planner/dynamics/physical_ranges.hpp"
+#include "energy_dwa_local_planner/dynamics/support_loads.hpp"
 
 namespace edwa {
 
@@ -42,6 +43,20 @@ void VehicleSpec::validate(const std::string& prefix) const {
     const std::string c = prefix + ".casters[" + std::to_string(i) + "]";
     requireInRange(casters[i].x_m, -0.5 * body_length_m, 0.5 * body_length_m, c + ".x_m");
     requireInRange(casters[i].y_m, -0.5 * body_width_m, 0.5 * body_width_m, c + ".y_m");
+  }
+}
+
+void VehicleSpec::validateLoaded(const InertialParams& loaded, const std::string& field) const {
+  loaded.validate(field);
+  // Lighter than the vehicle by more than an estimate's error: not this vehicle.
+  if (loaded.mass_kg < 0.9 * own.mass_kg)
+    throw InvalidInput(field + ".mass_kg", formatNumber(loaded.mass_kg) + " kg",
+                       "at least 0.9 x the vehicle's own " + formatNumber(own.mass_kg) + " kg (" + name + ")");
+  try {
+    staticSupportLoads(*this, loaded.mass_kg, loaded.com_x_m, loaded.com_y_m, 9.81);  // the sign of each load only
+  } catch (const InvalidInput& err) {
+    throw InvalidInput(field + ".com", "(" + formatNumber(loaded.com_x_m) + ", " + formatNumber(loaded.com_y_m) + ") m",
+                       "a point over the wheels and casters of " + name + " (it would tip)");
   }
 }
 

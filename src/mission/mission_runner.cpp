@@ -160,8 +160,12 @@ MissionResult MissionRunner::run(const MissionVariant& variant, std::uint64_t se
         q.energy_scale = variant.energy_scale * vehicle.own.mass_kg / (load ? load->mass_kg : vehicle.own.mass_kg);
         planner.reconfigure(q);
       }
-      if (load) planner.setLoad(*load, true);
-      else planner.useNominalLoad();
+      try {
+        if (load) planner.setLoad(*load, true);
+        else planner.useNominalLoad();
+      } catch (const InvalidInput&) {
+        planner.useNominalLoad();  // as the ROS hosts do with an estimate the vehicle cannot carry
+      }
     };
     switch (variant.load) {
       case LoadKnowledge::kOracle: assumeLoad(&lv.inertial); break;

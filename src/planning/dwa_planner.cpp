@@ -168,6 +168,7 @@ bool DwaPlanner::setPlan(const std::vector<Pose2D>& plan, std::string* error) {
 }
 
 void DwaPlanner::setLoad(const InertialParams& load, bool estimated) {
+  vehicle_.validateLoaded(load, "load");  // here, not in the next cycle's energy critic
   context_.load = load;
   context_.load_estimated = estimated;
 }

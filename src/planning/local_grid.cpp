@@ -29,6 +29,18 @@ LocalGrid::LocalGrid(std::shared_ptr<const OccupancyMap> map, const LocalGridPar
 
 void LocalGrid::clearObstacles() { marks_.setTo(0); }
 
+void LocalGrid::clearFootprint(const Pose2D& robot, double length_m, double width_m) {
+  const OccupancyMap& m = *map_;
+  const double c = std::cos(robot.yaw_rad), s = std::sin(robot.yaw_rad);
+  cv::Point corners[4];
+  const double hx[4] = {0.5, 0.5, -0.5, -0.5}, hy[4] = {0.5, -0.5, -0.5, 0.5};
+  for (int k = 0; k < 4; ++k) {
+    const double x = hx[k] * length_m, y = hy[k] * width_m;
+    corners[k] = cv::Point(m.cellX(robot.x_m + c * x - s * y), m.cellY(robot.y_m + s * x + c * y));
+  }
+  cv::fillConvexPoly(marks_, corners, 4, cv::Scalar(0));  // clipped to the grid
+}
+
 void LocalGrid::addScan(const Pose2D& sensor, const LaserScanData& scan) {
   const OccupancyMap& m = *map_;
   const int si = m.cellX(sensor.x_m), sj = m.cellY(sensor.y_m);

@@ -109,6 +109,7 @@ void EnergyDWAPlannerROS::initialize(std::string name, tf2_ros::Buffer* tf, cost
     publish_cost_grid_pc_ = pnh.param<bool>("publish_cost_grid_pc", false);
     cloud_frame_ = pnh.param<std::string>("global_frame_id", global_frame_);
     planner_ = std::make_unique<DwaPlanner>(params_, vehicle_, sgv_, makeTorquePredictor(params_, vehicle_, sgv_));
+    load_input_.setVehicle(vehicle_);
   } catch (const std::exception& err) {  // InvalidInput names the parameter and the value
     ROS_FATAL("EnergyDWAPlannerROS: invalid configuration: %s", err.what());
     throw pluginlib::PluginlibException(std::string("EnergyDWAPlannerROS: invalid configuration: ") + err.what());
@@ -382,8 +383,13 @@ void EnergyDWAPlannerROS::onLoadEstimate(const energy_dwa_local_planner::LoadEst
 
 void EnergyDWAPlannerROS::applyLoad() {
   const ros_conv::LoadEstimateInput::Decision& d = load_input_.current();
-  if (d.estimated()) planner_->setLoad(d.load, true);
-  else planner_->useNominalLoad();
+  try {
+    if (d.estimated()) planner_->setLoad(d.load, true);  // LoadEstimateInput checked it as setLoad does
+    else planner_->useNominalLoad();
+  } catch (const InvalidInput& err) {
+    planner_->useNominalLoad();
+    ROS_ERROR("EnergyDWAPlannerROS: load not usable (%s): the energy critic assumes the unloaded SGV", err.what());
+  }
 }
 
 void EnergyDWAPlannerROS::onReconfigure(energy_dwa_local_planner::EnergyDWAPlannerConfig& config, uint32_t) {

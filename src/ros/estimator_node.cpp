@@ -6,8 +6,10 @@
 
 #include "energy_dwa_local_planner/LoadEstimate.h"
 #include "energy_dwa_local_planner/common/invalid_input.hpp"
+#include "energy_dwa_local_planner/dynamics/physical_ranges.hpp"
 #include "energy_dwa_local_planner/estimation/least_squares_estimator.hpp"
 #include "energy_dwa_local_planner/estimation/mlp_load_estimator.hpp"
+#include "energy_dwa_local_planner/ros/stamps.hpp"
 #include "energy_dwa_local_planner/sgv_config.hpp"
 #include "energy_dwa_local_planner/sim/scenario.hpp"
 
@@ -99,7 +101,9 @@ void EstimatorNode::onJoints(const sensor_msgs::JointState::ConstPtr& msg) {
   if (ir < 0 || il < 0) return reject("joint_states without " + (ir < 0 ? right_joint_ : left_joint_));
   if (msg->effort.size() != msg->name.size()) return reject("joint_states with " + std::to_string(msg->effort.size()) + " efforts for " + std::to_string(msg->name.size()) + " joints");
   const double r = msg->effort[static_cast<std::size_t>(ir)], l = msg->effort[static_cast<std::size_t>(il)];
-  if (!std::isfinite(r) || !std::isfinite(l)) return reject("non-finite joint effort");
+  if (!(std::abs(r) <= physical_range::kMaxTorqueNm) || !(std::abs(l) <= physical_range::kMaxTorqueNm))
+    return reject("joint effort not finite or beyond physical_range::kMaxTorqueNm");
+  if (ros_conv::aheadOfClock(msg->header.stamp, ros::Time::now())) return reject("joint_states stamped ahead of the clock");
   if (!last_joint_stamp_.isZero() && msg->header.stamp <= last_joint_stamp_) return reject("stale or out-of-order joint_states");
   last_joint_stamp_ = msg->header.stamp;
   efforts_.push_back({msg->header.stamp, r, l});
@@ -109,7 +113,9 @@ void EstimatorNode::onJoints(const sensor_msgs::JointState::ConstPtr& msg) {
 
 void EstimatorNode::onOdom(const nav_msgs::Odometry::ConstPtr& msg) {
   const double v = msg->twist.twist.linear.x, w = msg->twist.twist.angular.z;
-  if (!std::isfinite(v) || !std::isfinite(w)) return reject("non-finite odometry twist");
+  if (!(std::abs(v) <= physical_range::kMaxOdometrySpeedMps) || !(std::abs(w) <= physical_range::kMaxOdometryTurnRateRps))
+    return reject("odometry twist not finite or beyond physical_range::kMaxOdometrySpeedMps / kMaxOdometryTurnRateRps");
+  if (ros_conv::aheadOfClock(msg->header.stamp, ros::Time::now())) return reject("odom stamped ahead of the clock");
   if (!last_odom_stamp_.isZero() && msg->header.stamp <= last_odom_stamp_) return reject("stale or out-of-order odom");
   last_odom_stamp_ = msg->header.stamp;
   twists_.push_back({msg->header.stamp, v, w});
@@ -122,9 +128,9 @@ void EstimatorNode::pair() {
     const Twist& t = twists_.front();
     const Effort* match = nullptr;
     for (const Effort& e : efforts_)
-      if (std::abs((e.stamp - t.stamp).toSec()) <= sync_tolerance_s_) match = &e;
+      if (std::abs(e.stamp.toSec() - t.stamp.toSec()) <= sync_tolerance_s_) match = &e;
     if (!match) {
-      const bool hopeless = !efforts_.empty() && (efforts_.back().stamp - t.stamp).toSec() > sync_tolerance_s_;
+      const bool hopeless = !efforts_.empty() && efforts_.back().stamp.toSec() - t.stamp.toSec() > sync_tolerance_s_;
       if (!hopeless && twists_.size() < 20) return;  // its efforts may still come
       reject("odom without joint_states within " + std::to_string(sync_tolerance_s_) + " s");
       twists_.pop_front();

@@ -22,7 +22,8 @@ LoadEstimateInput::Decision LoadEstimateInput::onEstimate(const energy_dwa_local
   } else {
     const InertialParams p{msg.mass_kg, msg.com_x_m, msg.com_y_m, msg.inertia_z_kgm2};
     try {
-      p.validate("load_estimate");
+      if (have_vehicle_) vehicle_.validateLoaded(p, "load_estimate");
+      else p.validate("load_estimate");
       d.source = Source::kEstimate;
       d.load = p;
       d.detail = msg.method + (msg.quality == LoadEstimate::QUALITY_WEAK ? ", quality WEAK" : ", quality GOOD");

@@ -16,6 +16,7 @@
 #include "energy_dwa_local_planner/ros/conversions.hpp"
 #include "energy_dwa_local_planner/ros/planner_debug.hpp"
 #include "energy_dwa_local_planner/ros/planner_params_ros.hpp"
+#include "energy_dwa_local_planner/ros/stamps.hpp"
 
 namespace edwa {
 
@@ -23,6 +24,7 @@ namespace {
 
 constexpr double kGoalTfTimeoutS = 0.2;  // a goal in another frame waits this long for its transform
 constexpr double kJumpM = 1.0;           // m between two cycles: the robot was moved (reset), not driven
+constexpr std::size_t kMaxScanRays = 100000; // a scan with more rays is refused (real scanners have a few thousand)
 
 template <typename T>
 T param(ros::NodeHandle& nh, const std::string& name, const T& fallback) {
@@ -34,6 +36,10 @@ T param(ros::NodeHandle& nh, const std::string& name, const T& fallback) {
 // A ROS occupancy grid as the core's map (100 occupied, 0 free, −1 unknown; both row-major from
 // the bottom-left cell).
 OccupancyMap toMap(const nav_msgs::OccupancyGrid& g) {
+  const geometry_msgs::Quaternion& q = g.info.origin.orientation;
+  if (!(std::abs(q.x) < 1e-6 && std::abs(q.y) < 1e-6 && std::abs(q.z) < 1e-6))
+    throw InvalidInput("map.info.origin.orientation", "(" + formatNumber(q.x) + ", " + formatNumber(q.y) + ", " +
+                       formatNumber(q.z) + ", " + formatNumber(q.w) + ")", "no rotation (rotated maps are not supported)");
   std::vector<OccupancyMap::Cell> cells(g.data.size());
   for (std::size_t i = 0; i < g.data.size(); ++i)
     cells[i] = g.data[i] < 0 ? OccupancyMap::Cell::kUnknown
@@ -79,6 +85,7 @@ PlannerNode::PlannerNode(ros::NodeHandle& nh, ros::NodeHandle& pnh)
   cloud_frame_ = param<std::string>(pnh_, "global_frame_id", map_frame_);
   const std::string odom_topic = param<std::string>(pnh_, "odom_topic", "odom");
   planner_ = std::make_unique<DwaPlanner>(params_, vehicle_, sgv_, makeTorquePredictor(params_, vehicle_, sgv_));
+  load_input_.setVehicle(vehicle_);
   cycle_timer_.configure("planner_node cycle", {"local grid"}, planner_->stageNames(), {"progress and publish"});
 
   cmd_pub_ = nh_.advertise<geometry_msgs::Twist>("cmd_vel", 5);
@@ -90,7 +97,7 @@ PlannerNode::PlannerNode(ros::NodeHandle& nh, ros::NodeHandle& pnh)
   cost_cloud_pub_ = pnh_.advertise<sensor_msgs::PointCloud2>("cost_cloud", 1);
   map_sub_ = nh_.subscribe("map", 1, &PlannerNode::onMap, this);
   scan_sub_ = nh_.subscribe("scan", 5, &PlannerNode::onScan, this);
-  odom_sub_ = nh_.subscribe(odom_topic, 10, &PlannerNode::onOdom, this);
+  odom_.subscribe(nh_, odom_topic);
   load_sub_ = nh_.subscribe("load_estimate", 2, &PlannerNode::onLoadEstimate, this);
   path_sub_ = pnh_.subscribe("plan", 2, &PlannerNode::onPath, this);
   simple_goal_sub_ = nh_.subscribe("move_base_simple/goal", 2, &PlannerNode::onSimpleGoal, this);
@@ -152,6 +159,19 @@ void PlannerNode::onMap(const nav_msgs::OccupancyGrid::ConstPtr& msg) {
 
 void PlannerNode::onScan(const sensor_msgs::LaserScan::ConstPtr& msg) {
   if (!grid_) return;
+  if (ros_conv::aheadOfClock(msg->header.stamp, ros::Time::now())) {
+    ROS_WARN_THROTTLE(2.0, "planner_node: scan dropped: stamped %.3f s, ahead of the clock (%.3f s)",
+                      msg->header.stamp.toSec(), ros::Time::now().toSec());
+    return;
+  }
+  // A real scanner has a few thousand rays; each ray is traced through the local grid.
+  if (msg->ranges.size() > kMaxScanRays || !std::isfinite(msg->angle_min) || !std::isfinite(msg->angle_increment) ||
+      !std::isfinite(msg->range_max)) {
+    ROS_WARN_THROTTLE(2.0, "planner_node: scan dropped: %zu ranges, angle_min %g, angle_increment %g, range_max %g "
+                      "(expected at most %zu ranges and finite angles and range_max)",
+                      msg->ranges.size(), msg->angle_min, msg->angle_increment, msg->range_max, kMaxScanRays);
+    return;
+  }
   geometry_msgs::TransformStamped t;
   try {
     t = tf_.lookupTransform(map_frame_, msg->header.frame_id, msg->header.stamp, ros::Duration(0.05));
@@ -171,34 +191,23 @@ void PlannerNode::onScan(const sensor_msgs::LaserScan::ConstPtr& msg) {
   last_scan_ = msg->header.stamp;
 }
 
-void PlannerNode::onOdom(const nav_msgs::Odometry::ConstPtr& msg) {
-  const double v = msg->twist.twist.linear.x, w = msg->twist.twist.angular.z;
-  if (!std::isfinite(v) || !std::isfinite(w)) {
-    ROS_WARN_THROTTLE(2.0, "planner_node: ignoring non-finite odometry twist");
-    return;
-  }
-  velocity_ = {v, w};
-  last_odom_ = msg->header.stamp;
-  last_odom_wall_ = ros::WallTime::now();
-}
-
 void PlannerNode::onLoadEstimate(const energy_dwa_local_planner::LoadEstimate::ConstPtr& msg) {
-  if (msg->quality == energy_dwa_local_planner::LoadEstimate::QUALITY_BAD || !std::isfinite(msg->mass_kg) || msg->mass_kg <= 0) {
-    planner_->useNominalLoad();
-    ROS_WARN("planner_node: load estimate not trusted (%s): the energy critic assumes the unloaded SGV", msg->status.c_str());
-    return;
-  }
-  InertialParams p{msg->mass_kg, msg->com_x_m, msg->com_y_m, msg->inertia_z_kgm2};
+  // The plugin's rule (LoadEstimateInput): GOOD or WEAK estimates this vehicle can carry.
+  const ros_conv::LoadEstimateInput::Decision d = load_input_.onEstimate(*msg);
   try {
-    p.validate("load_estimate");
+    if (d.estimated()) planner_->setLoad(d.load, true);
+    else planner_->useNominalLoad();
   } catch (const InvalidInput& err) {
     planner_->useNominalLoad();
-    ROS_WARN("planner_node: load estimate rejected (%s): the energy critic assumes the unloaded SGV", err.what());
+    ROS_ERROR("planner_node: load not usable (%s): the energy critic assumes the unloaded SGV", err.what());
     return;
   }
-  planner_->setLoad(p, true);
-  ROS_INFO("planner_node: energy critic uses the estimated load: m %.1f kg, CoM (%.3f, %.3f) m (%s)", p.mass_kg,
-           p.com_x_m, p.com_y_m, msg->method.c_str());
+  if (!d.changed) return;
+  if (d.estimated())
+    ROS_INFO("planner_node: energy critic uses the estimated load: m %.1f kg, CoM (%.3f, %.3f) m (%s)", d.load.mass_kg,
+             d.load.com_x_m, d.load.com_y_m, d.detail.c_str());
+  else
+    ROS_WARN("planner_node: load estimate not used (%s): the energy critic assumes the unloaded SGV", d.detail.c_str());
 }
 
 void PlannerNode::onPath(const nav_msgs::Path::ConstPtr& msg) {
@@ -242,8 +251,9 @@ bool PlannerNode::goalInMap(const geometry_msgs::PoseStamped& target, Pose2D& go
   const double q = p.orientation.x * p.orientation.x + p.orientation.y * p.orientation.y +
                    p.orientation.z * p.orientation.z + p.orientation.w * p.orientation.w;
   if (!std::isfinite(p.position.x) || !std::isfinite(p.position.y) || !std::isfinite(q) || q < 1e-6) {
-    why = "target_pose = (" + formatNumber(p.position.x) + ", " + formatNumber(p.position.y) +
-          "): expected finite coordinates and a non-zero orientation quaternion";
+    why = "target_pose = (" + formatNumber(p.position.x) + ", " + formatNumber(p.position.y) + "), orientation (" +
+          formatNumber(p.orientation.x) + ", " + formatNumber(p.orientation.y) + ", " + formatNumber(p.orientation.z) +
+          ", " + formatNumber(p.orientation.w) + "): expected finite coordinates and a non-zero orientation quaternion";
     return false;
   }
   std::string frame = target.header.frame_id;
@@ -353,7 +363,7 @@ void PlannerNode::fail(const ros::Time& now, const std::string& why) {
 void PlannerNode::watchdog(const ros::WallTimerEvent&) {
   if (!active_) return;
   const ros::WallTime now = ros::WallTime::now();
-  const ros::WallTime since = std::max(last_odom_wall_, goal_wall_);
+  const ros::WallTime since = std::max(odom_.receivedWall(), goal_wall_);
   const double silent_s = (now - since).toSec();
   if (silent_s <= input_timeout_wall_s_) return;
   char why[256];
@@ -392,12 +402,12 @@ void PlannerNode::cycle(const ros::TimerEvent&) {
     footprint_pub_.publish(ros_conv::footprintPolygon(planner_->footprint(), here, map_frame_, ros::Time()));  // latest tf
   if (!active_) return;
   const ros::Time now = ros::Time::now();
-  const auto stale = [&](const ros::Time& t, double limit) { return t.isZero() || (now - t).toSec() > limit; };
+  // In double seconds: a ros::Duration throws beyond 2^31 s.
+  const auto stale = [&](const ros::Time& t, double limit) { return t.isZero() || now.toSec() - t.toSec() > limit; };
   Pose2D robot;
-  std::string missing;  // an input is missing or stale: zero velocity once, then silence
+  std::string missing, odom_why;  // an input is missing or stale: zero velocity once, then silence
   if (!grid_) missing = "no map yet";
-  else if (stale(last_odom_, odom_timeout_s_))
-    missing = "odometry is stale (odom_timeout_s " + formatNumber(odom_timeout_s_) + ")";
+  else if (!odom_.latest(now, odom_timeout_s_, velocity_, odom_why)) missing = odom_why;
   else if (stale(last_scan_, scan_timeout_s_))
     missing = "the scan is stale (scan_timeout_s " + formatNumber(scan_timeout_s_) + ")";
   else if (!robotPose(robot)) missing = "no robot pose";
@@ -433,6 +443,7 @@ void PlannerNode::cycle(const ros::TimerEvent&) {
     }
   } cycle_end{*this};
   {
+    grid_->clearFootprint(robot, planner_->footprint().length_m, planner_->footprint().width_m);
     grid_->update(robot.x_m, robot.y_m);
     cycle_timer_.markBefore(0);
     result = planner_->computeVelocity(robot, velocity_, *grid_);

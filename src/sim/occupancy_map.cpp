@@ -6,6 +6,7 @@
 
 #include "energy_dwa_local_planner/common/invalid_input.hpp"
 #include "energy_dwa_local_planner/common/yaml_reader.hpp"
+#include "energy_dwa_local_planner/dynamics/physical_ranges.hpp"
 
 namespace edwa {
 namespace {
@@ -22,6 +23,8 @@ OccupancyMap::OccupancyMap(int width, int height, double resolution_m, double or
     : width_(width), height_(height), resolution_m_(resolution_m), origin_x_m_(origin_x_m),
       origin_y_m_(origin_y_m), cells_(std::move(cells)), source_("<in memory>") {
   requirePositive(resolution_m_, "map.resolution");
+  requireInRange(origin_x_m_, -physical_range::kMaxMapCoordinateM, physical_range::kMaxMapCoordinateM, "map.origin.x");
+  requireInRange(origin_y_m_, -physical_range::kMaxMapCoordinateM, physical_range::kMaxMapCoordinateM, "map.origin.y");
   if (width_ <= 0 || height_ <= 0 || cells_.size() != static_cast<std::size_t>(width_) * height_)
     throw InvalidInput("map.cells", std::to_string(cells_.size()) + " cells",
                        std::to_string(width_) + " × " + std::to_string(height_) + " cells");
@@ -39,6 +42,8 @@ OccupancyMap OccupancyMap::load(const std::string& yaml_path) {
     throw InvalidInput(y.where("origin[2]"), formatNumber(pose[2]), "0 (rotated maps are not supported)");
   map.origin_x_m_ = pose[0];
   map.origin_y_m_ = pose[1];
+  requireInRange(pose[0], -physical_range::kMaxMapCoordinateM, physical_range::kMaxMapCoordinateM, y.where("origin[0]"));
+  requireInRange(pose[1], -physical_range::kMaxMapCoordinateM, physical_range::kMaxMapCoordinateM, y.where("origin[1]"));
   const bool negate = y.number("negate", 0.0) != 0.0;
   const double occupied_thresh = y.number("occupied_thresh", 0.65);
   const double free_thresh = y.number("free_thresh", 0.196);

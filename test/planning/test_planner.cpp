@@ -220,6 +220,33 @@ TEST(LocalGrid, AFaceSeenAtAGrazingAngleKeepsItsCells) {
   EXPECT_EQ(rowMarks(2.025), first);
 }
 
+// Found by test_hostile_messages: a scan claiming obstacles 0.4 m around the scanner in the front
+// bumper marked cells under the robot's own body, which its scanner never sees to clear, and the
+// SGV stood still for good. The body's cells are cleared (costmap_2d's footprint clearing), the
+// rest stays.
+TEST(LocalGrid, MarksUnderTheRobotsBodyAreClearedAndOthersStay) {
+  auto map = std::make_shared<const OccupancyMap>(200, 100, 0.05, 0.0, 0.0,
+                                                  std::vector<OccupancyMap::Cell>(200 * 100, OccupancyMap::Cell::kFree));
+  LocalGrid grid(map, LocalGridParams());
+  LaserScanData ring;  // hits 0.4 m all around a sensor at (3.8, 2.5)
+  ring.angle_min_rad = -M_PI;
+  ring.angle_increment_rad = 0.01;
+  ring.ranges.assign(629, 0.4f);
+  grid.addScan({3.8, 2.5, 0.0}, ring);
+  const int before = grid.markedCells();
+  ASSERT_GT(before, 40);
+  const Pose2D robot{3.0, 2.5, 0.0};  // body 1.2 x 0.8 m: x in [2.4, 3.6], the ring's west arc inside
+  grid.clearFootprint(robot, 1.2, 0.8);
+  const int after = grid.markedCells();
+  EXPECT_LT(after, before);
+  EXPECT_GT(after, 0);
+  grid.update(robot.x_m, robot.y_m);
+  EXPECT_GT(grid.field().clearance(3.41, 2.5), 0.0f);   // was on the ring (3.8 - 0.4), under the body
+  float east = 1.0f;  // the ring's east side, ahead of the body, stays marked
+  for (float x = 4.1f; x < 4.3f; x += 0.01f) east = std::min(east, grid.field().clearance(x, 2.5f));
+  EXPECT_LE(east, 0.0f);
+}
+
 TEST(GridDistance, ChamferDistancesAroundWallsAndSoftWallsAndNoneIntoEnclosures) {
   // 4 × 4 m at 5 cm: the grid works on 10 cm cells. Seed in the cell at (0.05, 0.05).
   Floor floor(4.0, 4.0);
@@ -386,6 +413,32 @@ TEST(DwaPlanner, LeftOrRightAroundAnObstacleFollowsTheLoadsSide) {
     EXPECT_GT(std::copysign(1.0, side) * offset, 0.5) << "load at y = " << side << " m: passed at " << offset << " m";
     EXPECT_TRUE(planner.goalReached());
   }
+}
+
+// A load the vehicle cannot carry (its CoM outside the wheels and casters, as a bad estimate put
+// it: test_hostile_messages) is refused by setLoad with the field named, and the planner keeps the
+// load it had and plans on without throwing.
+TEST(DwaPlanner, SetLoadRefusesALoadTheVehicleCannotCarryAndKeepsTheOneItHad) {
+  Floor floor(14, 6.05);
+  DwaPlanner planner(params(), cfg().vehicle("table2_sgv"), cfg(), physics());
+  ASSERT_TRUE(planner.setPlan(straightPlan(0.5, 12.0, 3.0), nullptr));
+  const InertialParams good = composeLoads(cfg().vehicle("table2_sgv"), {BoxLoad{68, 0.4, 0.3, 0.25, 0.0, 0.1, 0.125}}).inertial;
+  planner.setLoad(good, true);
+  InertialParams tipping = good;
+  tipping.com_x_m = -1.0;
+  try {
+    planner.setLoad(tipping, true);
+    ADD_FAILURE() << "a CoM 1 m behind the axle was taken";
+  } catch (const InvalidInput& err) {
+    EXPECT_NE(std::string(err.what()).find("load.com = (-1, "), std::string::npos) << err.what();
+  }
+  InertialParams light = good;
+  light.mass_kg = 1e-300;
+  EXPECT_THROW(planner.setLoad(light, true), InvalidInput);
+  Pose2D robot{2.0, 3.0, 0.0};
+  PlanningResult result;
+  EXPECT_NO_THROW(result = planner.computeVelocity(robot, {0.0, 0.0}, floor));
+  EXPECT_GT(result.admissible, 0);
 }
 
 // The to_goal energy term is an estimate of the energy left to the goal, so a strong weight (here

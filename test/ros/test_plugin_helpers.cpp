@@ -167,6 +167,44 @@ TEST(LoadEstimateInput, FallsBackToNominalOnBadOrInvalidEstimates) {
   EXPECT_TRUE(d.changed);
 }
 
+// Found by test_hostile_messages: an estimate with its CoM 1 m behind the axle passed
+// InertialParams::validate, and the energy critic threw in the next control cycle (planner_node died).
+TEST(LoadEstimateInput, RefusesEstimatesTheVehicleCannotCarry) {
+  using energy_dwa_local_planner::LoadEstimate;
+  LoadEstimateInput in;
+  in.setVehicle(edwa::test::shippedConfig().vehicle());
+  EXPECT_TRUE(in.onEstimate(estimate(115.0, 0.04, LoadEstimate::QUALITY_GOOD)).estimated());
+  auto tipping = estimate(120.0, -0.01, LoadEstimate::QUALITY_GOOD);
+  tipping.com_x_m = -1.0;
+  auto d = in.onEstimate(tipping);
+  EXPECT_EQ(d.source, LoadEstimateInput::Source::kInvalid);
+  EXPECT_NE(d.detail.find("load_estimate.com = (-1, -0.01) m"), std::string::npos) << d.detail;
+  EXPECT_NE(d.detail.find("it would tip"), std::string::npos) << d.detail;
+  for (double mass : {1e9, 1e-300, 10.0}) {
+    d = in.onEstimate(estimate(mass, 0.0, LoadEstimate::QUALITY_GOOD));
+    EXPECT_EQ(d.source, LoadEstimateInput::Source::kInvalid) << mass;
+    EXPECT_NE(d.detail.find("load_estimate.mass_kg"), std::string::npos) << d.detail;
+  }
+  d = in.onEstimate(estimate(120.0, 1e300, LoadEstimate::QUALITY_GOOD));
+  EXPECT_NE(d.detail.find("load_estimate.com_y_m"), std::string::npos) << d.detail;
+}
+
+TEST(OdometryVelocity, IgnoresImplausibleTwistsAndCountsThem) {
+  OdometryVelocity o;
+  BodyVelocity u;
+  std::string why;
+  o.onOdometry(odom(1e300, 0.0), ros::Time(5.0));
+  o.onOdometry(odom(0.3, 60.0), ros::Time(5.0));
+  EXPECT_EQ(o.ignored(), 2);
+  EXPECT_FALSE(o.latest(ros::Time(5.0), 0.5, u, why));
+  EXPECT_NE(why.find("2 implausible ignored, the last: twist.linear.x 0.3, twist.angular.z 60"), std::string::npos) << why;
+  o.onOdometry(odom(19.0, -49.0), ros::Time(5.0));
+  ASSERT_TRUE(o.latest(ros::Time(5.1), 0.5, u, why)) << why;
+  EXPECT_DOUBLE_EQ(u.v_mps, 19.0);
+  // Freshness is the arrival time: a clock far from the stamps cannot throw (ros::Duration would).
+  EXPECT_FALSE(o.latest(ros::Time(4294967295u, 0), 0.5, u, why));
+}
+
 TEST(CopyLethalCells, OnlyLethalAndUnknownCellsAreObstaclesNotInflation) {
   // costmap_2d's values: 0 free, 253 inscribed, 254 lethal, 255 no information.
   const std::uint8_t cells[4 * 3] = {0, 253, 254, 255,  //

@@ -19,6 +19,11 @@ constexpr double kMaxWindingResistanceOhm = 100.0;
 constexpr double kMaxPowerW = 1.0e5;           // idle power per motor
 constexpr double kMaxVoltageV = 1000.0;
 constexpr double kMaxCapacityAh = 1.0e5;
+// Odometry beyond these is a fault of the driver or the message, not a motion of a ground vehicle.
+constexpr double kMaxOdometrySpeedMps = 20.0;
+constexpr double kMaxOdometryTurnRateRps = 50.0;
+// A map's origin lies within this of the frame's origin (m): a site, not a planet.
+constexpr double kMaxMapCoordinateM = 1.0e6;
 // A box's bottom rests on the deck or on the top of a box below it, within this (m).
 constexpr double kRestingToleranceM = 1e-3;
 

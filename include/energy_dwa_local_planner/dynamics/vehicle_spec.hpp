@@ -27,6 +27,10 @@ struct VehicleSpec {
 
   // Throws InvalidInput naming `prefix`.<field> for any value out of range.
   void validate(const std::string& prefix = "vehicle") const;
+  // Whether this vehicle can carry `loaded` (vehicle plus loads, as an estimate gives it): in the
+  // physical ranges, and its CoM over the wheels and casters (staticSupportLoads). Throws
+  // InvalidInput naming `field` otherwise.
+  void validateLoaded(const InertialParams& loaded, const std::string& field) const;
 };
 
 }  // namespace edwa

@@ -54,6 +54,8 @@ class DwaPlanner {
   // (empty, non-finite, longer than kMaxPlanPoints); the previous plan is then dropped.
   bool setPlan(const std::vector<Pose2D>& plan, std::string* error);
   // The load the energy critic assumes: the estimate when trusted, else the nominal unloaded SGV.
+  // Throws InvalidInput, and keeps the load it had, when this vehicle cannot carry `load`
+  // (VehicleSpec::validateLoaded): checked here, so that the control loop never meets it.
   void setLoad(const InertialParams& load, bool estimated);
   void useNominalLoad();
   const InertialParams& load() const { return context_.load; }

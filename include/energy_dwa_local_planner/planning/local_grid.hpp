@@ -29,6 +29,11 @@ class LocalGrid final : public CostmapView {
   // those next to a hit of the same scan.
   void addScan(const Pose2D& sensor_pose, const LaserScanData& scan);
   void clearObstacles();
+  // Clears the lidar's marks under the robot's body, a length_m x width_m rectangle centred on
+  // base_link (costmap_2d's footprint clearing): the robot cannot stand in an obstacle, and its
+  // scanner never sees its own body to clear marks put there (a bad scan, a scanner seeing the
+  // bumper). Allocates nothing.
+  void clearFootprint(const Pose2D& robot, double length_m, double width_m);
   void update(double robot_x_m, double robot_y_m) override;
   const ObstacleField& field() const override { return field_; }
   const OccupancyMap& map() const { return *map_; }

@@ -1,6 +1,8 @@
 // LoadEstimateInput: which load the energy critic assumes, from the latest LoadEstimate
-// (DESIGN.md §7). The estimate is used when its quality is GOOD or WEAK and its values are valid;
-// until one arrives, and while the latest is QUALITY_BAD or invalid, the nominal unloaded SGV is.
+// (DESIGN.md §7). The estimate is used when its quality is GOOD or WEAK and the vehicle can carry
+// it (VehicleSpec::validateLoaded: physical ranges, CoM over the wheels and casters); until one
+// arrives, and while the latest is QUALITY_BAD or invalid, the nominal unloaded SGV is. The
+// plugin and planner_node both decide through it.
 // Each decision says whether it differs from the previous one, so the host logs once per change
 // rather than once per (latched, repeated) message.
 #pragma once
@@ -9,6 +11,7 @@
 
 #include "energy_dwa_local_planner/LoadEstimate.h"
 #include "energy_dwa_local_planner/dynamics/inertial_params.hpp"
+#include "energy_dwa_local_planner/dynamics/vehicle_spec.hpp"
 
 namespace edwa::ros_conv {
 
@@ -23,11 +26,15 @@ class LoadEstimateInput {
     bool estimated() const { return source == Source::kEstimate; }
   };
 
+  // The vehicle estimates are checked against (without one, only InertialParams::validate).
+  void setVehicle(const VehicleSpec& vehicle) { vehicle_ = vehicle, have_vehicle_ = true; }
   Decision onEstimate(const energy_dwa_local_planner::LoadEstimate& msg);
   const Decision& current() const { return current_; }
 
  private:
   Decision current_;
+  VehicleSpec vehicle_;
+  bool have_vehicle_ = false;
 };
 
 }  // namespace edwa::ros_conv

@@ -8,7 +8,8 @@
 //             on an occupied cell
 // Plan        the latest nav_msgs/Path on ~plan ending at the goal; else, with ~world set, the
 //             scenario section whose goal it is (its waypoints); else a straight line
-// Subscribes  map (nav_msgs/OccupancyGrid), scan, odom, load_estimate (LoadEstimate)
+// Subscribes  map (nav_msgs/OccupancyGrid), scan, odom (fresh by arrival time, as in the plugin;
+//             twists beyond physical_range::kMaxOdometrySpeedMps ignored), load_estimate (LoadEstimate)
 // Publishes   cmd_vel; ~local_plan (nav_msgs/Path), ~candidates (MarkerArray: rollouts coloured by
 //             cost and by energy)
 // Stops       with one zero velocity, then silence, on stale odometry or scan, no pose, no odometry
@@ -47,6 +48,8 @@
 #include "energy_dwa_local_planner/planning/dwa_planner.hpp"
 #include "energy_dwa_local_planner/planning/local_grid.hpp"
 #include "energy_dwa_local_planner/planning/progress_monitor.hpp"
+#include "energy_dwa_local_planner/ros/load_estimate_input.hpp"
+#include "energy_dwa_local_planner/ros/odometry_velocity.hpp"
 #include "energy_dwa_local_planner/sim/scenario.hpp"
 
 namespace edwa {
@@ -58,7 +61,6 @@ class PlannerNode {
  private:
   void onMap(const nav_msgs::OccupancyGrid::ConstPtr& msg);
   void onScan(const sensor_msgs::LaserScan::ConstPtr& msg);
-  void onOdom(const nav_msgs::Odometry::ConstPtr& msg);
   void onLoadEstimate(const energy_dwa_local_planner::LoadEstimate::ConstPtr& msg);
   void onPath(const nav_msgs::Path::ConstPtr& msg);
   void onSimpleGoal(const geometry_msgs::PoseStamped::ConstPtr& msg);
@@ -102,7 +104,7 @@ class PlannerNode {
 
   tf2_ros::Buffer tf_;
   tf2_ros::TransformListener tf_listener_;
-  ros::Subscriber map_sub_, scan_sub_, odom_sub_, load_sub_, path_sub_, simple_goal_sub_;
+  ros::Subscriber map_sub_, scan_sub_, load_sub_, path_sub_, simple_goal_sub_;
   ros::Publisher cmd_pub_, local_plan_pub_, global_plan_pub_, markers_pub_, footprint_pub_, traj_cloud_pub_, cost_cloud_pub_,
       report_pub_;
   ros::Timer timer_;
@@ -111,15 +113,17 @@ class PlannerNode {
   std::unique_ptr<dynamic_reconfigure::Server<energy_dwa_local_planner::EnergyDWAPlannerConfig>> reconfigure_;
   bool reconfigure_ready_ = false;
 
+  ros_conv::LoadEstimateInput load_input_;  // the plugin's: which estimate the energy critic uses
+  ros_conv::OdometryVelocity odom_;  // the plugin's: fresh by arrival time, implausible twists ignored
   BodyVelocity velocity_;
-  ros::Time last_odom_, last_scan_;
+  ros::Time last_scan_;
   nav_msgs::Path::ConstPtr latest_path_;
   bool active_ = false;
   bool action_goal_ = false;
   Pose2D goal_, monitored_goal_;
   ros::Time invalid_since_;  // failing since (zero while not)
   bool halted_ = false;      // zero velocity sent for a missing input, nothing since
-  ros::WallTime last_odom_wall_, goal_wall_;
+  ros::WallTime goal_wall_;
   ros::Time progress_since_;
   double best_distance_m_ = 0.0;
   Pose2D last_robot_;
