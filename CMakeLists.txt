@@ -112,6 +112,7 @@ set_target_properties(edwa_sim PROPERTIES POSITION_INDEPENDENT_CODE ON)
 add_library(edwa_estimation
   src/estimation/estimation_session.cpp
   src/estimation/least_squares_estimator.cpp
+  src/estimation/load_trust.cpp
   src/estimation/mlp_load_estimator.cpp
   src/estimation/savitzky_golay.cpp
 )

@@ -164,6 +164,7 @@ LoadEstimate LeastSquaresEstimator::estimate() const {
   out.window_s = count_ > 0 ? last_t_ - first_t_ : 0.0;
   if (used_ < window_samples_ || !(theta_[0] > 0.0)) {
     out.quality = EstimateQuality::kBad;
+    out.outcome = EstimateOutcome::kTooLittleData;
     out.status = "too little data: " + std::to_string(used_) + " windows of motion";
     out.inertial = vehicle_.own;
     return out;

@@ -123,6 +123,7 @@ LoadEstimate MlpLoadEstimator::estimate() const {
   if (used_ == 0) {
     out.inertial.com_x_m = vehicle_.own.com_x_m, out.inertial.com_y_m = vehicle_.own.com_y_m;
     out.quality = EstimateQuality::kBad;
+    out.outcome = EstimateOutcome::kTooLittleData;
     out.status = "no moving sample yet (" + std::to_string(invalid_) + " invalid)";
     return out;
   }

@@ -9,6 +9,7 @@
 #include "energy_dwa_local_planner/dynamics/kinetic_model.hpp"
 #include "energy_dwa_local_planner/dynamics/resistance.hpp"
 #include "energy_dwa_local_planner/estimation/estimation_session.hpp"
+#include "energy_dwa_local_planner/estimation/load_trust.hpp"
 #include "energy_dwa_local_planner/planning/dwa_planner.hpp"
 #include "energy_dwa_local_planner/planning/torque_predictor_factory.hpp"
 #include "energy_dwa_local_planner/sim/sgv_simulator.hpp"
@@ -160,12 +161,8 @@ MissionResult MissionRunner::run(const MissionVariant& variant, std::uint64_t se
         q.energy_scale = variant.energy_scale * vehicle.own.mass_kg / (load ? load->mass_kg : vehicle.own.mass_kg);
         planner.reconfigure(q);
       }
-      try {
-        if (load) planner.setLoad(*load, true);
-        else planner.useNominalLoad();
-      } catch (const InvalidInput&) {
-        planner.useNominalLoad();  // as the ROS hosts do with an estimate the vehicle cannot carry
-      }
+      if (load) planner.setLoad(*load, true);  // the oracle's true load, or an estimate trustEstimate took
+      else planner.useNominalLoad();
     };
     switch (variant.load) {
       case LoadKnowledge::kOracle: assumeLoad(&lv.inertial); break;
@@ -277,7 +274,8 @@ MissionResult MissionRunner::run(const MissionVariant& variant, std::uint64_t se
           r.est_mass_kg = e.inertial.mass_kg, r.est_com_x_m = e.inertial.com_x_m, r.est_com_y_m = e.inertial.com_y_m;
           r.est_quality = toString(e.quality);
           r.est_time_s = session.motionTime();
-          if (variant.load == LoadKnowledge::kEstimated && e.quality != EstimateQuality::kBad) assumeLoad(&e.inertial);
+          if (variant.load == LoadKnowledge::kEstimated && trustEstimate(vehicle, e.quality, e.inertial, "estimate").use())
+            assumeLoad(&e.inertial);  // the hosts' rule (estimation/load_trust.hpp)
         }
       }
       if (chunk % 10 == 0) {

@@ -46,7 +46,7 @@ DwaPlanner::DwaPlanner(const PlannerParams& params, const VehicleSpec& vehicle, 
   if (!predictor_) throw InvalidInput("energy_predictor", "null", "a torque predictor");
   footprint_ = Footprint::fromVehicle(vehicle_, params_.footprint_padding);
   rollouts_.resize(params_.batchSize(), params_.steps());
-  context_.load = vehicle_.own;
+  load_ = vehicle_.own;
   buildCritics();
 }
 
@@ -61,7 +61,7 @@ void DwaPlanner::buildCritics() {
   critics_.push_back(std::make_unique<VelocityCritic>(params_.forward_velocity_scale, params_.max_vel_x));
   critics_.push_back(std::make_unique<TwirlingCritic>(params_.twirling_scale));
   auto energy = std::make_unique<EnergyCritic>(params_, PowerModel(sgv_.power_model, sgv_.motor), vehicle_.drive,
-                                               std::move(predictor_));
+                                               std::move(predictor_), load_);
   energy_ = energy.get();
   critics_.push_back(std::move(energy));
   stage_names_ = {"local plan", "goal approach", "trajectories"};
@@ -86,7 +86,7 @@ void DwaPlanner::reconfigure(const PlannerParams& params, std::unique_ptr<Torque
   generator_.reconfigure(params_);
   footprint_ = Footprint::fromVehicle(vehicle_, params_.footprint_padding);
   rollouts_.resize(params_.batchSize(), params_.steps());
-  buildCritics();  // the old energy critic goes (with a replaced predictor); the new one gets the load at prepare()
+  buildCritics();  // the old energy critic goes (with a replaced predictor); the new one gets load_
 }
 
 const Critic* DwaPlanner::critic(const std::string& name) const {
@@ -169,8 +169,12 @@ bool DwaPlanner::setPlan(const std::vector<Pose2D>& plan, std::string* error) {
 
 void DwaPlanner::setLoad(const InertialParams& load, bool estimated) {
   vehicle_.validateLoaded(load, "load");  // here, not in the next cycle's energy critic
-  context_.load = load;
-  context_.load_estimated = estimated;
+  load_estimated_ = estimated;
+  if (load.mass_kg == load_.mass_kg && load.com_x_m == load_.com_x_m && load.com_y_m == load_.com_y_m &&
+      load.inertia_com_kgm2 == load_.inertia_com_kgm2)
+    return;  // a latched estimate again: nothing to relearn
+  load_ = load;
+  energy_->setLoad(load_);  // straight to the one critic that uses it, not through every cycle's context
 }
 
 void DwaPlanner::useNominalLoad() { setLoad(vehicle_.own, false); }

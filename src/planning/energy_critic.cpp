@@ -19,8 +19,16 @@ constexpr int kPer = 7;
 }  // namespace
 
 EnergyCritic::EnergyCritic(const PlannerParams& params, const PowerModel& power, const DriveGeometry& drive,
-                           std::unique_ptr<TorquePredictor> predictor)
-    : params_(params), power_(power), drive_(drive), predictor_(std::move(predictor)) {}
+                           std::unique_ptr<TorquePredictor> predictor, const InertialParams& load)
+    : params_(params), power_(power), drive_(drive), predictor_(std::move(predictor)) {
+  setLoad(load);
+}
+
+void EnergyCritic::setLoad(const InertialParams& load) {
+  predictor_->setLoad(load);
+  load_ = load;
+  learnLoad();
+}
 
 double EnergyCritic::powerW(float v, float w, float v_dot, float w_dot) {
   float tr = 0.0f, tl = 0.0f;
@@ -102,14 +110,6 @@ float EnergyCritic::accelerationEnergy(float v) const {
 void EnergyCritic::prepare(const PlanningContext& context) {
   goal_grid_ = context.goal_distance;
   start_distance_ = goal_grid_ ? goal_grid_->at(static_cast<float>(context.robot.x_m), static_cast<float>(context.robot.y_m)) : 0.0f;
-  const InertialParams& l = context.load;
-  if (!have_load_ || l.mass_kg != load_.mass_kg || l.com_x_m != load_.com_x_m || l.com_y_m != load_.com_y_m ||
-      l.inertia_com_kgm2 != load_.inertia_com_kgm2) {
-    predictor_->setLoad(l);  // a new load (a station): may allocate, rarely
-    load_ = l;
-    have_load_ = true;
-    learnLoad();
-  }
   goal_final_ = context.goal_is_final;
   goal_yaw_ = static_cast<float>(context.goal_yaw_rad);
   yaw_tol_ = static_cast<float>(context.yaw_tolerance_rad);

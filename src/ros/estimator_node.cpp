@@ -143,7 +143,7 @@ void EstimatorNode::pair() {
     const auto before = session_->state();
     if (session_->add(sample)) {
       const LoadEstimate& e = session_->result();
-      if (e.quality == EstimateQuality::kBad && e.status.rfind("too little data", 0) == 0) {
+      if (e.outcome == EstimateOutcome::kTooLittleData) {
         last_status_ = "no estimate: " + e.status;
         ROS_WARN("estimator_node: %s", last_status_.c_str());
       } else {

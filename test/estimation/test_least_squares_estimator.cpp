@@ -7,6 +7,7 @@
 #include "energy_dwa_local_planner/common/invalid_input.hpp"
 #include "energy_dwa_local_planner/dynamics/kinetic_model.hpp"
 #include "energy_dwa_local_planner/dynamics/load_composition.hpp"
+#include "energy_dwa_local_planner/estimation/load_trust.hpp"
 #include "energy_dwa_local_planner/estimation/least_squares_estimator.hpp"
 #include "energy_dwa_local_planner/estimation/savitzky_golay.hpp"
 
@@ -130,11 +131,32 @@ TEST(LeastSquaresEstimator, StraightMotionLeavesComXUnidentified) {
   EXPECT_NEAR(e.inertial.com_y_m, truth.loaded.inertial.com_y_m, 0.003);
 }
 
+// The hosts' one rule for an estimate (estimation/load_trust.hpp).
+TEST(TrustEstimate, UsesGoodAndWeakEstimatesTheVehicleCanCarryAndNothingElse) {
+  const VehicleSpec v = test::shippedConfig().vehicle();
+  InertialParams load = v.own;
+  load.mass_kg += 50.0, load.inertia_com_kgm2 += 3.0;
+  EXPECT_TRUE(trustEstimate(v, EstimateQuality::kGood, load, "e").use());
+  EXPECT_TRUE(trustEstimate(v, EstimateQuality::kWeak, load, "e").use());
+  const LoadTrust bad = trustEstimate(v, EstimateQuality::kBad, load, "e");
+  EXPECT_EQ(bad.verdict, LoadTrust::Verdict::kNotTrusted);
+  EXPECT_EQ(bad.why, "quality bad");
+  InertialParams tipping = load;
+  tipping.com_y_m = 2.0;  // beyond the wheels
+  const LoadTrust tip = trustEstimate(v, EstimateQuality::kGood, tipping, "e");
+  EXPECT_EQ(tip.verdict, LoadTrust::Verdict::kInvalid);
+  EXPECT_NE(tip.why.find("e.com = (" ), std::string::npos) << tip.why;
+  InertialParams light = load;
+  light.mass_kg = 0.5 * v.own.mass_kg;  // lighter than the vehicle itself
+  EXPECT_EQ(trustEstimate(v, EstimateQuality::kGood, light, "e").verdict, LoadTrust::Verdict::kInvalid);
+}
+
 TEST(LeastSquaresEstimator, TooLittleDataGivesNoUsableEstimate) {
   const Truth truth = truthFor(0.2, 0.1, 50.0);
   const LoadEstimate e = identify(truth, Manoeuvre{}, 0.3, 0.0, 0.0);
   EXPECT_EQ(e.quality, EstimateQuality::kBad);
   EXPECT_NE(e.status.find("too little data"), std::string::npos) << e.status;
+  EXPECT_EQ(e.outcome, EstimateOutcome::kTooLittleData);
 }
 
 TEST(LeastSquaresEstimator, ConvergesOnceTheSTurnHasExcitedEverything) {

@@ -146,11 +146,13 @@ TEST(MlpLoadEstimator, BadModelsParametersAndSamplesAreHandled) {
   EXPECT_NE(errorOf([&] { MlpLoadEstimator(p, sgv()); }).find("mlp.min_samples = 0"), std::string::npos);
   // NaN samples are skipped and counted, never averaged in.
   MlpLoadEstimator est(MlpEstimatorParams{}, sgv());
+  EXPECT_EQ(est.estimate().outcome, EstimateOutcome::kTooLittleData);  // no sample yet: no estimate
   est.add({0.0, {0.5, 0.1}, {NAN, 3.0}});
   est.add({0.02, {0.5, 0.1}, {3.0, 3.0}});
   EXPECT_EQ(est.invalidSamples(), 1);
   EXPECT_EQ(est.samples(), 1);
   EXPECT_TRUE(std::isfinite(est.estimate().inertial.com_y_m));
+  EXPECT_EQ(est.estimate().outcome, EstimateOutcome::kEstimated);
 }
 
 }  // namespace

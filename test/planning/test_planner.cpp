@@ -157,15 +157,15 @@ TEST(EnergyCritic, IntegratesBothRampPhasesAndTheHold) {
   p.use_dwa = false;
   p.energy_normalization = EnergyNormalization::kPerHorizon;
   const PowerModel power(cfg().power_model, cfg().motor);
-  EnergyCritic critic(p, power, cfg().vehicle().drive, physics());
+  const InertialParams load = composeLoads(cfg().vehicle("table2_sgv"), {BoxLoad{68, 0.4, 0.3, 0.25, 0.1, 0.2, 0.125}}).inertial;
+  EnergyCritic critic(p, power, cfg().vehicle().drive, physics(), load);
   PlanningContext ctx;
-  ctx.load = composeLoads(cfg().vehicle("table2_sgv"), {BoxLoad{68, 0.4, 0.3, 0.25, 0.1, 0.2, 0.125}}).inertial;
   critic.prepare(ctx);
   Rollouts r;
   TrajectoryGenerator(p).generate({0, 0, 0}, {0.3, -0.4}, r);
   critic.score(r, r.cost);
   auto reference = physics();
-  reference->setLoad(ctx.load);
+  reference->setLoad(load);
   const double horizon = r.steps * r.dt;
   const double b_m = cfg().vehicle().drive.half_track_m;
   for (int b = 0; b < r.batch; b += 53) {
@@ -325,9 +325,9 @@ TEST(EnergyCritic, PrefersWhatThePhysicsSaysIsCheaper) {
   // up across the horizon, and the ramp's yaw acceleration terms blur the comparison below.
   PlannerParams p = params();
   p.use_dwa = true;
-  EnergyCritic critic(p, PowerModel(cfg().power_model, cfg().motor), cfg().vehicle().drive, physics());
+  EnergyCritic critic(p, PowerModel(cfg().power_model, cfg().motor), cfg().vehicle().drive, physics(),
+                      composeLoads(cfg().vehicle("table2_sgv"), {BoxLoad{68, 0.4, 0.3, 0.25, 0.0, 0.2, 0.125}}).inertial);
   PlanningContext ctx;
-  ctx.load = composeLoads(cfg().vehicle("table2_sgv"), {BoxLoad{68, 0.4, 0.3, 0.25, 0.0, 0.2, 0.125}}).inertial;
   critic.prepare(ctx);
   TrajectoryGenerator gen(p);
   Rollouts r;
@@ -355,9 +355,8 @@ TEST(EnergyCritic, PrefersWhatThePhysicsSaysIsCheaper) {
 
 TEST(EnergyCritic, NormalizedTermIsWhatTheCostAddsPerUnitEnergyScale) {
   PlannerParams p = params();
-  EnergyCritic critic(p, PowerModel(cfg().power_model, cfg().motor), cfg().vehicle().drive, physics());
+  EnergyCritic critic(p, PowerModel(cfg().power_model, cfg().motor), cfg().vehicle().drive, physics(), cfg().vehicle().own);
   PlanningContext ctx;
-  ctx.load = cfg().vehicle().own;
   critic.prepare(ctx);
   TrajectoryGenerator gen(p);
   Rollouts r;
@@ -372,7 +371,7 @@ TEST(EnergyCritic, NormalizedTermIsWhatTheCostAddsPerUnitEnergyScale) {
   }
   // per_horizon: the term is the rollout's energy itself.
   p.energy_normalization = EnergyNormalization::kPerHorizon;
-  EnergyCritic horizon(p, PowerModel(cfg().power_model, cfg().motor), cfg().vehicle().drive, physics());
+  EnergyCritic horizon(p, PowerModel(cfg().power_model, cfg().motor), cfg().vehicle().drive, physics(), cfg().vehicle().own);
   horizon.prepare(ctx);
   horizon.score(r, r.cost);
   for (int b = 0; b < r.batch; ++b) EXPECT_FLOAT_EQ(horizon.lastNormalizedTerm()[b], horizon.lastTerm()[b]) << b;

@@ -139,6 +139,7 @@ energy_dwa_local_planner::LoadEstimate estimate(double mass_kg, double com_y_m, 
 TEST(LoadEstimateInput, UsesGoodAndWeakEstimatesAndReportsEachChangeOnce) {
   using energy_dwa_local_planner::LoadEstimate;
   LoadEstimateInput in;
+  in.setVehicle(edwa::test::shippedConfig().vehicle());
   EXPECT_EQ(in.current().source, LoadEstimateInput::Source::kNoneYet);
   auto d = in.onEstimate(estimate(115.0, 0.04, LoadEstimate::QUALITY_GOOD));
   EXPECT_TRUE(d.estimated());
@@ -155,6 +156,7 @@ TEST(LoadEstimateInput, UsesGoodAndWeakEstimatesAndReportsEachChangeOnce) {
 TEST(LoadEstimateInput, FallsBackToNominalOnBadOrInvalidEstimates) {
   using energy_dwa_local_planner::LoadEstimate;
   LoadEstimateInput in;
+  in.setVehicle(edwa::test::shippedConfig().vehicle());
   in.onEstimate(estimate(115.0, 0.04, LoadEstimate::QUALITY_GOOD));
   auto d = in.onEstimate(estimate(115.0, 0.04, LoadEstimate::QUALITY_BAD));
   EXPECT_FALSE(d.estimated());
@@ -187,6 +189,12 @@ TEST(LoadEstimateInput, RefusesEstimatesTheVehicleCannotCarry) {
   }
   d = in.onEstimate(estimate(120.0, 1e300, LoadEstimate::QUALITY_GOOD));
   EXPECT_NE(d.detail.find("load_estimate.com_y_m"), std::string::npos) << d.detail;
+  // A quality byte that is neither GOOD nor WEAK is not trusted.
+  d = in.onEstimate(estimate(120.0, 0.0, 200));
+  EXPECT_EQ(d.source, LoadEstimateInput::Source::kNotTrusted) << d.detail;
+  // Without a vehicle to check against, nothing is used.
+  LoadEstimateInput blind;
+  EXPECT_EQ(blind.onEstimate(estimate(115.0, 0.04, LoadEstimate::QUALITY_GOOD)).source, LoadEstimateInput::Source::kInvalid);
 }
 
 TEST(OdometryVelocity, IgnoresImplausibleTwistsAndCountsThem) {

@@ -11,6 +11,9 @@ namespace edwa {
 
 enum class EstimateQuality { kGood = 0, kWeak = 1, kBad = 2 };
 const char* toString(EstimateQuality q);
+// Whether the estimator had anything to say: kTooLittleData carries no estimate (its inertial
+// values are the nominal SGV's and its quality kBad); hosts drop it instead of publishing it.
+enum class EstimateOutcome { kEstimated, kTooLittleData };
 
 struct LoadEstimate {
   InertialParams inertial;            // m, CoM (x, y), I_G
@@ -21,6 +24,7 @@ struct LoadEstimate {
   double condition_number = 0.0;      // excitation of the inertial regressor (column-scaled)
   bool com_x_identified = false;      // r_x needs turning while moving
   EstimateQuality quality = EstimateQuality::kBad;
+  EstimateOutcome outcome = EstimateOutcome::kEstimated;
   std::string status;
 
   double massStd() const { return std::sqrt(covariance(0, 0)); }

@@ -41,8 +41,6 @@ struct PlanningContext {
   // An obstacle the plan does not know blocks it before the local goal: then the path critics
   // stand aside and the free-space goal distance leads round it (either side; energy may choose).
   bool plan_blocked = false;
-  InertialParams load;      // the loaded SGV the energy critic assumes
-  bool load_estimated = false;
 };
 
 class Critic {

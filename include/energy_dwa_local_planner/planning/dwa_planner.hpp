@@ -58,8 +58,8 @@ class DwaPlanner {
   // (VehicleSpec::validateLoaded): checked here, so that the control loop never meets it.
   void setLoad(const InertialParams& load, bool estimated);
   void useNominalLoad();
-  const InertialParams& load() const { return context_.load; }
-  bool loadEstimated() const { return context_.load_estimated; }
+  const InertialParams& load() const { return load_; }
+  bool loadEstimated() const { return load_estimated_; }
 
   // One planning cycle; `view` must already be updated around the robot. `measured` is the
   // odometry's velocity; the host sends the result's command (zero when !ok()).
@@ -110,6 +110,8 @@ class DwaPlanner {
   TrajectoryGenerator generator_;
   std::unique_ptr<TorquePredictor> predictor_;  // handed to the energy critic when built
   EnergyCritic* energy_ = nullptr;
+  InertialParams load_;  // what the energy critic assumes (setLoad)
+  bool load_estimated_ = false;
   std::vector<std::unique_ptr<Critic>> critics_;
   Rollouts rollouts_;
   PlanningContext context_;

@@ -40,9 +40,14 @@ namespace edwa {
 
 class EnergyCritic final : public Critic {
  public:
+  // `load`: the loaded SGV it starts with (setLoad changes it).
   EnergyCritic(const PlannerParams& params, const PowerModel& power, const DriveGeometry& drive,
-               std::unique_ptr<TorquePredictor> predictor);
+               std::unique_ptr<TorquePredictor> predictor, const InertialParams& load);
   const char* name() const override { return "energy"; }
+  // A new load (at a station; DwaPlanner::setLoad checked it): the predictor's and the critic's
+  // per-load tables. May allocate; not called from the control cycle.
+  void setLoad(const InertialParams& load);
+  const InertialParams& load() const { return load_; }
   void prepare(const PlanningContext& context) override;
   void score(const Rollouts& r, Eigen::Ref<Eigen::ArrayXf> cost) override;
   const Eigen::ArrayXf& lastTerm() const override { return energy_; }  // J (before normalisation)
@@ -72,7 +77,6 @@ class EnergyCritic final : public Critic {
   DriveGeometry drive_;
   std::unique_ptr<TorquePredictor> predictor_;
   InertialParams load_;
-  bool have_load_ = false;
   const GridDistance* goal_grid_ = nullptr;
   float start_distance_ = 0.0f;
   float cruise_j_per_m_ = 0.0f;

@@ -1,8 +1,7 @@
 // LoadEstimateInput: which load the energy critic assumes, from the latest LoadEstimate
-// (DESIGN.md §7). The estimate is used when its quality is GOOD or WEAK and the vehicle can carry
-// it (VehicleSpec::validateLoaded: physical ranges, CoM over the wheels and casters); until one
-// arrives, and while the latest is QUALITY_BAD or invalid, the nominal unloaded SGV is. The
-// plugin and planner_node both decide through it.
+// (DESIGN.md §7), by the core's rule (estimation/load_trust.hpp: quality GOOD or WEAK, and a load
+// the vehicle can carry); until one arrives, and while the latest is not trusted or invalid, the
+// nominal unloaded SGV is. The plugin and planner_node both decide through it.
 // Each decision says whether it differs from the previous one, so the host logs once per change
 // rather than once per (latched, repeated) message.
 #pragma once
@@ -26,7 +25,7 @@ class LoadEstimateInput {
     bool estimated() const { return source == Source::kEstimate; }
   };
 
-  // The vehicle estimates are checked against (without one, only InertialParams::validate).
+  // The vehicle estimates are checked against; until it is set, every estimate is refused.
   void setVehicle(const VehicleSpec& vehicle) { vehicle_ = vehicle, have_vehicle_ = true; }
   Decision onEstimate(const energy_dwa_local_planner::LoadEstimate& msg);
   const Decision& current() const { return current_; }
