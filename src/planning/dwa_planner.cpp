@@ -103,6 +103,7 @@ bool DwaPlanner::setPlan(const std::vector<Pose2D>& plan, std::string* error) {
   latched_ = false;
   braking_ = false;
   goal_reached_ = false;
+  for (const auto& c : critics_) c->reset();
   if (plan.empty()) {
     if (error) *error = "the plan is empty";
     return false;

@@ -414,6 +414,35 @@ TEST(DwaPlanner, LeftOrRightAroundAnObstacleFollowsTheLoadsSide) {
   }
 }
 
+// A spin to the left latches: turning right in place is then forbidden until the SGV has moved or
+// turned far enough, or (as dwa_local_planner's setPlan does) a new plan comes.
+TEST(OscillationCritic, ALatchedDirectionIsForbiddenUntilReset) {
+  PlannerParams p = params();
+  OscillationCritic critic(p);
+  Rollouts r;
+  TrajectoryGenerator(p).generate({0, 0, 0}, {0.0, 0.0}, r);
+  int left = -1, right = -1;
+  for (int b = 0; b < r.batch; ++b) {
+    if (r.v_sample[b] != 0.0f) continue;
+    if (r.w_sample[b] > 0.3f && left < 0) left = b;
+    if (r.w_sample[b] < -0.3f && right < 0) right = b;
+  }
+  ASSERT_GE(left, 0);
+  ASSERT_GE(right, 0);
+  PlanningContext ctx;
+  critic.prepare(ctx);
+  critic.debrief(left, r);  // chose to spin left
+  const auto rightCost = [&] {
+    r.cost.setZero();
+    critic.prepare(ctx);
+    critic.score(r, r.cost);
+    return r.cost[right];
+  };
+  EXPECT_TRUE(std::isinf(rightCost()));
+  critic.reset();
+  EXPECT_EQ(rightCost(), 0.0f);
+}
+
 // A load the vehicle cannot carry (its CoM outside the wheels and casters, as a bad estimate put
 // it: test_hostile_messages) is refused by setLoad with the field named, and the planner keeps the
 // load it had and plans on without throwing.

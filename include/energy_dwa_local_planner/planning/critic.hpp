@@ -50,6 +50,9 @@ class Critic {
   virtual void prepare(const PlanningContext& context) { (void)context; }
   virtual void score(const Rollouts& rollouts, Eigen::Ref<Eigen::ArrayXf> cost) = 0;
   virtual void debrief(int chosen, const Rollouts& rollouts) { (void)chosen, (void)rollouts; }
+  // A new plan (DwaPlanner::setPlan): forget what the last one left (dwa_local_planner resets its
+  // oscillation flags there too).
+  virtual void reset() {}
   // This critic's last unweighted term per candidate (for markers and tests); may be empty.
   virtual const Eigen::ArrayXf& lastTerm() const { return empty_; }
 

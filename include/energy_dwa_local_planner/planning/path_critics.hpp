@@ -79,6 +79,7 @@ class OscillationCritic final : public Critic {
   void prepare(const PlanningContext& context) override;
   void score(const Rollouts& r, Eigen::Ref<Eigen::ArrayXf> cost) override;
   void debrief(int chosen, const Rollouts& r) override;
+  void reset() override { spin_sign_ = 0, drive_sign_ = 0; }
 
  private:
   PlannerParams params_;
