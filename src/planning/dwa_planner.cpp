@@ -443,8 +443,13 @@ PlanningResult DwaPlanner::plan(const Pose2D& robot, const BodyVelocity& velocit
     rollouts_.endAtGoal(static_cast<float>(goal.x_m), static_cast<float>(goal.y_m),
                         static_cast<float>(kGoalAim * params_.xy_goal_tolerance), static_cast<float>(a_stop));
   clock_.accumulate(stages_, kStageTrajectories);
+  out.n_critics = std::min(n_critics, PlanningResult::kMaxCritics);
+  int rejected = static_cast<int>(rollouts_.cost.isInf().count());  // (none before the critics)
   for (int i = 0; i < n_critics; ++i) {
     critics_[static_cast<std::size_t>(i)]->score(rollouts_, rollouts_.cost);
+    const int now = static_cast<int>(rollouts_.cost.isInf().count());
+    if (i < PlanningResult::kMaxCritics) out.critics[i] = critics_[static_cast<std::size_t>(i)]->name(), out.rejected_by[i] = now - rejected;
+    rejected = now;
     clock_.accumulate(stages_, kStageCritics + i);
   }
   int best = -1;

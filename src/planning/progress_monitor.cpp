@@ -33,7 +33,7 @@ const ProgressVerdict& ProgressMonitor::update(double t_s, const Pose2D& robot, 
   const double turned = std::abs(wrapAngle(robot.yaw_rad - anchor_.yaw_rad));
   if (moved > params_.oscillation_reset_dist || turned > params_.oscillation_reset_angle) progress();
 
-  char text[320];
+  char text[512];
   text[0] = '\0';
   switch (result.status) {
     case PlannerStatus::kStoppingAtGoal:
@@ -42,11 +42,19 @@ const ProgressVerdict& ProgressMonitor::update(double t_s, const Pose2D& robot, 
       progress();  // at the goal, stopping and turning in place are the plan
       return verdict_;
     case PlannerStatus::kNoValidTrajectory:
-      if (!episode_)
-        std::snprintf(text, sizeof(text),
-                      "no admissible trajectory %.2f m from the goal: none of the %d candidates is free of collision, "
-                      "able to stop in time and within min_vel_trans/min_vel_theta",
-                      goal_distance_m, candidates);
+      if (!episode_) {
+        int n = std::snprintf(text, sizeof(text),
+                              "no admissible trajectory %.2f m from the goal: none of the %d candidates is free of "
+                              "collision, able to stop in time and within min_vel_trans/min_vel_theta (rejected by",
+                              goal_distance_m, candidates);
+        bool any = false;
+        for (int i = 0; i < result.n_critics && n > 0 && n < static_cast<int>(sizeof(text)); ++i)
+          if (result.rejected_by[i] > 0 && result.critics[i])
+            n += std::snprintf(text + n, sizeof(text) - n, "%s %s %d", any ? "," : "", result.critics[i], result.rejected_by[i]),
+                any = true;
+        if (n > 0 && n < static_cast<int>(sizeof(text)))
+          std::snprintf(text + n, sizeof(text) - n, "%s)", any ? "" : " none: the window was empty");
+      }
       break;
     case PlannerStatus::kNoPlan:
       if (!episode_)

@@ -15,6 +15,7 @@
 #include "energy_dwa_local_planner/planning/grid_distance.hpp"
 #include "energy_dwa_local_planner/planning/local_grid.hpp"
 #include "energy_dwa_local_planner/planning/path_critics.hpp"
+#include "energy_dwa_local_planner/planning/progress_monitor.hpp"
 #include "energy_dwa_local_planner/planning/torque_predictor_factory.hpp"
 #include "energy_dwa_local_planner/sim/sim_params.hpp"
 
@@ -412,6 +413,32 @@ TEST(DwaPlanner, LeftOrRightAroundAnObstacleFollowsTheLoadsSide) {
     EXPECT_GT(std::copysign(1.0, side) * offset, 0.5) << "load at y = " << side << " m: passed at " << offset << " m";
     EXPECT_TRUE(planner.goalReached());
   }
+}
+
+// Each rejection is booked to the critic that made it: at full speed 0.18 m short of a wall (the
+// body reaches 0.825 m ahead of base_link), with dwa_local_planner's one-period window, every
+// candidate hits it, all rejected by the obstacle critic, and the monitor's reason says so.
+TEST(DwaPlanner, CountsTheCandidatesEachCriticRejected) {
+  Floor floor(14, 6.05);
+  floor.box(3.0, 1.0, 3.3, 5.0);
+  PlannerParams p = params();
+  p.use_dwa = true;
+  DwaPlanner planner(p, cfg().vehicle("table2_sgv"), cfg(), physics());
+  ASSERT_TRUE(planner.setPlan(straightPlan(0.5, 12.0, 3.0), nullptr));
+  const PlanningResult r = planner.computeVelocity({2.0, 3.0, 0.0}, {0.8, 0.0}, floor);
+  ASSERT_EQ(r.status, PlannerStatus::kNoValidTrajectory);
+  ASSERT_GT(r.n_critics, 2);
+  int total = 0, obstacle = -1;
+  for (int i = 0; i < r.n_critics; ++i) {
+    total += r.rejected_by[i];
+    if (std::string(r.critics[i]) == "obstacle") obstacle = r.rejected_by[i];
+  }
+  const int batch = planner.rollouts().batch;
+  EXPECT_EQ(total, batch);
+  EXPECT_EQ(obstacle, batch);
+  ProgressMonitor monitor(params());
+  const ProgressVerdict& v = monitor.update(0.0, {2.0, 3.0, 0.0}, 10.0, r, batch);
+  EXPECT_NE(v.reason.find("(rejected by obstacle " + std::to_string(batch) + ")"), std::string::npos) << v.reason;
 }
 
 // A spin to the left latches: turning right in place is then forbidden until the SGV has moved or

@@ -5,6 +5,8 @@
 // computeVelocity() never throws and allocates nothing after the first cycle.
 #pragma once
 
+#include <array>
+
 #include <memory>
 #include <string>
 #include <vector>
@@ -36,6 +38,12 @@ struct PlanningResult {
   int chosen = -1;     // index into rollouts(), or −1
   float cost = 0.0f;
   int admissible = 0;  // candidates not rejected
+  // Which critic rejected how many candidates (the first that gave each +inf), in scoring order:
+  // critics[i] names the i-th critic (a static string), rejected_by[i] its count; n_critics of them.
+  static constexpr int kMaxCritics = 16;
+  std::array<const char*, kMaxCritics> critics{};
+  std::array<int, kMaxCritics> rejected_by{};
+  int n_critics = 0;
   bool ok() const { return status != PlannerStatus::kNoValidTrajectory && status != PlannerStatus::kNoPlan; }
 };
 
