@@ -117,6 +117,9 @@ void EnergyCritic::prepare(const PlanningContext& context) {
 }
 
 void EnergyCritic::score(const Rollouts& r, Eigen::Ref<Eigen::ArrayXf> cost) {
+  // Weight 0 (the general DWA, E0): no work, as dwa_local_planner skips a critic of scale 0.
+  scored_ = params_.energy_scale > 0.0;
+  if (!scored_) return;
   const int n = r.batch * kPer;
   if (energy_.size() != r.batch) energy_.resize(r.batch), term_.resize(r.batch);
   if (pv_.size() != n)

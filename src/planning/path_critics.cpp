@@ -43,7 +43,7 @@ namespace {
 void scoreOnGrid(const Rollouts& r, const GridDistance* grid, double forward, double scale, bool active,
                  Eigen::ArrayXf& term, Eigen::Ref<Eigen::ArrayXf> cost) {
   if (term.size() != r.batch) term.resize(r.batch);
-  if (!active || !grid) {
+  if (!active || !grid || scale == 0.0) {  // weight 0: skipped, as dwa_local_planner does
     term.setZero();
     return;
   }

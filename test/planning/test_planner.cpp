@@ -376,6 +376,15 @@ TEST(EnergyCritic, NormalizedTermIsWhatTheCostAddsPerUnitEnergyScale) {
   horizon.prepare(ctx);
   horizon.score(r, r.cost);
   for (int b = 0; b < r.batch; ++b) EXPECT_FLOAT_EQ(horizon.lastNormalizedTerm()[b], horizon.lastTerm()[b]) << b;
+  // energy_scale 0 (E0): skipped, the costs untouched and no term to show.
+  p.energy_scale = 0.0;
+  EnergyCritic off(p, PowerModel(cfg().power_model, cfg().motor), cfg().vehicle().drive, physics(), cfg().vehicle().own);
+  off.prepare(ctx);
+  r.cost.setConstant(2.5f);
+  off.score(r, r.cost);
+  EXPECT_TRUE((r.cost == 2.5f).all());
+  EXPECT_EQ(off.lastTerm().size(), 0);
+  EXPECT_EQ(off.lastNormalizedTerm().size(), 0);
 }
 
 // Drives the planner's own commands (ideal tracking, 20 Hz) until the goal or `cycles`; returns

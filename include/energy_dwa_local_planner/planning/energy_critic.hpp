@@ -50,10 +50,11 @@ class EnergyCritic final : public Critic {
   const InertialParams& load() const { return load_; }
   void prepare(const PlanningContext& context) override;
   void score(const Rollouts& r, Eigen::Ref<Eigen::ArrayXf> cost) override;
-  const Eigen::ArrayXf& lastTerm() const override { return energy_; }  // J (before normalisation)
+  // J (before normalisation); empty while energy_scale is 0 (the critic is skipped then).
+  const Eigen::ArrayXf& lastTerm() const override { return scored_ ? energy_ : none_; }
   // What each candidate's cost got per unit of energy_scale: the term of energy_normalization
   // (to_goal, per_horizon: J; per_metre: J/m). RViz colours the candidates by it.
-  const Eigen::ArrayXf& lastNormalizedTerm() const { return term_; }
+  const Eigen::ArrayXf& lastNormalizedTerm() const { return scored_ ? term_ : none_; }
   const TorquePredictor& predictor() const { return *predictor_; }
   std::unique_ptr<TorquePredictor> releasePredictor() { return std::move(predictor_); }
   int lastFallbacks() const { return fallbacks_; }
@@ -87,6 +88,8 @@ class EnergyCritic final : public Critic {
   float goal_yaw_ = 0.0f, yaw_tol_ = 0.1f, plan_turn_j_ = 0.0f;
   double stop_decel_ = 1.0;
   Eigen::ArrayXf energy_, term_;
+  Eigen::ArrayXf none_;   // what lastTerm() gives while skipped
+  bool scored_ = false;   // the last cycle scored (energy_scale > 0)
   Eigen::ArrayXf pv_, pw_, pvd_, pwd_, tr_, tl_;  // evaluation points, batch × kPer
   int fallbacks_ = 0;
 };
