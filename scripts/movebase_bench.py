@@ -70,11 +70,14 @@ MISSED_RE = re.compile(r"Control loop missed its desired rate")
 # The plugin's own profile of computeVelocityCommands (its last line is cumulative over the run).
 STAGES_RE = re.compile(r"EnergyDWAPlannerROS: cycle stages over (\d+) cycles \(median/p99 ms\): (.*)$")
 STAGE_RE = re.compile(r"([^,]+?) ([0-9.]+)/([0-9.]+)(?:,|$)")
+# rosconsole's colour codes around a message (in the node's stdout log too).
+ANSI_RE = re.compile(r"\x1b\[[0-9;]*m")
 
 
 def parse_stages(line: str) -> dict | None:
-    """The plugin's profile line: {"cycles": N, "stages": [{"stage", "median_ms", "p99_ms"}, ...]}."""
-    m = STAGES_RE.search(line.rstrip())
+    """The plugin's profile line: {"cycles": N, "stages": [{"stage", "median_ms", "p99_ms"}, ...]}.
+    The colour code closing the line is dropped first (else the last stage would not match)."""
+    m = STAGES_RE.search(ANSI_RE.sub("", line).rstrip())
     if not m:
         return None
     stages = [{"stage": g.group(1).strip(), "median_ms": float(g.group(2)), "p99_ms": float(g.group(3))}
