@@ -210,6 +210,10 @@ if(CATKIN_ENABLE_TESTING)
     # One shell command line (catkin's run_tests.py runs each COMMAND item as one).
     COMMAND "/usr/bin/python3 ${PROJECT_SOURCE_DIR}/test/scripts/test_sweep.py --gtest_output=xml:${CATKIN_TEST_RESULTS_DIR}/${PROJECT_NAME}/pyunit-test_sweep.xml"
     DEPENDENCIES mission_bench)
+  # scripts/soak.py (issue 16, item 5): its pure parts (/proc parsing, the figures, the checks, the
+  # report from a recorded run); no navigation or ROS master needed. `make soak` runs the soak itself.
+  catkin_run_tests_target(pyunit test_soak pyunit-test_soak.xml
+    COMMAND "/usr/bin/python3 ${PROJECT_SOURCE_DIR}/test/scripts/test_soak.py --gtest_output=xml:${CATKIN_TEST_RESULTS_DIR}/${PROJECT_NAME}/pyunit-test_soak.xml")
 endif()
 
 # -----------------------------------------------------------------------------------------------

@@ -11,7 +11,7 @@ export EDWA_ROOT := $(CURDIR)
 JOBS ?= $(shell nproc)
 export JOBS
 
-.PHONY: all deps build test demo bench movebase_bench load_worth sweep rviz-screenshot clean help
+.PHONY: all deps build test demo bench movebase_bench load_worth sweep soak rviz-screenshot clean help
 
 all: build
 
@@ -22,6 +22,7 @@ help:
 	@echo "make movebase_bench  the planners inside the real move_base (report/movebase.*; MOVEBASE_REPEAT, default 2)"
 	@echo "make load_worth  what knowing the load is worth (report/load_worth.*; LOAD_WORTH_REPEAT, default 2)"
 	@echo "make sweep  the energy-time sweep that picks energy_scale, then its check in move_base (report/sweep.*; SWEEP_JOBS, default 1)"
+	@echo "make soak   the lab's six attempts back to back through move_base, memory and CPU sampled (report/soak.*; SOAK_MIN sim minutes, default 30; SOAK_PORT, default 11900); not in make test"
 	@echo "make build  install what is missing and build the catkin workspace in .build/"
 	@echo "make rviz-screenshot  install rviz and Xvfb, build, retake doc/rviz_move_base.png"
 	@echo "make clean  remove .build/"
@@ -55,6 +56,15 @@ load_worth: build
 # then checked in the real move_base (ROS master ports from SWEEP_PORT, default 11800).
 sweep: build
 	@$(PYTHON) scripts/sweep.py -j $(or $(SWEEP_JOBS),1) --confirm-movebase --port $(or $(SWEEP_PORT),11800)
+
+# The soak (issue 16, item 5; not part of make test): one launch of the real move_base stack, the
+# lab's six attempts back to back for at least SOAK_MIN sim minutes (whole missions), every goal's
+# end state and every section's energy checked, memory and CPU of each node sampled from /proc
+# (scripts/soak.py; report/soak.*). About 20-30 min wall for 30 sim minutes.
+SOAK_MIN ?= 30
+SOAK_PORT ?= 11900
+soak: build
+	@SOAK_FROM_MAKE=1 $(PYTHON) scripts/soak.py --minutes $(SOAK_MIN) --port $(SOAK_PORT)
 
 # rviz and Xvfb come from their own list (deps/debian-packages-rviz.txt): nothing else needs them.
 rviz-screenshot: build
