@@ -84,6 +84,11 @@ def parse_status(text: str) -> dict:
     return out
 
 
+def parse_loadavg(text: str) -> float:
+    """/proc/loadavg: the 1-minute load average (runnable processes on the whole machine)."""
+    return float(text.split()[0])
+
+
 def node_name(argv: list[str]) -> str | None:
     """The node a command line runs: its __name:= remapping, else rosmaster or roslaunch by program
     (both are Python scripts: /usr/bin/python3 /usr/bin/rosmaster ...)."""
@@ -257,6 +262,30 @@ def profile_lines(log_text: str) -> list[dict]:
     return out
 
 
+CYCLE_STAMPED_RE = re.compile(r"\[\s*\d+\.\d+,\s*(\d+\.\d+)\]: Full control cycle time: ([0-9.eE+-]+)")
+
+
+def cycles_by_mission(log_text: str, missions: list[dict], period_s: float = 0.05) -> list[dict]:
+    """move_base's full control cycle (wall clock) per mission, by the sim stamp of its log line:
+    {mission, n, median_ms, p99_ms, max_ms, over_period_share}."""
+    values = [(float(m.group(1)), float(m.group(2))) for m in CYCLE_STAMPED_RE.finditer(log_text)]
+    return [{"mission": m["index"], **mb.cycle_stats([c for t, c in values if m["sim_start_s"] <= t <= m["sim_end_s"]],
+                                                     period_s)} for m in missions]
+
+
+def logs(log_dir: pathlib.Path, missions: list[dict]) -> dict:
+    """What the run's logs give the report: the plugin's profile lines, move_base's cycle times over
+    the run and per mission, its missed-rate warnings, and any node of the launch that died."""
+    mb_log = "".join(f.read_text(errors="replace") for f in sorted(log_dir.rglob("move_base-*stdout.log")))
+    launch = log_dir.parent / "launch.log"
+    text = launch.read_text(errors="replace") if launch.exists() else ""
+    return {"died": [f"{m.group(1)} died (exit code {m.group(2)})" for m in mb.DIED_RE.finditer(text)],
+            "profile": profile_lines(mb_log),
+            "cycle": mb.cycle_stats([float(m.group(1)) for m in mb.CYCLE_RE.finditer(mb_log)], 0.05),
+            "cycle_per_mission": cycles_by_mission(mb_log, missions),
+            "missed_rate_warnings": len(mb.MISSED_RE.findall(mb_log))}
+
+
 def checks(data: dict) -> list[dict]:
     """The soak's pass/fail lines: what "nothing lost" means here."""
     missions, audit = data["missions"], data["goals"]
@@ -314,11 +343,18 @@ def markdown(data: dict) -> str:
     lines += ["", f"Goals: {data['goals']['goals']} sent to move_base, {data['goals']['ended']} with an end state "
               "(a via leg's goal is preempted by the next leg's: mission_node hands over within 1.5 m of the via "
               "point; each attempt's last leg succeeds).", ""]
-    lines += ["## Missions", "", "| mission | reached | time (s) | distance (m) | energy (J) | collisions | wall (s) | sections recorded |",
-              "|---|---|---|---|---|---|---|---|"]
+    lines += ["## Missions", "",
+              "Per mission also move_base's full control cycle (wall clock, its debug line; median/p99 ms) and the "
+              "machine's 1-minute load average over the mission's samples (– where a run did not sample it):", "",
+              "| mission | reached | time (s) | distance (m) | energy (J) | collisions | wall (s) | sections recorded "
+              "| cycle median/p99 (ms) | machine load |", "|---|---|---|---|---|---|---|---|---|---|"]
+    cyc_of = {c["mission"]: c for c in data.get("cycle_per_mission", [])}
     for m in missions:
+        c = cyc_of.get(m["index"], {})
+        cell = f"{c['median_ms']:.1f}/{c['p99_ms']:.1f}" if c.get("n") else "–"
         lines.append(f"| {m['index']} | {m['reached']}/{m['sections_sent']} | {m['time_s']:.1f} | {m['distance_m']:.1f} "
-                     f"| {m['energy_j']:.0f} | {m['collisions']} | {m['wall_s']:.0f} | {m['sections_recorded']}/{m['sections_sent']} |")
+                     f"| {m['energy_j']:.0f} | {m['collisions']} | {m['wall_s']:.0f} | {m['sections_recorded']}/{m['sections_sent']} "
+                     f"| {cell} | {fmt(data['load_per_mission'].get(str(m['index'])), 2)} |")
     rep = data["repetition"]
     if rep["n"]:
         lines += ["", f"Over the {rep['n']} missions: energy {fmt(rep['energy_mean'])} ± {fmt(rep['energy_sd'])} J "
@@ -405,6 +441,12 @@ def assemble(raw: dict) -> dict:
     data = dict(raw)
     missions = data["missions"]
     data["nodes"] = node_figures(data["samples"], missions)
+    loads: dict[str, float] = {}
+    for m in missions:
+        ls = [s["load1"] for s in data["samples"] if s["mission"] == m["index"] and s.get("load1") is not None]
+        if ls:
+            loads[str(m["index"])] = statistics.mean(ls)
+    data["load_per_mission"] = loads
     data["repetition"] = repetition(missions, data.get("reference", ""))
     if missions:
         data["mission_sim_s"] = missions[-1]["sim_end_s"] - missions[0]["sim_start_s"]
@@ -569,8 +611,12 @@ class Sampler(threading.Thread):
     def take(self) -> None:
         nodes = snapshot(self.roots)
         sim = self.monitor.sim_time()
+        try:
+            load1 = parse_loadavg(pathlib.Path("/proc/loadavg").read_text())
+        except (OSError, ValueError, IndexError):
+            load1 = None
         self.samples.append({"wall_s": time.monotonic() - self.t0, "epoch": time.time(), "sim_s": sim,
-                             "mission": self.monitor.mission, "nodes": nodes})
+                             "mission": self.monitor.mission, "load1": load1, "nodes": nodes})
 
 
 def stop_launch(proc: subprocess.Popen) -> None:
@@ -698,17 +744,12 @@ def run(args: argparse.Namespace) -> dict | None:
             sampler.stop.set()
         stop_launch(launch)
         launch_log.close()
-    log_text = (tmp / "launch.log").read_text(errors="replace")
-    died = [f"{m.group(1)} died (exit code {m.group(2)})" for m in mb.DIED_RE.finditer(log_text)]
-    mb_log = "".join(f.read_text(errors="replace") for f in (tmp / "log").rglob("move_base-*stdout.log"))
-    cycles = [float(m.group(1)) for m in mb.CYCLE_RE.finditer(mb_log)]
     return {"world": WORLD, "variant": VARIANT, "seed": args.seed, "noise": args.noise,
             "realtime_factor": args.realtime_factor, "minutes": args.minutes, "sample_s": args.sample_s,
             "sections_per_mission": sections, "command": args.command, "machine": mb.machine(),
-            "launch": " ".join(cmd), "note": note, "died": died, "missions": missions,
+            "launch": " ".join(cmd), "note": note, "missions": missions,
             "goals": goal_audit(goals), "goal_records": goals, "samples": sampler.samples if sampler else [],
-            "profile": profile_lines(mb_log), "cycle": mb.cycle_stats(cycles, 0.05),
-            "missed_rate_warnings": len(mb.MISSED_RE.findall(mb_log)), "reference": reference_line()}
+            "reference": reference_line(), **logs(tmp / "log", missions)}
 
 
 def write(data: dict, out_dir: pathlib.Path) -> None:
@@ -735,9 +776,15 @@ def main(argv: list[str] | None = None) -> int:
                     "fewer only for a quick try, not a soak)")
     ap.add_argument("--out-dir", type=pathlib.Path, default=ROOT / "report")
     ap.add_argument("--from-json", type=pathlib.Path, default=None, help="write the report again from a soak.json")
+    ap.add_argument("--log-dir", type=pathlib.Path, default=None,
+                    help="with --from-json: read the run's logs again from here (its .build/soak/log, while it is there)")
     args = ap.parse_args(argv)
     if args.from_json:
         raw = json.loads(args.from_json.read_text())
+        if args.log_dir:
+            if not args.log_dir.is_dir():
+                ap.error(f"--log-dir = {args.log_dir}: expected the directory of the run's ROS logs (.build/soak/log)")
+            raw.update(logs(args.log_dir, raw["missions"]))
         data = assemble(raw)
         write(data, args.out_dir)
         print(markdown(data))

@@ -70,6 +70,9 @@ class Proc(unittest.TestCase):
         self.assertEqual(soak.parse_status("Name:\tx\nState:\tZ (zombie)\nThreads:\t1\n"),
                          {"rss_kb": 0, "hwm_kb": 0, "threads": 1})
 
+    def test_loadavg(self) -> None:
+        self.assertAlmostEqual(soak.parse_loadavg("3.32 5.17 4.74 6/154 22282\n"), 3.32)
+
     def test_node_name_from_the_command_line(self) -> None:
         self.assertEqual(soak.node_name(["/x/move_base", "__name:=move_base", "__log:=/l"]), "move_base")
         self.assertEqual(soak.node_name(["/x/mission_node", "__name:=mission_3", "_world:=lab"]), "mission_node")
@@ -183,6 +186,27 @@ class Report(unittest.TestCase):
         self.assertAlmostEqual(p[0]["plugin_median_ms"], 4.168)
         self.assertAlmostEqual(p[0]["plugin_p99_ms"], 13.217)
         self.assertEqual([s["stage"] for s in p[0]["stages"]], ["plugin cycle", "costmap copy", "critic obstacle"])
+
+    def test_cycle_times_per_mission_by_their_sim_stamps(self) -> None:
+        log = "\n".join(f"\x1b[32m[DEBUG] [1797712770.5, {t:.6f}]: Full control cycle time: {c}\x1b[0m"
+                        for t, c in ((5.0, 0.001), (12.0, 0.004), (15.0, 0.006), (20.0, 0.100), (31.0, 0.002)))
+        per = soak.cycles_by_mission(log, [{"index": 1, "sim_start_s": 10.0, "sim_end_s": 20.0},
+                                           {"index": 2, "sim_start_s": 30.0, "sim_end_s": 40.0}])
+        self.assertEqual([p["n"] for p in per], [3, 1])
+        self.assertAlmostEqual(per[0]["median_ms"], 6.0)
+        self.assertAlmostEqual(per[0]["max_ms"], 100.0)
+        self.assertAlmostEqual(per[0]["over_period_share"], 1 / 3)
+
+    def test_machine_load_per_mission_in_the_missions_table(self) -> None:
+        raw = recorded()
+        for smp in raw["samples"]:
+            smp["load1"] = 1.5 if smp["mission"] == 2 else None
+        data = soak.assemble(raw)
+        self.assertEqual(data["load_per_mission"], {"2": 1.5})
+        md = soak.markdown(data)
+        self.assertIn("| 6.0/6.0 | – |", soak.markdown(dict(data, cycle_per_mission=[
+            {"mission": 1, "n": 1, "median_ms": 6.0, "p99_ms": 6.0}])))
+        self.assertIn("| 2/2 | – | 1.50 |", md)
 
     def test_report_from_a_recorded_run_round_trips_through_from_json(self) -> None:
         data = soak.assemble(recorded())
