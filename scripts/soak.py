@@ -13,8 +13,9 @@ ends; its clock carries on); move_base, its costmaps and the plugin are not touc
 
 Every --sample-s seconds of wall time it reads from /proc the RSS, VmHWM, threads and CPU time
 (utime + stime) of every process of the launch (move_base, sim_node, estimator_node, rosmaster,
-rosout, roslaunch itself) and of the running mission_node, and the simulator's clock
-(sgv/get_ground_truth). A monitor node (rospy, in this process) records every goal move_base is
+rosout, roslaunch itself, found by parent pid) and of the running mission_node, the machine's load
+average and the simulator's clock (sgv/get_ground_truth). move_base's full control cycle comes from
+its debug log line, per mission. A monitor node (rospy, in this process) records every goal move_base is
 sent (/move_base/goal), every goal it lists (/move_base/status) and every result it gives
 (/move_base/result), so each goal's end state (succeeded, aborted with its text, preempted) is
 checked. The report, report/soak.{md,json} and report/soak.png, gives the checks (every goal ended,
