@@ -175,9 +175,9 @@ void PlannerNode::onScan(const sensor_msgs::LaserScan::ConstPtr& msg) {
   geometry_msgs::TransformStamped t;
   try {
     t = tf_.lookupTransform(map_frame_, msg->header.frame_id, msg->header.stamp, ros::Duration(0.05));
-  } catch (const tf2::TransformException& err) {
-    ROS_WARN_THROTTLE(2.0, "planner_node: scan dropped, no transform %s -> %s: %s", map_frame_.c_str(),
-                      msg->header.frame_id.c_str(), err.what());
+  } catch (const std::exception& err) {  // tf2's, or ros::Duration's runtime_error for a stamp out of range
+    ROS_WARN_THROTTLE(2.0, "planner_node: scan dropped, no transform %s -> %s at %.3f s: %s", map_frame_.c_str(),
+                      msg->header.frame_id.c_str(), msg->header.stamp.toSec(), err.what());
     return;
   }
   LaserScanData scan;
@@ -262,6 +262,14 @@ bool PlannerNode::goalInMap(const geometry_msgs::PoseStamped& target, Pose2D& go
     goal = ros_conv::fromPose(p);
     return true;
   }
+  // A stamp beyond 2^31 s makes tf2 throw std::runtime_error (from ros::Duration), not a tf2
+  // exception: such a goal is refused before tf2 sees it (found by test_hostile_messages).
+  if (ros_conv::aheadOfClock(target.header.stamp, ros::Time::now())) {
+    why = "target_pose.header.stamp = " + formatNumber(target.header.stamp.toSec()) + " s: expected at most " +
+          formatNumber(ros_conv::kMaxStampAheadS) + " s ahead of the clock (" + formatNumber(ros::Time::now().toSec()) +
+          " s), or 0 for the latest transform";
+    return false;
+  }
   try {
     geometry_msgs::PoseStamped in = target, out;
     in.header.frame_id = frame;
@@ -273,6 +281,9 @@ bool PlannerNode::goalInMap(const geometry_msgs::PoseStamped& target, Pose2D& go
   } catch (const tf2::TransformException& err) {
     why = "target_pose.header.frame_id = '" + target.header.frame_id + "': expected " + map_frame_ +
           " or a frame with a transform to it (" + err.what() + ")";
+    return false;
+  } catch (const std::runtime_error& err) {  // ros::Time / ros::Duration out of range inside tf2
+    why = "target_pose.header.stamp = " + formatNumber(target.header.stamp.toSec()) + " s: " + err.what();
     return false;
   }
 }
