@@ -65,6 +65,7 @@ endfunction()
 # -----------------------------------------------------------------------------------------------
 add_library(edwa_core
   src/common/invalid_input.cpp
+  src/common/job_runner.cpp
   src/common/json_writer.cpp
   src/common/noise_type.cpp
   src/common/text_file.cpp
@@ -190,6 +191,7 @@ edwa_core_gtest(test_mission_runner test/mission/test_mission_runner.cpp)
 edwa_core_gtest(test_mission_failures test/mission/test_mission_failures.cpp)
 edwa_core_gtest(test_speed_limits test/mission/test_speed_limits.cpp)
 edwa_core_gtest(test_fuzz_files test/fuzz/test_fuzz_files.cpp)
+edwa_core_gtest(test_job_runner test/common/test_job_runner.cpp)
 if(CATKIN_ENABLE_TESTING)
   target_link_libraries(test_sgv_config edwa_sim)  # (sim.yaml's integer fields)
   target_link_libraries(test_occupancy_map edwa_sim opencv_imgcodecs)

@@ -24,7 +24,7 @@ std::string jsonEscape(const std::string& text) {
 
 void JsonWriter::newline() {
   out_ += '\n';
-  out_.append(2 * first_.size(), ' ');
+  out_.append(2 * (depth_ + first_.size()), ' ');
 }
 
 void JsonWriter::beforeValue() {
@@ -51,7 +51,7 @@ JsonWriter& JsonWriter::endObject() {
   first_.pop_back();
   if (!empty) newline();
   out_ += '}';
-  if (first_.empty()) out_ += '\n';
+  if (first_.empty() && depth_ == 0) out_ += '\n';
   return *this;
 }
 
@@ -98,6 +98,12 @@ JsonWriter& JsonWriter::value(double number) {
 JsonWriter& JsonWriter::value(std::int64_t number) {
   beforeValue();
   out_ += std::to_string(number);
+  return *this;
+}
+
+JsonWriter& JsonWriter::raw(const std::string& rendered) {
+  beforeValue();
+  out_ += rendered;
   return *this;
 }
 

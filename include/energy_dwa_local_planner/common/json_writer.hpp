@@ -2,6 +2,7 @@
 // non-finite numbers, which JSON cannot hold, are written as null.
 #pragma once
 
+#include <cstddef>
 #include <cstdint>
 #include <string>
 #include <vector>
@@ -10,6 +11,10 @@ namespace edwa {
 
 class JsonWriter {
  public:
+  JsonWriter() = default;
+  // A writer of a fragment to be inserted with raw() into a writer `depth` containers deep (its
+  // lines indented as they would be there), e.g. a record rendered in a child process.
+  explicit JsonWriter(std::size_t depth) : depth_(depth) {}
   JsonWriter& beginObject();
   JsonWriter& endObject();
   JsonWriter& beginArray();
@@ -22,6 +27,8 @@ class JsonWriter {
   JsonWriter& value(int number) { return value(static_cast<std::int64_t>(number)); }
   JsonWriter& value(std::uint64_t number) { return value(static_cast<std::int64_t>(number)); }
   JsonWriter& value(bool flag);
+  // A value rendered by JsonWriter(depth) with depth = the containers open here: inserted as it is.
+  JsonWriter& raw(const std::string& rendered);
   // key(name).value(v) in one call.
   template <class T>
   JsonWriter& field(const std::string& name, const T& v) { return key(name).value(v); }
@@ -33,6 +40,7 @@ class JsonWriter {
   std::string out_;
   std::vector<bool> first_;  // per open container: no element written yet
   bool after_key_ = false;
+  std::size_t depth_ = 0;  // containers open around this writer's text (a fragment's)
 };
 
 std::string jsonEscape(const std::string& text);
