@@ -116,7 +116,8 @@ def table(data: dict, paper: dict) -> str:
     base = "E0" if "E0" in runs else variants[0]
     lines = [f"# Mission benchmark: {world}", ""]
     lines.append(f"{repeat} repetition(s) per variant (mean ± std over noise seeds), energy_scale δ = {data['energy_scale']}, "
-                 f"power model `{data['power_model']}`, headless, {data['wall_s']:.0f} s wall for all variants.")
+                 f"power model `{data['power_model']}`, headless, {data['wall_s']:.0f} s wall for all variants"
+                 + (f" ({data['jobs']} run(s) at once on {data['machine']} at the start)." if "machine" in data else "."))
     lines.append("")
     # Totals per variant.
     lines.append(f"| variant | predictor | load | time s | distance m | energy J | saving vs {base} (%) | collisions | "

@@ -3,6 +3,8 @@
 #include "energy_dwa_local_planner/common/invalid_input.hpp"
 #include "energy_dwa_local_planner/common/text_file.hpp"
 
+#include <sstream>
+
 namespace edwa {
 
 void writeEnergyBreakdown(JsonWriter& js, const EnergyBreakdown& b) {
@@ -54,12 +56,26 @@ MissionReportWriter::MissionReportWriter(const std::string& stem, const Scenario
 }
 
 void MissionReportWriter::add(const MissionResult& m, bool with_trace) {
+  addRendered(renderRun(m), with_trace ? renderTrace(m, scenario_) : std::string());
+}
+
+std::string MissionReportWriter::renderTrace(const MissionResult& m, const Scenario& scenario) {
+  std::ostringstream trace;
+  for (const TraceSample& t : m.trace)
+    trace << m.variant.name << ',' << scenario.sections.at(static_cast<std::size_t>(t.section)).name << ',' << t.t << ','
+          << t.x << ',' << t.y << ',' << t.v << ',' << t.w << ',' << t.p_right << ',' << t.p_left << '\n';
+  return trace.str();
+}
+
+void MissionReportWriter::addRendered(const std::string& run_record, const std::string& trace_lines) {
+  trace_ << trace_lines;
+  js_.raw(run_record);
+}
+
+std::string MissionReportWriter::renderRun(const MissionResult& m) {
   const MissionVariant& v = m.variant;
-  if (with_trace)
-    for (const TraceSample& t : m.trace)
-      trace_ << v.name << ',' << scenario_.sections.at(static_cast<std::size_t>(t.section)).name << ',' << t.t << ','
-             << t.x << ',' << t.y << ',' << t.v << ',' << t.w << ',' << t.p_right << ',' << t.p_left << '\n';
-  js_.beginObject()
+  JsonWriter js(2);  // a record of "runs" (in the top object)
+  js.beginObject()
       .field("variant", v.name)
       .field("energy_scale", v.energy_scale)
       .field("predictor", toString(v.predictor))
@@ -70,7 +86,7 @@ void MissionReportWriter::add(const MissionResult& m, bool with_trace) {
       .key("sections")
       .beginArray();
   for (const SectionResult& r : m.sections) {
-    js_.beginObject()
+    js.beginObject()
         .field("section", r.name)
         .field("from", r.from)
         .field("to", r.to)
@@ -91,8 +107,8 @@ void MissionReportWriter::add(const MissionResult& m, bool with_trace) {
         .field("energy_right_j", r.energy_right_j)
         .field("energy_left_j", r.energy_left_j)
         .key("breakdown");
-    writeEnergyBreakdown(js_, r.breakdown);
-    js_.key("peaks")
+    writeEnergyBreakdown(js, r.breakdown);
+    js.key("peaks")
         .beginObject()
         .field("v_mps", r.peaks.v_mps)
         .field("omega_rps", r.peaks.omega_rps)
@@ -101,17 +117,20 @@ void MissionReportWriter::add(const MissionResult& m, bool with_trace) {
         .field("command_v_mps", r.peaks.command_v_mps)
         .field("command_omega_rps", r.peaks.command_omega_rps)
         .endObject();
-    js_.field("dod_end", r.dod_end)
+    js.field("dod_end", r.dod_end)
         .field("collisions", r.collisions)
         .field("success", r.success)
         .field("reason", r.reason)
         .endObject();
   }
-  js_.endArray().endObject();
+  js.endArray().endObject();
+  return js.text();
 }
 
-void MissionReportWriter::close(double wall_s) {
-  js_.endArray().field("wall_s", wall_s).endObject();
+void MissionReportWriter::close(double wall_s, const std::string& machine, int jobs) {
+  js_.endArray().field("wall_s", wall_s);
+  if (!machine.empty()) js_.field("machine", machine).field("jobs", jobs);
+  js_.endObject();
   writeTextFile(stem_ + ".json", js_.text(), "report stem");
   trace_.flush();
   if (!trace_) throw InvalidInput("report stem", "'" + stem_ + "'", "a completed write of its _trace.csv (disk full?)");

@@ -14,6 +14,7 @@
 #include <vector>
 
 #include "energy_dwa_local_planner/common/invalid_input.hpp"
+#include "energy_dwa_local_planner/common/job_runner.hpp"
 #include "energy_dwa_local_planner/common/tool_main.hpp"
 #include "energy_dwa_local_planner/mission/mission_report.hpp"
 #include "energy_dwa_local_planner/mission/mission_runner.hpp"
@@ -23,7 +24,7 @@ namespace {
 
 void usage() {
   std::cout << "usage: mission_bench [--world warehouse|lab|PATH] [--repeat N] [--variants LIST] [--energy-scale D]\n"
-               "                     [--param NAME=VALUE ...] [--out-dir DIR] [--seed S]\n"
+               "                     [--param NAME=VALUE ...] [--out-dir DIR] [--seed S] [-j N]\n"
                "  --world         scenario: warehouse (Table 2, sections a-f), lab (Table 3, attempts 1-6, each a loop\n"
                "                  station -> waypoint 1 -> waypoint 2 -> station with its own load set) or a scenario.yaml\n"
                "                  (default warehouse)\n"
@@ -37,13 +38,17 @@ void usage() {
                "                  energy_predictor or controller_frequency, which the variants and the mission set)\n"
                "  --out-dir       where the JSON and trace go (default: the package's report/)\n"
                "  --seed          the first noise seed S (default 1)\n"
+               "  -j, --jobs      runs at once, each a child process (default: the hardware threads, here " +
+                   std::to_string(defaultJobCount()) + "); the\n"
+               "                  JSON and the trace are the same whatever N (the runs' wall times apart); progress\n"
+               "                  lines are prefixed [variant rep k] when N > 1\n"
                "A failed section is reported with its reason and the run goes on. Then:\n"
                "  scripts/mission_report.py --stem DIR/mission (warehouse) or --stem DIR/mission_lab (lab)\n";
 }
 
 int run(int argc, char** argv) {
   std::string world = "warehouse", out_dir = std::string(EDWA_SOURCE_DIR) + "/report", list;
-  int repeat = 1;
+  int repeat = 1, jobs = defaultJobCount();
   double delta = -1.0;
   std::uint64_t seed = 1;
   std::vector<std::string> params;
@@ -60,10 +65,12 @@ int run(int argc, char** argv) {
     else if (a == "--param") params.push_back(next());
     else if (a == "--out-dir") out_dir = next();
     else if (a == "--seed") seed = std::strtoull(next().c_str(), nullptr, 10);
+    else if (a == "-j" || a == "--jobs") jobs = std::atoi(next().c_str());
     else if (a == "-h" || a == "--help") return usage(), 0;
     else throw InvalidInput("argument", "'" + a + "'", "one of the options of --help");
   }
   if (repeat < 1) throw InvalidInput("--repeat", std::to_string(repeat), ">= 1");
+  if (jobs < 1) throw InvalidInput("-j", std::to_string(jobs), ">= 1");
   const SgvConfig sgv = loadSgvConfig(defaultSgvConfigPath());
   const SimParams sim = loadSimParams(defaultSimConfigPath());
   for (const std::string& a : params)
@@ -100,23 +107,50 @@ int run(int argc, char** argv) {
   const MissionRunner runner(sgv, sim, planner, sc, MissionOptions{});
   const std::string stem = out_dir + "/mission" + (sc.name == "warehouse" ? "" : "_" + sc.name);
   MissionReportWriter report(stem, sc, delta, repeat, toString(sgv.power_model), params);
+  // One job per variant and repetition, in the serial order; each runs in a child process and
+  // sends back its JSON record, its trace (the first repetition's) and its summary lines.
+  const std::string machine = machineDescription();  // its load average before the runs
   const auto start = std::chrono::steady_clock::now();
-  for (const MissionVariant& v : variants) {
-    for (int rep = 0; rep < repeat; ++rep) {
-      std::fprintf(stderr, "%s, repetition %d/%d\n", v.name.c_str(), rep + 1, repeat);
-      const MissionResult m = runner.run(v, seed + rep, [](const std::string& line) { std::fprintf(stderr, "%s\n", line.c_str()); });
-      report.add(m, rep == 0);
-      std::printf("%-14s rep %d: %7.1f s %7.1f m %8.0f J, %d collision(s), %d failed section(s), %.1f s wall, planner %.2f ms median\n",
+  const std::size_t runs = variants.size() * static_cast<std::size_t>(repeat);
+  const auto variantOf = [&](std::size_t k) -> const MissionVariant& { return variants[k / static_cast<std::size_t>(repeat)]; };
+  const auto repOf = [&](std::size_t k) { return static_cast<int>(k % static_cast<std::size_t>(repeat)); };
+  const Job job = [&](std::size_t k, const JobContext& ctx) -> std::vector<std::string> {
+    const MissionVariant& v = variantOf(k);
+    const int rep = repOf(k);
+    char line[512];
+    std::snprintf(line, sizeof line, "%s, repetition %d/%d", v.name.c_str(), rep + 1, repeat);
+    ctx.progress(line);
+    const MissionResult m = runner.run(v, seed + rep, [&ctx](const std::string& l) { ctx.progress(l); });
+    std::snprintf(line, sizeof line,
+                  "%-14s rep %d: %7.1f s %7.1f m %8.0f J, %d collision(s), %d failed section(s), %.1f s wall, planner %.2f ms median\n",
                   v.name.c_str(), rep + 1, m.totalTimeS(), m.totalDistanceM(), m.totalEnergyJ(), m.totalCollisions(),
                   m.failedSections(), m.wall_s, m.planner_cycle_median_ms);
-      for (const SectionResult& s : m.sections)  // the reason, not only the count (it is in the JSON too)
-        if (!s.success) std::printf("%-14s rep %d: section %s failed: %s\n", v.name.c_str(), rep + 1, s.name.c_str(), s.reason.c_str());
+    std::string summary = line;
+    for (const SectionResult& s : m.sections)  // the reason, not only the count (it is in the JSON too)
+      if (!s.success) summary += v.name + " rep " + std::to_string(rep + 1) + ": section " + s.name + " failed: " + s.reason + "\n";
+    return {MissionReportWriter::renderRun(m), rep == 0 ? MissionReportWriter::renderTrace(m, sc) : std::string(), summary};
+  };
+  JobRunnerOptions options;
+  options.jobs = jobs;
+  if (jobs > 1)
+    options.label = [&](std::size_t k) { return "[" + variantOf(k).name + " rep " + std::to_string(repOf(k) + 1) + "] "; };
+  int failed = 0;
+  runJobs(runs, job, [&](std::size_t k, JobOutcome& r) {
+    if (!r.ok) {  // a run that crashed: said, and not in the report (whose pairing by seed then shows the gap)
+      ++failed;
+      std::printf("%-14s rep %d: FAILED, not in the report: %s\n", variantOf(k).name.c_str(), repOf(k) + 1, r.error.c_str());
+      return;
     }
-  }
+    report.addRendered(r.parts.at(0), r.parts.at(1));
+    std::fputs(r.parts.at(2).c_str(), stdout);
+    std::fflush(stdout);
+  }, options);
   const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-  report.close(wall);
-  std::printf("all variants in %.1f s wall; wrote %s.json and %s_trace.csv\n", wall, stem.c_str(), stem.c_str());
-  return 0;
+  report.close(wall, machine, jobs);
+  std::printf("all variants in %.1f s wall (-j %d; %s); wrote %s.json and %s_trace.csv\n", wall, jobs, machine.c_str(),
+              stem.c_str(), stem.c_str());
+  if (failed > 0) std::printf("%d of %zu run(s) failed (above) and are not in the report\n", failed, runs);
+  return failed > 0 ? 1 : 0;
 }
 
 }  // namespace

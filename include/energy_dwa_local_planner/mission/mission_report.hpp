@@ -1,7 +1,7 @@
 // MissionReportWriter: the one writer of mission results, shared by mission_bench (headless) and
 // mission_node (through ROS), so scripts/mission_report.py reads both. It writes
 //   <stem>.json        {world, energy_scale, repeat, power_model, planner_overrides: ["NAME=VALUE", ...],
-//                       runs: [{variant, ..., sections: [...]}], wall_s}
+//                       runs: [{variant, ..., sections: [...]}], wall_s[, machine, jobs]}
 //   <stem>_trace.csv   variant,section,t_s,x_m,y_m,v_mps,omega_rps,power_right_w,power_left_w (10 Hz)
 // The JSON is written by close(); the trace as runs are added.
 //
@@ -37,8 +37,14 @@ class MissionReportWriter {
                       const std::string& power_model, const std::vector<std::string>& planner_overrides = {});
   // Appends one run; its trace goes to the CSV when `with_trace` (mission_bench: the first repetition).
   void add(const MissionResult& run, bool with_trace);
-  // Writes <stem>.json; throws InvalidInput when it cannot.
-  void close(double wall_s);
+  // add() in two halves, for runs made in other processes (mission_bench -j): the run's JSON
+  // record and its trace's CSV lines rendered where it ran, then appended here as add() would.
+  static std::string renderRun(const MissionResult& run);
+  static std::string renderTrace(const MissionResult& run, const Scenario& scenario);
+  void addRendered(const std::string& run_record, const std::string& trace_lines);
+  // Writes <stem>.json; throws InvalidInput when it cannot. With `machine` (machineDescription())
+  // also "machine" and "jobs": where the runs ran and how many at once (mission_bench -j).
+  void close(double wall_s, const std::string& machine = "", int jobs = 0);
 
  private:
   std::string stem_;
