@@ -351,16 +351,21 @@ def main(argv: list[str] | None = None) -> int:
             if c["id"] not in cases:
                 print(f"{extra}: case {c['id']} is not in {a.json}", file=sys.stderr)
                 return 2
-            cases[c["id"]]["runs"] += [r for r in c["runs"] if r["variant"] not in data["variants"]]
+            cases[c["id"]].setdefault("runs", []).extend(r for r in c.get("runs", []) if r["variant"] not in data["variants"])
         data["variants"] += [v for v in more["variants"] if v not in data["variants"]]
         data["wall_s"] += more["wall_s"]
         data.setdefault("merged", []).append(str(extra))
     if a.merge:
         a.json.write_text(json.dumps(data, indent=1) + "\n")
+    # A case whose child process died (load_worth writes it with "failed"): named, not tabled.
+    crashed = [f"{c['id']}: {c['failed']}" for c in data["cases"] if "failed" in c]
+    data["cases"] = [c for c in data["cases"] if "failed" not in c]
+    where = (f"{data['wall_s']:.0f} s wall, {data['jobs']} case(s) at once on {data['machine']} at the start" if "machine" in data
+             else f"{data['wall_s']:.0f} s wall on one core")
     md = ["# What knowing the load is worth", "",
           f"`load_worth` (issue 12, item 3): {len(data['cases'])} cases × variants {', '.join(data['variants'])} × "
           f"{data['repeat']} noise seeds from {data['seed']}, δ = {data['energy_scale']}, power model `{data['power_model']}`, "
-          f"{data['wall_s']:.0f} s wall on one core. Vehicle {data['vehicle_mass_kg']:.0f} kg, CoM_i "
+          f"{where}. Vehicle {data['vehicle_mass_kg']:.0f} kg, CoM_i "
           f"({100 * data['vehicle_com_x_m']:.0f}, {100 * data['vehicle_com_y_m']:.0f}) cm; max_vel_x {data['max_vel_x']} m/s, "
           f"acc_lim_x {data['acc_lim_x']} m/s². E-nominal: the planner assumes the unloaded vehicle; E: the load estimated "
           "from the first motion (LeastSquaresEstimator); E-oracle: the true load; floor: `energy_floor`'s least energy "
@@ -377,6 +382,8 @@ def main(argv: list[str] | None = None) -> int:
     md += overall(data, summary) + body
     fails = failures(data)
     md += ["## Runs that did not finish clean", ""] + ([f"- {f}" for f in fails] or ["none"]) + [""]
+    if crashed:
+        md += ["## Cases whose process failed (not in the tables)", ""] + [f"- {f}" for f in crashed] + [""]
     png = a.json.with_suffix(".png")
     figure(summary, png)
     md += [f"![load worth]({png.name})", ""]

@@ -17,6 +17,7 @@
 #include <vector>
 
 #include "energy_dwa_local_planner/common/invalid_input.hpp"
+#include "energy_dwa_local_planner/common/job_runner.hpp"
 #include "energy_dwa_local_planner/common/json_writer.hpp"
 #include "energy_dwa_local_planner/common/text_file.hpp"
 #include "energy_dwa_local_planner/common/tool_main.hpp"
@@ -34,7 +35,7 @@ namespace {
 void usage() {
   std::cout <<
       "usage: load_worth [--families LIST] [--repeat N] [--seed S] [--variants LIST] [--out-dir DIR] [--work-dir DIR]\n"
-      "                  [--masses LIST]\n"
+      "                  [--masses LIST] [-j N]\n"
       "  --families  comma list of pass, turn, mass, high (default: all)\n"
       "                pass: the obstacle world's box, route free / left side only / right side only (the other side\n"
       "                      closed by an added box), with 3 stacked containers (55.5 kg) or a 100 kg box on the left or\n"
@@ -53,6 +54,9 @@ void usage() {
       "              0,50,100,150,200,limit)\n"
       "  --out-dir   where load_worth.json goes (default: the package's report/)\n"
       "  --work-dir  where the mirrored maps go (default: the package's .build/load_worth)\n"
+      "  -j, --jobs  cases at once, each a child process (default: the hardware threads, here " +
+          std::to_string(defaultJobCount()) + "); the JSON is the\n"
+      "              same whatever N (the floors' wall times apart); progress lines are prefixed [case id] when N > 1\n"
       "Then: scripts/load_worth_report.py --json DIR/load_worth.json (writes load_worth.md and load_worth.png beside it)\n";
 }
 
@@ -120,7 +124,7 @@ Evaluated evaluate(const SpeedProfiler& profiler, const std::vector<PathSample>&
 int run(int argc, char** argv) {
   std::string out_dir = std::string(EDWA_SOURCE_DIR) + "/report", work_dir = std::string(EDWA_SOURCE_DIR) + "/.build/load_worth";
   std::string families_text = "pass,turn,mass,high", variants_text = "E-nominal,E,E-oracle", masses_text = "0,50,100,150,200,limit";
-  int repeat = 2;
+  int repeat = 2, jobs = defaultJobCount();
   std::uint64_t seed = 1;
   for (int i = 1; i < argc; ++i) {
     const std::string a = argv[i];
@@ -135,10 +139,12 @@ int run(int argc, char** argv) {
     else if (a == "--masses") masses_text = next();
     else if (a == "--out-dir") out_dir = next();
     else if (a == "--work-dir") work_dir = next();
+    else if (a == "-j" || a == "--jobs") jobs = std::atoi(next().c_str());
     else if (a == "-h" || a == "--help") return usage(), 0;
     else throw InvalidInput("argument", "'" + a + "'", "one of the options of --help");
   }
   if (repeat < 1) throw InvalidInput("--repeat", std::to_string(repeat), ">= 1");
+  if (jobs < 1) throw InvalidInput("-j", std::to_string(jobs), ">= 1");
   const std::vector<std::string> families = splitList(families_text);
   for (const auto& f : families)
     if (f != "pass" && f != "turn" && f != "mass" && f != "high") throw InvalidInput("--families", "'" + f + "'", "pass, turn, mass or high");
@@ -261,12 +267,19 @@ int run(int argc, char** argv) {
   for (const auto& v : variants) js.value(v.name);
   js.endArray();
   js.key("cases").beginArray();
+  // One job per case (its floors and its runs), in a child process each; the case's JSON object
+  // comes back rendered and goes in in case order, so the file is the same whatever -j is.
+  const std::string machine = machineDescription();  // its load average before the runs
   const auto wall0 = std::chrono::steady_clock::now();
-  const std::size_t runs_total = cases.size() * variants.size() * static_cast<std::size_t>(repeat);
-  std::size_t runs_done = 0;
-  for (std::size_t n = 0; n < cases.size(); ++n) {
+  const std::size_t runs_per_case = variants.size() * static_cast<std::size_t>(repeat);
+  const std::size_t runs_total = cases.size() * runs_per_case;
+  const Job job = [&](std::size_t n, const JobContext& ctx) -> std::vector<std::string> {
     const Case& c = cases[n];
-    std::fprintf(stderr, "[case %zu/%zu] %s\n", n + 1, cases.size(), c.id.c_str());
+    char line[1024];
+    const auto say = [&](int size) { ctx.progress(std::string(line, static_cast<std::size_t>(std::min<int>(size, sizeof line - 1)))); };
+    say(std::snprintf(line, sizeof line, "[case %zu/%zu] %s", n + 1, cases.size(), c.id.c_str()));
+    std::size_t runs_done = n * runs_per_case;
+    JsonWriter js(2);  // an element of "cases" (in the top object)
     const LoadedVehicle lv = composeLoads(vehicle, c.sc.sections[0].loads);
     js.beginObject()
         .field("id", c.id).field("family", c.family).field("world", c.world).field("route", c.route)
@@ -301,9 +314,9 @@ int run(int argc, char** argv) {
         .field("unloaded_energy_j", fn.floor.energy_j)
         .field("side", toString(c.has_obstacle ? passSide(nx, ny, c.obstacle_x, c.obstacle_y) : Side::kNone))
         .endObject();
-    std::fprintf(stderr, "  floor %.1f J %.1f s%s%s; the unloaded floor's choice with the true load: %s %.1f J %.1f s\n",
+    say(std::snprintf(line, sizeof line, "  floor %.1f J %.1f s%s%s; the unloaded floor's choice with the true load: %s %.1f J %.1f s",
                  f.floor.energy_j, f.floor.time_s, c.has_obstacle ? ", passes " : "", c.has_obstacle ? toString(floor_side) : "",
-                 ev.ok ? "" : ev.reason.c_str(), ev.energy_j, ev.time_s);
+                 ev.ok ? "" : ev.reason.c_str(), ev.energy_j, ev.time_s));
 
     const MissionRunner runner(sgv, sim, planner, c.sc, MissionOptions{});
     js.key("runs").beginArray();
@@ -328,22 +341,39 @@ int run(int argc, char** argv) {
         js.key("breakdown");
         writeEnergyBreakdown(js, r.breakdown);
         js.endObject();
-        std::fprintf(stderr, "  [%zu/%zu] %-9s seed %llu: %s %7.1f J %6.1f s %5.2f m%s%s | estimate %.1f kg (%.3f, %.3f) %s%s%s\n",
+        say(std::snprintf(line, sizeof line, "  [%zu/%zu] %-9s seed %llu: %s %7.1f J %6.1f s %5.2f m%s%s | estimate %.1f kg (%.3f, %.3f) %s%s%s",
                      runs_done, runs_total, v.name.c_str(), static_cast<unsigned long long>(seed + rep),
                      r.success ? "ok" : "FAILED", r.energy_j, r.time_s, r.distance_m, c.has_obstacle ? ", passed " : "",
                      c.has_obstacle ? toString(side) : "", r.est_mass_kg, r.est_com_x_m, r.est_com_y_m, r.est_quality.c_str(),
-                     r.reason.empty() ? "" : ": ", r.reason.c_str());
+                     r.reason.empty() ? "" : ": ", r.reason.c_str()));
       }
     js.endArray();
     js.endObject();
-  }
+    return {js.text()};
+  };
+  JobRunnerOptions options;
+  options.jobs = jobs;
+  if (jobs > 1) options.label = [&](std::size_t n) { return "[" + cases[n].id + "] "; };
+  std::size_t failed = 0;
+  runJobs(cases.size(), job, [&](std::size_t n, JobOutcome& r) {
+    if (r.ok) {
+      js.raw(r.parts.at(0));
+      return;
+    }
+    // A case whose child crashed: written with its failure, so the report names it.
+    ++failed;
+    std::fprintf(stderr, "[case %zu/%zu] %s FAILED: %s\n", n + 1, cases.size(), cases[n].id.c_str(), r.error.c_str());
+    js.beginObject().field("id", cases[n].id).field("family", cases[n].family).field("failed", r.error).endObject();
+  }, options);
   js.endArray();
   const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - wall0).count();
-  js.field("wall_s", wall).endObject();
+  js.field("wall_s", wall).field("jobs", jobs).field("machine", machine).endObject();
   const std::string path = out_dir + "/load_worth.json";
   writeTextFile(path, js.text() + "\n", "load_worth report");
-  std::printf("%zu cases, %zu runs in %.1f s wall; wrote %s\n", cases.size(), runs_done, wall, path.c_str());
-  return 0;
+  std::printf("%zu cases, %zu runs in %.1f s wall (-j %d; %s); wrote %s\n", cases.size(), runs_total, wall, jobs,
+              machine.c_str(), path.c_str());
+  if (failed > 0) std::printf("%zu case(s) failed (above; in the JSON with \"failed\")\n", failed);
+  return failed > 0 ? 1 : 0;
 }
 
 }  // namespace
