@@ -12,6 +12,7 @@
 #include <vector>
 
 #include "energy_dwa_local_planner/common/invalid_input.hpp"
+#include "energy_dwa_local_planner/common/job_runner.hpp"
 #include "energy_dwa_local_planner/common/noise_type.hpp"
 #include "energy_dwa_local_planner/learning/dataset_builder.hpp"
 #include "energy_dwa_local_planner/learning/dataset_file.hpp"
@@ -39,6 +40,8 @@ void usage() {
       "  --vehicle NAME         vehicle preset of the SGV config (default: its default_vehicle)\n"
       "  --sgv-config FILE      default: the package's config/sgv.yaml\n"
       "  --sim-config FILE      default: the package's config/sim.yaml\n"
+      "  -j, --jobs N           episodes run at once, each in a child process (default: the hardware threads,\n"
+      "                         here " + std::to_string(edwa::defaultJobCount()) + "); the same dataset whatever N\n"
       "  --quiet                no progress lines\n";
 }
 
@@ -65,6 +68,7 @@ int main(int argc, char** argv) {
   edwa::GeneratorParams gen;
   int half_window = 3, degree = 2;
   bool quiet = false;
+  gen.jobs = edwa::defaultJobCount();
   try {
     for (int i = 1; i < argc; ++i) {
       const std::string arg = argv[i];
@@ -86,6 +90,7 @@ int main(int argc, char** argv) {
       else if (arg == "--sim-config") sim_path = value();
       else if (arg == "--out") out_prefix = value();
       else if (arg == "--quiet") quiet = true;
+      else if (arg == "-j" || arg == "--jobs") gen.jobs = static_cast<int>(toNumber(value(), arg));
       else throw edwa::InvalidInput("argument", "'" + arg + "'", "an option of make_dataset --help");
     }
     if (out_prefix.empty()) throw edwa::InvalidInput("--out", "missing", "an output prefix, e.g. .build/data/sim");
@@ -121,9 +126,9 @@ int main(int argc, char** argv) {
     const std::vector<edwa::EpisodeTrace> episodes = edwa::generateEpisodes(*source, loads, gen, progress, &stats);
     const double rate = stats.samples / std::max(stats.seconds, 1e-9);
     if (!quiet)
-      std::fprintf(stderr, "make_dataset: generated %zu samples in %zu episodes in %.2f s: %.0f samples/s (%s source, one core); "
+      std::fprintf(stderr, "make_dataset: generated %zu samples in %zu episodes in %.2f s: %.0f samples/s (%s source, -j %d); "
                    "%zu episodes ended at a wheel slip (%zu of them redrawn as too short)\n",
-                   stats.samples, stats.episodes, stats.seconds, rate, source->name(), stats.slip_cut_episodes,
+                   stats.samples, stats.episodes, stats.seconds, rate, source->name(), gen.jobs, stats.slip_cut_episodes,
                    stats.dropped_short_episodes);
 
     double m_lo = 1e9, m_hi = -1e9, rx_lo = 1e9, rx_hi = -1e9, ry_lo = 1e9, ry_hi = -1e9;
@@ -179,7 +184,7 @@ int main(int argc, char** argv) {
             .field("wheel_slip_dropped_episodes", static_cast<std::uint64_t>(stats.dropped_short_episodes))
             .field("wheel_slip_note", "sim source: an episode ends at the first wheel slip (samples before it are "
                                       "kept; episodes left shorter than 2 s are redrawn), see sim_source.hpp")
-            .field("threads", 1).field("tool", "make_dataset").endObject();
+            .field("jobs", gen.jobs).field("tool", "make_dataset").endObject();
       };
       const edwa::DatasetFiles files = edwa::writeDataset(prefix, data, extra);
       if (!quiet)

@@ -7,6 +7,7 @@
 #include <iostream>
 #include <numeric>
 #include <random>
+#include <stdexcept>
 #include <tuple>
 
 #include <gtest/gtest.h>
@@ -326,6 +327,89 @@ TEST(EpisodeGenerator, ModelSourceSpeedIsReported) {
   std::cout << "model source: 50000 samples in " << s << " s = " << 50000 / s << " samples/s (one core; "
             << "the target is 1 M in < 60 s = 16 667 samples/s)\n";
   EXPECT_GT(50000 / s, 16667.0);
+}
+
+// A source that fails, slips early (an episode dropped), slips late (kept cut) or runs whole by
+// its load: every path of the generator's bookkeeping, so that jobs > 1 must get each one right.
+class ScriptedSource : public EpisodeSource {
+ public:
+  EpisodeTrace run(const SampledLoad& load, const std::vector<BodyVelocity>& commands) override {
+    // By the load and the length: 1 in 12 fails, 1 in 12 slips at once, 2 in 12 halfway.
+    const std::size_t kind = (static_cast<std::size_t>(load.loaded.inertial.mass_kg * 1000.0) + commands.size()) % 12;
+    if (kind == 0) throw std::runtime_error("diverged");
+    EpisodeTrace t;
+    t.load = load;
+    const std::size_t n = kind == 1 ? 3 : (kind == 2 || kind == 3 ? commands.size() / 2 : commands.size());
+    for (std::size_t k = 0; k < n; ++k) {
+      t.t_s.push_back(k / rateHz());
+      t.v_mps.push_back(commands[k].v_mps);
+      t.omega_rps.push_back(commands[k].omega_rps);
+      t.tau_r_nm.push_back(load.loaded.inertial.mass_kg);
+      t.tau_l_nm.push_back(static_cast<double>(k));
+    }
+    if (n < commands.size()) t.slip_time_s = n / rateHz();
+    return t;
+  }
+  const char* name() const override { return "scripted"; }
+  std::string description() const override { return "test"; }
+  double rateHz() const override { return 50.0; }
+};
+
+void expectSameEpisodes(EpisodeSource& source, GeneratorParams g) {
+  g.jobs = 1;
+  GeneratorStats s1, s3;
+  std::vector<std::size_t> progress1, progress3;
+  const std::vector<EpisodeTrace> one =
+      generateEpisodes(source, sampler(), g, [&](std::size_t, std::size_t n) { progress1.push_back(n); }, &s1);
+  g.jobs = 3;
+  const std::vector<EpisodeTrace> three =
+      generateEpisodes(source, sampler(), g, [&](std::size_t, std::size_t n) { progress3.push_back(n); }, &s3);
+  ASSERT_EQ(one.size(), three.size());
+  for (std::size_t i = 0; i < one.size(); ++i) {
+    EXPECT_EQ(one[i].id, three[i].id);
+    EXPECT_EQ(one[i].load.loaded.inertial.mass_kg, three[i].load.loaded.inertial.mass_kg) << i;
+    EXPECT_EQ(one[i].load.boxes.size(), three[i].load.boxes.size()) << i;
+    EXPECT_EQ(one[i].t_s, three[i].t_s) << i;
+    EXPECT_EQ(one[i].v_mps, three[i].v_mps) << i;
+    EXPECT_EQ(one[i].omega_rps, three[i].omega_rps) << i;
+    EXPECT_EQ(one[i].tau_r_nm, three[i].tau_r_nm) << i;
+    EXPECT_EQ(one[i].tau_l_nm, three[i].tau_l_nm) << i;
+    EXPECT_EQ(one[i].slip_time_s, three[i].slip_time_s) << i;
+  }
+  EXPECT_EQ(s1.samples, g.samples);
+  EXPECT_EQ(s3.samples, g.samples);
+  EXPECT_EQ(s1.episodes, s3.episodes);
+  EXPECT_EQ(s1.failed_episodes, s3.failed_episodes);
+  EXPECT_EQ(s1.slip_cut_episodes, s3.slip_cut_episodes);
+  EXPECT_EQ(s1.dropped_short_episodes, s3.dropped_short_episodes);
+  EXPECT_EQ(progress1, progress3);
+}
+
+TEST(EpisodeGenerator, ChildProcessesGiveTheEpisodesOneProcessGives) {
+  GeneratorParams g;
+  g.samples = 9000, g.seed = 3, g.min_duration_s = 2.0, g.max_duration_s = 8.0;
+  ScriptedSource scripted;
+  {
+    SCOPED_TRACE("scripted source: failures, drops and cuts");
+    expectSameEpisodes(scripted, g);
+    GeneratorStats s;
+    g.jobs = 1;
+    generateEpisodes(scripted, sampler(), g, {}, &s);
+    EXPECT_GT(s.failed_episodes, 0u);  // (the test covers those paths)
+    EXPECT_GT(s.dropped_short_episodes, 0u);
+    EXPECT_GT(s.slip_cut_episodes, s.dropped_short_episodes);
+  }
+  ModelSource model(cfg(), simParams(), cfg().vehicle());
+  {
+    SCOPED_TRACE("model source");
+    expectSameEpisodes(model, g);
+  }
+  SimSource sim(cfg(), simParams(), cfg().vehicle());
+  g.samples = 1500;
+  {
+    SCOPED_TRACE("sim source");
+    expectSameEpisodes(sim, g);
+  }
 }
 
 }  // namespace

@@ -2,6 +2,8 @@
 // the dataset holds the requested number of samples (DESIGN.md §6, paper Fig. 6). Episode k uses
 // its own random stream seeded from (seed, k), so any episode can be regenerated alone; episode
 // durations are uniform in [min, max] s (the last one is cut to hit the sample count exactly).
+// With jobs > 1 the episodes run `jobs` at once, each in a child process (common/job_runner.hpp),
+// and are taken in stream order as the serial loop takes them: the same episodes whatever `jobs`.
 #pragma once
 
 #include <cstdint>
@@ -21,6 +23,7 @@ struct GeneratorParams {
   double min_kept_s = 2.0;  // an episode the source cut shorter than this (wheel slip) is redrawn
   std::uint64_t seed = 1;
   ProfileParams profile;
+  int jobs = 1;  // episodes run at once, each in a child process (1: in this process, one after another)
   void validate() const;
 };
 
