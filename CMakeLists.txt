@@ -212,6 +212,11 @@ if(CATKIN_ENABLE_TESTING)
     # One shell command line (catkin's run_tests.py runs each COMMAND item as one).
     COMMAND "/usr/bin/python3 ${PROJECT_SOURCE_DIR}/test/scripts/test_sweep.py --gtest_output=xml:${CATKIN_TEST_RESULTS_DIR}/${PROJECT_NAME}/pyunit-test_sweep.xml"
     DEPENDENCIES mission_bench)
+  # The benchmarks' -j (issue 15, item 4): mission_bench and load_worth give the same JSON with
+  # -j 1 and -j 2 (the corridor and two small load cases), run_table1.py's job runner.
+  catkin_run_tests_target(pyunit test_parallel_tools pyunit-test_parallel_tools.xml
+    COMMAND "/usr/bin/python3 ${PROJECT_SOURCE_DIR}/test/scripts/test_parallel_tools.py --gtest_output=xml:${CATKIN_TEST_RESULTS_DIR}/${PROJECT_NAME}/pyunit-test_parallel_tools.xml"
+    DEPENDENCIES mission_bench load_worth)
 endif()
 
 # -----------------------------------------------------------------------------------------------

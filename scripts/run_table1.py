@@ -14,12 +14,16 @@ Steps (each skipped when its output exists, unless --force):
      test/data/. Table 1 itself reports seed 1 throughout.
   4. scripts/table1_report.py  ->  report/table1.{json,md,png}
 
-Runs one job at a time under `nice`, torch on one thread (the machine is shared).
+Runs the training jobs of steps 2 and 3 in -j N processes at once (default: the core count), each
+under `nice` with torch on one thread; every job has its own seed, data and output files, so the
+results are those of a serial run (-j 1) whatever N. Their logs go to OUT/runs/<stem>.log.
 """
 from __future__ import annotations
 
 import argparse
+import concurrent.futures
 import json
+import os
 import pathlib
 import shutil
 import subprocess
@@ -46,6 +50,27 @@ def run(cmd: list[str], log_file: pathlib.Path | None = None) -> None:
         subprocess.run(["nice", "-n", "10"] + cmd, check=True)
 
 
+def run_parallel(jobs: list[tuple[str, list[str], pathlib.Path]], workers: int, t0: float) -> None:
+    """Runs (name, command, log file) jobs, up to `workers` at once, each logged to its file. A
+    failed job is reported with its exit status and its log; the others still run; then exits
+    with the failures named."""
+    def one(i: int, name: str, cmd: list[str], log_file: pathlib.Path) -> int:
+        log(f"job {i}/{len(jobs)}: {name} ({(time.time() - t0) / 60:.1f} min so far)")
+        log("+ " + " ".join(cmd))
+        with open(log_file, "w") as f:
+            code = subprocess.run(["nice", "-n", "10"] + cmd, stdout=f, stderr=subprocess.STDOUT).returncode
+        log(f"job {i}/{len(jobs)}: {name} " + ("done" if code == 0 else f"FAILED ({code}); see {log_file}") +
+            f" ({(time.time() - t0) / 60:.1f} min so far)")
+        return code
+
+    with concurrent.futures.ThreadPoolExecutor(max_workers=max(1, workers)) as pool:
+        futures = [pool.submit(one, i, *job) for i, job in enumerate(jobs, 1)]
+        codes = [f.result() for f in futures]
+    failed = [f"{name} ({code}; {log_file})" for (name, _, log_file), code in zip(jobs, codes) if code]
+    if failed:
+        sys.exit(f"{len(failed)} of {len(jobs)} job(s) failed: " + ", ".join(failed))
+
+
 def main() -> int:
     p = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
     p.add_argument("--out", type=pathlib.Path, default=ROOT / ".build" / "table1")
@@ -63,7 +88,11 @@ def main() -> int:
     p.add_argument("--install-seeds", type=int, default=3,
                    help="initialisations tried per default model; the lowest validation loss is installed")
     p.add_argument("--no-report", action="store_true")
+    p.add_argument("-j", "--jobs", type=int, default=os.cpu_count() or 1,
+                   help="training jobs at once (default: the core count, here %(default)s)")
     args = p.parse_args()
+    if args.jobs < 1:
+        p.error(f"-j {args.jobs}: expected at least 1")
 
     data = args.out / "data"
     runs = args.out / "runs"
@@ -74,7 +103,7 @@ def main() -> int:
 
     if args.force or not all((data / f"sim_noise{n}.json").exists() for n in noises):
         run([str(args.make_dataset), "--source", "sim", "--samples", str(args.samples), "--noise", ",".join(noises),
-             "--seed", str(args.seed), "--out", str(data / "sim")], data / "make_dataset.log")
+             "--seed", str(args.seed), "-j", str(args.jobs), "--out", str(data / "sim")], data / "make_dataset.log")
 
     jobs = []
     for method in args.methods.split(","):
@@ -87,7 +116,8 @@ def main() -> int:
         if method == "mlp":
             for noise in noises:
                 jobs.append((method, "2", "extended_iz", noise, "v,omega,v_dot,omega_dot,r_x,r_y,m,i_z"))
-    for i, (method, model, features, noise, inputs) in enumerate(jobs, 1):
+    todo = []
+    for method, model, features, noise, inputs in jobs:
         stem = f"{method}_model{model}_{features}_noise{noise}"
         metrics = runs / f"{stem}.json"
         if metrics.exists() and not args.force:
@@ -103,12 +133,14 @@ def main() -> int:
                 cmd += ["--golden", str(runs / f"{stem}_golden.json")]
         else:
             cmd += ["--epochs", str(args.lstm_epochs), "--epoch-samples", str(args.lstm_epoch_samples)]
-        log(f"job {i}/{len(jobs)}: {stem} ({(time.time() - t0) / 60:.1f} min so far)")
-        run(cmd, runs / f"{stem}.log")
+        todo.append((stem, cmd, runs / f"{stem}.log"))
+    run_parallel(todo, args.jobs, t0)
 
     if args.install:
         seeds_dir = runs / "seeds"
         seeds_dir.mkdir(exist_ok=True)
+        candidates_of: dict[str, list[tuple[pathlib.Path, pathlib.Path, pathlib.Path]]] = {}
+        todo = []
         for model in ("1", "2"):
             for features in ("paper", "extended"):
                 stem = f"mlp_model{model}_{features}_noise1"
@@ -120,12 +152,20 @@ def main() -> int:
                     base = seeds_dir / f"{stem}_seed{seed}"
                     files = (base.with_suffix(".json"), pathlib.Path(f"{base}_model.json"), pathlib.Path(f"{base}_golden.json"))
                     if args.force or not files[0].exists():
-                        run([PY, str(ROOT / "scripts/train.py"), "--data", str(data / "sim_noise1.json"), "--model", model,
-                             "--features", features, "--method", "mlp", "--seed", str(seed), "--split-seed", str(args.seed),
-                             "--name", name, "--epochs", str(args.mlp_epochs), "--patience", "15",
-                             "--out-metrics", str(files[0]), "--out-model", str(files[1]), "--golden", str(files[2])],
-                            pathlib.Path(f"{base}.log"))
+                        todo.append((f"{stem}_seed{seed}",
+                                     [PY, str(ROOT / "scripts/train.py"), "--data", str(data / "sim_noise1.json"), "--model",
+                                      model, "--features", features, "--method", "mlp", "--seed", str(seed), "--split-seed",
+                                      str(args.seed), "--name", name, "--epochs", str(args.mlp_epochs), "--patience", "15",
+                                      "--out-metrics", str(files[0]), "--out-model", str(files[1]), "--golden", str(files[2])],
+                                     pathlib.Path(f"{base}.log")))
                     candidates.append(files)
+                candidates_of[stem] = candidates
+        run_parallel(todo, args.jobs, t0)
+        for model in ("1", "2"):
+            for features in ("paper", "extended"):
+                stem = f"mlp_model{model}_{features}_noise1"
+                name = f"model{model}_{features}"
+                candidates = candidates_of[stem]
                 losses = [min(e["val_loss"] for e in json.loads(c[0].read_text())["history"]) for c in candidates]
                 best = min(range(len(candidates)), key=lambda i: losses[i])
                 log(f"{name}: validation losses " + ", ".join(f"seed {i + 1} {l:.5f}" for i, l in enumerate(losses)) +
