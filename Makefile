@@ -18,9 +18,9 @@ all: build
 help:
 	@echo "make demo   install what is missing, build, run the main demonstration"
 	@echo "make test   install what is missing, build, run every test (gtest and rostest)"
-	@echo "make bench  install what is missing, build, run every benchmark and refresh report/"
+	@echo "make bench  install what is missing, build, run every benchmark and refresh report/ (BENCH_JOBS, default nproc)"
 	@echo "make movebase_bench  the planners inside the real move_base (report/movebase.*; MOVEBASE_REPEAT, default 2)"
-	@echo "make load_worth  what knowing the load is worth (report/load_worth.*; LOAD_WORTH_REPEAT, default 2)"
+	@echo "make load_worth  what knowing the load is worth (report/load_worth.*; LOAD_WORTH_REPEAT, default 2; LOAD_WORTH_JOBS, default nproc)"
 	@echo "make sweep  the energy-time sweep that picks energy_scale, then its check in move_base (report/sweep.*; SWEEP_JOBS, default 1)"
 	@echo "make build  install what is missing and build the catkin workspace in .build/"
 	@echo "make rviz-screenshot  install rviz and Xvfb, build, retake doc/rviz_move_base.png"
@@ -46,9 +46,11 @@ movebase_bench: build
 
 # What knowing the load is worth (issue 12, item 3): the symmetric and graded load cases headless,
 # then the report. About 25 min on a free core with 2 seeds (50 on a busy one).
+# LOAD_WORTH_JOBS: cases at once (default: the core count; the same report whatever the count).
 LOAD_WORTH_REPEAT ?= 2
+LOAD_WORTH_JOBS ?= $(shell nproc)
 load_worth: build
-	@.build/ws/devel/lib/energy_dwa_local_planner/load_worth --repeat $(LOAD_WORTH_REPEAT) --variants E-nominal,E,E-oracle,E-norm,E-oracle-norm
+	@.build/ws/devel/lib/energy_dwa_local_planner/load_worth -j $(LOAD_WORTH_JOBS) --repeat $(LOAD_WORTH_REPEAT) --variants E-nominal,E,E-oracle,E-norm,E-oracle-norm
 	@$(PYTHON) scripts/load_worth_report.py --json report/load_worth.json
 
 # The energy-time sweep (scripts/sweep.py): energy_scale for E and E0's weights headless, the pick

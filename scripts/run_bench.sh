@@ -8,10 +8,15 @@
 #   mission_bench    the warehouse mission, all variants         report/mission.{json,md} + figures
 #                    the lab (Table 3), E0 and E, LAB_REPEAT     report/mission_lab.{json,md} + figures
 #                    repetitions (default 3; the paper's 28 take about 45 min here)
+#   jobs_speed       the warehouse, E0 and E, 2 repetitions, with   report/jobs_speed.{json,md}
+#                    -j 1 and -j BENCH_JOBS: what -j buys, and that it changes no result
 #   movebase_bench   the warehouse and the lab through real move_base report/movebase.{json,md},
 #                    (dwa_local_planner, E0, E, E-mlp), MOVEBASE_REPEAT  movebase_<world>.json + figures
 #                    seeds (default 2; about an hour)
 # Table 1 (training) is not a benchmark run here: scripts/run_table1.py retrains (README, "Learning").
+# BENCH_JOBS (default: the core count): mission_bench's runs at once, each a child process, the
+# same reports whatever the count. movebase_bench stays at MOVEBASE_JOBS=1: its runs are real-time
+# ROS stacks, and two of them on two shared cores would slow each other's planning cycles.
 set -euo pipefail
 source "$(dirname "$0")/env.sh"
 bin="$WS/devel/lib/$PKG"
@@ -28,11 +33,13 @@ for spec in warehouse:all lab:attempt1 obstacle:all corridor:all; do
   run "$bin/energy_floor" --world "$world" --drive --convergence "${spec#*:}" --out-dir "$out" 2>"$out/floor_${world}_progress.log"
   run "$PYTHON" "$EDWA_ROOT/scripts/floor.py" --floor "$out/floor_$world.json" --paths "$out/floor_${world}_paths.png"
 done
-run "$bin/mission_bench" --variants "${MISSION_VARIANTS:-E0,E,E-nominal,E-oracle,E-mlp}" --out-dir "$out" 2>"$out/mission_progress.log"
+jobs=${BENCH_JOBS:-$(nproc)}
+run "$bin/mission_bench" -j "$jobs" --variants "${MISSION_VARIANTS:-E0,E,E-nominal,E-oracle,E-mlp}" --out-dir "$out" 2>"$out/mission_progress.log"
 run "$PYTHON" "$EDWA_ROOT/scripts/mission_report.py" --stem "$out/mission"
-run "$bin/mission_bench" --world lab --variants E0,E --repeat "${LAB_REPEAT:-3}" --out-dir "$out" 2>"$out/mission_lab_progress.log"
+run "$bin/mission_bench" -j "$jobs" --world lab --variants E0,E --repeat "${LAB_REPEAT:-3}" --out-dir "$out" 2>"$out/mission_lab_progress.log"
 run "$PYTHON" "$EDWA_ROOT/scripts/mission_report.py" --stem "$out/mission_lab"
+run "$PYTHON" "$EDWA_ROOT/scripts/jobs_speed.py" --jobs "$jobs" --out "$out/jobs_speed"
 # The planners inside the real move_base (skipped, saying why, where ROS navigation is absent):
 # the warehouse and the lab, dwa_local_planner (two configurations), E0, E and E-mlp,
 # MOVEBASE_REPEAT seeds (default 2; about an hour on two cores).
-run "$PYTHON" "$EDWA_ROOT/scripts/movebase_bench.py" --out-dir "$out"
+run "$PYTHON" "$EDWA_ROOT/scripts/movebase_bench.py" -j "${MOVEBASE_JOBS:-1}" --out-dir "$out"
