@@ -65,6 +65,7 @@ endfunction()
 # -----------------------------------------------------------------------------------------------
 add_library(edwa_core
   src/common/invalid_input.cpp
+  src/common/job_runner.cpp
   src/common/json_writer.cpp
   src/common/noise_type.cpp
   src/common/text_file.cpp
@@ -191,6 +192,7 @@ edwa_core_gtest(test_mission_runner test/mission/test_mission_runner.cpp)
 edwa_core_gtest(test_mission_failures test/mission/test_mission_failures.cpp)
 edwa_core_gtest(test_speed_limits test/mission/test_speed_limits.cpp)
 edwa_core_gtest(test_fuzz_files test/fuzz/test_fuzz_files.cpp)
+edwa_core_gtest(test_job_runner test/common/test_job_runner.cpp)
 if(CATKIN_ENABLE_TESTING)
   target_link_libraries(test_sgv_config edwa_sim)  # (sim.yaml's integer fields)
   target_link_libraries(test_occupancy_map edwa_sim opencv_imgcodecs)
@@ -215,6 +217,11 @@ if(CATKIN_ENABLE_TESTING)
   # report from a recorded run); no navigation or ROS master needed. `make soak` runs the soak itself.
   catkin_run_tests_target(pyunit test_soak pyunit-test_soak.xml
     COMMAND "/usr/bin/python3 ${PROJECT_SOURCE_DIR}/test/scripts/test_soak.py --gtest_output=xml:${CATKIN_TEST_RESULTS_DIR}/${PROJECT_NAME}/pyunit-test_soak.xml")
+  # The benchmarks' -j (issue 15, item 4): mission_bench and load_worth give the same JSON with
+  # -j 1 and -j 2 (the corridor and two small load cases), run_table1.py's job runner.
+  catkin_run_tests_target(pyunit test_parallel_tools pyunit-test_parallel_tools.xml
+    COMMAND "/usr/bin/python3 ${PROJECT_SOURCE_DIR}/test/scripts/test_parallel_tools.py --gtest_output=xml:${CATKIN_TEST_RESULTS_DIR}/${PROJECT_NAME}/pyunit-test_parallel_tools.xml"
+    DEPENDENCIES mission_bench load_worth)
 endif()
 
 # -----------------------------------------------------------------------------------------------
