@@ -133,7 +133,8 @@ add_library(edwa_planning
   src/planning/mlp_torque_predictor.cpp
   src/planning/obstacle_critic.cpp
   src/planning/obstacle_field.cpp
-  src/planning/path_critics.cpp
+  src/planning/grid_distance_critic.cpp
+  src/planning/oscillation_critic.cpp
   src/planning/planner_params.cpp
   src/planning/progress_monitor.cpp
   src/planning/torque_predictor.cpp

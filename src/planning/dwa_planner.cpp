@@ -5,7 +5,10 @@
 #include <limits>
 
 #include "energy_dwa_local_planner/common/invalid_input.hpp"
-#include "energy_dwa_local_planner/planning/path_critics.hpp"
+#include "energy_dwa_local_planner/planning/grid_distance_critic.hpp"
+#include "energy_dwa_local_planner/planning/oscillation_critic.hpp"
+#include "energy_dwa_local_planner/planning/twirling_critic.hpp"
+#include "energy_dwa_local_planner/planning/velocity_critic.hpp"
 
 namespace edwa {
 
@@ -54,16 +57,18 @@ void DwaPlanner::buildCritics() {
   critics_.clear();  // (reconfigure took the predictor back from the old energy critic)
   critics_.push_back(std::make_unique<OscillationCritic>(params_));
   critics_.push_back(std::make_unique<ObstacleCritic>(params_, footprint_));
-  critics_.push_back(std::make_unique<PathDistanceCritic>(params_.path_distance_bias, 0.0));
-  critics_.push_back(std::make_unique<GoalDistanceCritic>(params_.goal_distance_bias, 0.0));
+  critics_.push_back(std::make_unique<GridDistanceCritic>(GridDistanceCritic::Target::kPlan, params_.path_distance_bias, 0.0));
+  critics_.push_back(std::make_unique<GridDistanceCritic>(GridDistanceCritic::Target::kGoal, params_.goal_distance_bias, 0.0));
   // The alignment pair at half of each bias; dwa_local_planner uses the whole (its reconfigure sets
   // alignment_costs_ and goal_front_costs_ to path_distance_bias and goal_distance_bias). Headless
   // with the whole (2026-12-19, commit 4a21df9 otherwise): warehouse E 8792 / 8791 J against 8874 /
   // 8798 (seeds 1, 2), E0 9616 / 9658 against 9634 / 9570, lab seed 1 E 28478 against 28525, E0
   // 30847 against 30898: within the seeds' spread, so the choice is not settled by energy; kept at
   // half until the real move_base has measured both (issue 14).
-  critics_.push_back(std::make_unique<PathDistanceCritic>(0.5 * params_.path_distance_bias, params_.forward_point_distance));
-  critics_.push_back(std::make_unique<GoalDistanceCritic>(0.5 * params_.goal_distance_bias, params_.forward_point_distance));
+  critics_.push_back(std::make_unique<GridDistanceCritic>(GridDistanceCritic::Target::kPlan, 0.5 * params_.path_distance_bias,
+                                                                params_.forward_point_distance));
+  critics_.push_back(std::make_unique<GridDistanceCritic>(GridDistanceCritic::Target::kGoal, 0.5 * params_.goal_distance_bias,
+                                                                params_.forward_point_distance));
   critics_.push_back(std::make_unique<VelocityCritic>(params_.forward_velocity_scale, params_.max_vel_x));
   critics_.push_back(std::make_unique<TwirlingCritic>(params_.twirling_scale));
   auto energy = std::make_unique<EnergyCritic>(params_, PowerModel(sgv_.power_model, sgv_.motor), vehicle_.drive,

@@ -11,7 +11,8 @@
 #include "energy_dwa_local_planner/common/invalid_input.hpp"
 #include "energy_dwa_local_planner/planning/footprint.hpp"
 #include "energy_dwa_local_planner/planning/obstacle_critic.hpp"
-#include "energy_dwa_local_planner/planning/path_critics.hpp"
+#include "energy_dwa_local_planner/planning/oscillation_critic.hpp"
+#include "energy_dwa_local_planner/planning/twirling_critic.hpp"
 #include "energy_dwa_local_planner/planning/progress_monitor.hpp"
 #include "energy_dwa_local_planner/planning/trajectory_generator.hpp"
 
