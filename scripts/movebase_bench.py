@@ -137,6 +137,19 @@ def cycle_stats(values: list[float], period_s: float) -> dict:
             "over_period_share": sum(1 for x in v if x > period_s) / len(v)}
 
 
+
+def stop_group(proc: subprocess.Popen, grace_s: float) -> None:
+    """Ends the process group `proc` leads (roslaunch and its nodes): SIGINT, then after grace_s
+    SIGKILL; returns once it is gone. A group that already ended is left alone."""
+    if proc.poll() is not None:
+        return
+    os.killpg(proc.pid, signal.SIGINT)
+    try:
+        proc.wait(timeout=grace_s)
+    except subprocess.TimeoutExpired:
+        os.killpg(proc.pid, signal.SIGKILL)
+        proc.wait()
+
 def run_one(job: dict) -> dict:
     """One roslaunch of the rig for (world, variant, seed); returns its run record."""
     world, variant, seed, port, out_dir = job["world"], job["variant"], job["seed"], job["port"], job["tmp"]
@@ -167,12 +180,7 @@ def run_one(job: dict) -> dict:
             failure = "" if proc.returncode == 0 else f"roslaunch exited with {proc.returncode}"
         except subprocess.TimeoutExpired:
             failure = f"timeout after {timeout:.0f} s of wall time"
-            os.killpg(proc.pid, signal.SIGINT)
-            try:
-                proc.wait(timeout=20)
-            except subprocess.TimeoutExpired:
-                os.killpg(proc.pid, signal.SIGKILL)
-                proc.wait()
+            stop_group(proc, 20)
     record["wall_s"] = time.monotonic() - t0
     launch_log = (rundir / "launch.log").read_text(errors="replace")
     died = [f"{m.group(1)} died (exit code {m.group(2)})" for m in DIED_RE.finditer(launch_log)

@@ -37,7 +37,6 @@ import math
 import os
 import pathlib
 import re
-import signal
 import statistics
 import subprocess
 import sys
@@ -620,17 +619,6 @@ class Sampler(threading.Thread):
                              "mission": self.monitor.mission, "load1": load1, "nodes": nodes})
 
 
-def stop_launch(proc: subprocess.Popen) -> None:
-    if proc.poll() is not None:
-        return
-    os.killpg(proc.pid, signal.SIGINT)
-    try:
-        proc.wait(timeout=30)
-    except subprocess.TimeoutExpired:
-        os.killpg(proc.pid, signal.SIGKILL)
-        proc.wait()
-
-
 def run(args: argparse.Namespace) -> dict | None:
     tmp = ROOT / ".build" / "soak"
     subprocess.run(["rm", "-rf", str(tmp)], check=False)
@@ -703,12 +691,7 @@ def run(args: argparse.Namespace) -> dict | None:
                     if launch.poll() is not None or time.monotonic() - t_start > mission_timeout:
                         failure = ("the launch ended during the mission" if launch.poll() is not None
                                    else f"timeout after {mission_timeout:.0f} s of wall time")
-                        os.killpg(mp.pid, signal.SIGINT)
-                        try:
-                            mp.wait(timeout=20)
-                        except subprocess.TimeoutExpired:
-                            os.killpg(mp.pid, signal.SIGKILL)
-                            mp.wait()
+                        mb.stop_group(mp, 20)
                         break
                     time.sleep(0.5)
             time.sleep(1.0)  # the last results reach the monitor
@@ -743,7 +726,7 @@ def run(args: argparse.Namespace) -> dict | None:
     finally:
         if sampler:
             sampler.stop.set()
-        stop_launch(launch)
+        mb.stop_group(launch, 30)
         launch_log.close()
     return {"world": WORLD, "variant": VARIANT, "seed": args.seed, "noise": args.noise,
             "realtime_factor": args.realtime_factor, "minutes": args.minutes, "sample_s": args.sample_s,

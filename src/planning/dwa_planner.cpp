@@ -182,9 +182,7 @@ bool DwaPlanner::setPlan(const std::vector<Pose2D>& plan, std::string* error) {
 void DwaPlanner::setLoad(const InertialParams& load, bool estimated) {
   vehicle_.validateLoaded(load, "load");  // here, not in the next cycle's energy critic
   load_estimated_ = estimated;
-  if (load.mass_kg == load_.mass_kg && load.com_x_m == load_.com_x_m && load.com_y_m == load_.com_y_m &&
-      load.inertia_com_kgm2 == load_.inertia_com_kgm2)
-    return;  // a latched estimate again: nothing to relearn
+  if (load == load_) return;  // a latched estimate again: nothing to relearn
   load_ = load;
   energy_->setLoad(load_);  // straight to the one critic that uses it, not through every cycle's context
 }

@@ -1,17 +1,8 @@
 #include "energy_dwa_local_planner/ros/load_estimate_input.hpp"
 
-#include <cmath>
-
 #include "energy_dwa_local_planner/estimation/load_trust.hpp"
 
 namespace edwa::ros_conv {
-
-namespace {
-bool same(const InertialParams& a, const InertialParams& b) {
-  return a.mass_kg == b.mass_kg && a.com_x_m == b.com_x_m && a.com_y_m == b.com_y_m &&
-         a.inertia_com_kgm2 == b.inertia_com_kgm2;
-}
-}  // namespace
 
 LoadEstimateInput::Decision LoadEstimateInput::onEstimate(const energy_dwa_local_planner::LoadEstimate& msg) {
   using energy_dwa_local_planner::LoadEstimate;
@@ -34,7 +25,7 @@ LoadEstimateInput::Decision LoadEstimateInput::onEstimate(const energy_dwa_local
       d.detail = t.verdict == LoadTrust::Verdict::kNotTrusted ? t.why + ": " + msg.status : t.why;
     }
   }
-  d.changed = d.source != current_.source || (d.estimated() && !same(d.load, current_.load));
+  d.changed = d.source != current_.source || (d.estimated() && d.load != current_.load);
   current_ = d;
   return d;
 }

@@ -3,18 +3,12 @@
 
 #include <gtest/gtest.h>
 
+#include "../support/allocation_counter.hpp"
 #include "energy_dwa_local_planner/common/invalid_input.hpp"
 #include "energy_dwa_local_planner/planning/cycle_profile.hpp"
 
-// Counts heap allocations of this test binary: adding a cycle to a profile must make none.
-static std::size_t g_allocations = 0;
-__attribute__((noinline)) void* operator new(std::size_t n) {
-  ++g_allocations;
-  if (void* p = std::malloc(n ? n : 1)) return p;
-  throw std::bad_alloc();
-}
-__attribute__((noinline)) void operator delete(void* p) noexcept { std::free(p); }
-__attribute__((noinline)) void operator delete(void* p, std::size_t) noexcept { std::free(p); }
+// Heap allocations of this binary are counted (support/allocation_counter.hpp): adding a cycle
+// to a profile must make none.
 
 namespace edwa {
 namespace {

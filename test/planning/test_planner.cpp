@@ -7,6 +7,7 @@
 #include <gtest/gtest.h>
 
 #include "../support/open_floor.hpp"
+#include "../support/allocation_counter.hpp"
 #include "../support/test_config.hpp"
 #include "energy_dwa_local_planner/common/invalid_input.hpp"
 #include "energy_dwa_local_planner/dynamics/kinematics.hpp"
@@ -20,17 +21,8 @@
 #include "energy_dwa_local_planner/planning/torque_predictor_factory.hpp"
 #include "energy_dwa_local_planner/sim/sim_params.hpp"
 
-// Counts heap allocations of this test binary (the planning cycle must make none). Not inlined:
-// GCC 12 takes an inlined malloc/free pair behind operator new/delete for a mismatched
-// deallocation (-Wmismatched-new-delete).
-static std::size_t g_allocations = 0;
-__attribute__((noinline)) void* operator new(std::size_t n) {
-  ++g_allocations;
-  if (void* p = std::malloc(n ? n : 1)) return p;
-  throw std::bad_alloc();
-}
-__attribute__((noinline)) void operator delete(void* p) noexcept { std::free(p); }
-__attribute__((noinline)) void operator delete(void* p, std::size_t) noexcept { std::free(p); }
+// Heap allocations of this binary are counted (support/allocation_counter.hpp): the planning
+// cycle must make none.
 
 namespace edwa {
 namespace {

@@ -38,6 +38,7 @@
 #include <std_srvs/Trigger.h>
 #include <xmlrpcpp/XmlRpcClient.h>
 
+#include "../support/master_lookup.hpp"
 #include "energy_dwa_local_planner/GetGroundTruth.h"
 #include "energy_dwa_local_planner/LoadChanged.h"
 #include "energy_dwa_local_planner/LoadEstimate.h"
@@ -115,13 +116,10 @@ class Mutator {
 // answer (XML-RPC is served by a thread of its own, so a hung callback queue still answers; the
 // final goal is what catches those).
 bool alive(const std::string& node) {
-  XmlRpc::XmlRpcValue args, result, payload;
-  args[0] = ros::this_node::getName();
-  args[1] = node;
-  if (!ros::master::execute("lookupNode", args, result, payload, true)) return false;
-  const std::string uri = payload;
-  const auto host_at = uri.find("://") + 3, port_at = uri.find(':', host_at);
-  XmlRpc::XmlRpcClient c(uri.substr(host_at, port_at - host_at).c_str(), std::stoi(uri.substr(port_at + 1)), "/");
+  std::string host;
+  int port = 0;
+  if (!edwa::test::lookupNode(node, host, port)) return false;
+  XmlRpc::XmlRpcClient c(host.c_str(), port, "/");
   XmlRpc::XmlRpcValue a, r;
   a[0] = ros::this_node::getName();
   return c.execute("getPid", a, r) && !c.isFault() && r.getType() == XmlRpc::XmlRpcValue::TypeArray && r.size() == 3 &&

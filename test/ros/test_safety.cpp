@@ -20,6 +20,7 @@
 #include <std_srvs/Trigger.h>
 #include <xmlrpcpp/XmlRpcClient.h>
 
+#include "../support/master_lookup.hpp"
 #include "energy_dwa_local_planner/GetGroundTruth.h"
 #include "energy_dwa_local_planner/common/invalid_input.hpp"
 #include "energy_dwa_local_planner/ros/conversions.hpp"
@@ -182,14 +183,9 @@ TEST(Progress, AGoalInsideAnUnexpectedObstacleIsAbortedWhenItStopsProgressing) {
 
 // Asks the master for `node`'s URI and calls its XML-RPC shutdown (what `rosnode kill` does).
 bool killNode(const std::string& node) {
-  XmlRpc::XmlRpcValue args, result, payload;
-  args[0] = ros::this_node::getName();
-  args[1] = node;
-  if (!ros::master::execute("lookupNode", args, result, payload, true)) return false;
-  const std::string uri = payload;  // http://host:port/
-  const auto host_at = uri.find("://") + 3, port_at = uri.find(':', host_at);
-  const std::string host = uri.substr(host_at, port_at - host_at);
-  const int port = std::stoi(uri.substr(port_at + 1));
+  std::string host;
+  int port = 0;
+  if (!edwa::test::lookupNode(node, host, port)) return false;
   XmlRpc::XmlRpcClient c(host.c_str(), port, "/");
   XmlRpc::XmlRpcValue a, r;
   a[0] = ros::this_node::getName();
