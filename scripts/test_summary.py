@@ -24,8 +24,11 @@ def cases_of(path: pathlib.Path) -> list[tuple[str, str, str]]:
         name = case.get("name", "?")
         if case.find("failure") is not None or case.find("error") is not None:
             node = case.find("failure") if case.find("failure") is not None else case.find("error")
-            msg = (node.get("message") or node.text or "").strip().splitlines()
-            out.append((suite, name, "fail: " + (msg[0] if msg else "")))
+            # gtest's message is 'file:line', the check and its own text: keep all of it, on one
+            # line, so a CI log that shows only the summary still says what failed and why.
+            msg = [ln.strip() for ln in (node.get("message") or node.text or "").strip().splitlines() if ln.strip()]
+            text = " | ".join(msg)
+            out.append((suite, name, "fail: " + (text[:400] + " ..." if len(text) > 400 else text)))
         elif case.find("skipped") is not None or case.get("status") == "notrun":
             out.append((suite, name, "skip"))
         else:

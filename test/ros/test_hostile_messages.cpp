@@ -14,6 +14,8 @@
 #include <chrono>
 #include <cmath>
 #include <cstdio>
+#include <filesystem>
+#include <fstream>
 #include <functional>
 #include <limits>
 #include <mutex>
@@ -21,6 +23,8 @@
 #include <sstream>
 #include <string>
 #include <thread>
+
+#include <unistd.h>
 #include <vector>
 
 #include <actionlib/client/simple_action_client.h>
@@ -31,6 +35,7 @@
 #include <nav_msgs/OccupancyGrid.h>
 #include <nav_msgs/Odometry.h>
 #include <nav_msgs/Path.h>
+#include <ros/file_log.h>
 #include <ros/master.h>
 #include <ros/ros.h>
 #include <sensor_msgs/JointState.h>
@@ -74,12 +79,15 @@ class Mutator {
       default: return usual + below(usual + 1);
     }
   }
-  ros::Time stamp(const ros::Time& now) {
+  // With `beyond_duration` false, the stamp a ros::Duration from now cannot reach (the last
+  // representable second) is replaced by one 10⁹ s ahead (see ~goal_stamps_beyond_duration).
+  ros::Time stamp(const ros::Time& now, bool beyond_duration = true) {
     switch (below(6)) {
       case 0: return ros::Time(0);
       case 1: return now + ros::Duration(1e5);                          // far in the future
       case 2: return now > ros::Time(60) ? now - ros::Duration(60) : ros::Time(1);  // old
-      case 3: return ros::Time(4294967295u, 999999999u);                // the last representable
+      case 3: return beyond_duration ? ros::Time(4294967295u, 999999999u)  // the last representable
+                                     : now + ros::Duration(1e9);
       case 4: return now + ros::Duration(0.5);
       default: return now;
     }
@@ -115,6 +123,39 @@ class Mutator {
 // Asks the master for `node`'s URI and calls its getPid: false when the node is gone or does not
 // answer (XML-RPC is served by a thread of its own, so a hung callback queue still answers; the
 // final goal is what catches those).
+// What roslaunch said of the processes that died, from the log of the rostest that started this
+// test (its parent process; the log sits beside this run's log folder): "[move_base-3] process
+// has died [pid 1, exit code -11" (a signal's number, negated). Empty when there is none.
+std::string launchDeaths() {
+  namespace fs = std::filesystem;
+  std::string out;
+  std::error_code err;
+  const fs::path dir = fs::path(ros::file_log::getLogDirectory()).parent_path();
+  const std::string suffix = "-" + std::to_string(getppid()) + ".log";
+  for (const auto& entry : fs::directory_iterator(dir, err)) {
+    const std::string name = entry.path().filename().string();
+    if (name.rfind("roslaunch-", 0) != 0 && name.rfind("rostest-", 0) != 0) continue;
+    if (name.size() < suffix.size() || name.compare(name.size() - suffix.size(), suffix.size(), suffix) != 0) continue;
+    std::ifstream log(entry.path());
+    for (std::string line; std::getline(log, line);) {
+      // "[move_base-3] process has died [pid 1, exit code -11, cmd ...]", or for a required node
+      // "...REQUIRED process [move_base-3] has died!" and then "process has died [pid 1, ...".
+      const auto at = line.find("has died");
+      if (at == std::string::npos) continue;
+      const auto name_at = line.rfind('[', at);
+      const auto pid_at = line.find("[pid", at);
+      if (pid_at == std::string::npos) {
+        if (name_at != std::string::npos) out += " " + line.substr(name_at, line.find(']', name_at) + 1 - name_at);
+        continue;
+      }
+      const auto cmd_at = line.find(", cmd", pid_at);
+      if (name_at != std::string::npos) out += " " + line.substr(name_at, line.find(']', name_at) + 1 - name_at);
+      out += " " + line.substr(pid_at, cmd_at == std::string::npos ? std::string::npos : cmd_at - pid_at) + "]";
+    }
+  }
+  return out;
+}
+
 bool alive(const std::string& node) {
   std::string host;
   int port = 0;
@@ -183,7 +224,8 @@ struct Target {
 // Publishers, service clients and the mutants for every target, on the node handle `nh`.
 class Feeder {
  public:
-  explicit Feeder(ros::NodeHandle& nh) : nh_(nh) {}
+  Feeder(ros::NodeHandle& nh, bool goal_stamps_beyond_duration)
+      : nh_(nh), goal_stamps_beyond_duration_(goal_stamps_beyond_duration) {}
 
   Target make(const std::string& name) {
     if (name == "odom") {
@@ -265,9 +307,10 @@ class Feeder {
     }
     if (name == "simple_goal") {
       auto pub = advertise<geometry_msgs::PoseStamped>("move_base_simple/goal");
-      return {name, [pub](Mutator& m) {
+      const bool beyond = goal_stamps_beyond_duration_;
+      return {name, [pub, beyond](Mutator& m) {
                 geometry_msgs::PoseStamped g;
-                g.header.stamp = m.stamp(ros::Time::now());
+                g.header.stamp = m.stamp(ros::Time::now(), beyond);
                 g.header.frame_id = m.below(2) == 0 ? m.frame() : std::string("map");
                 g.pose.position.x = 3.0, g.pose.position.y = 2.0, g.pose.orientation.w = 1.0;
                 for (int e = m.edits(); e-- > 0;)
@@ -357,6 +400,7 @@ class Feeder {
     return pubs_.back();
   }
   ros::NodeHandle& nh_;
+  bool goal_stamps_beyond_duration_;
   std::vector<ros::Publisher> pubs_;
 };
 
@@ -404,7 +448,7 @@ TEST(HostileMessages, NoInputTakesANodeDownAndTheNextGoalIsReached) {
   goal.target_pose.pose = edwa::ros_conv::toPose(sc.sections.front().goal);
   client.sendGoal(goal);  // driving while the mutants arrive
 
-  Feeder feeder(nh);
+  Feeder feeder(nh, pnh.param("goal_stamps_beyond_duration", true));
   std::vector<Target> made;
   for (const auto& t : targets) made.push_back(feeder.make(t));
   ros::WallDuration(1.0).sleep();  // subscribers connect
@@ -427,7 +471,7 @@ TEST(HostileMessages, NoInputTakesANodeDownAndTheNextGoalIsReached) {
                 std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count(),
                 dead.empty() ? "every node alive" : ("DEAD:" + dead).c_str());
     std::fflush(stdout);
-    EXPECT_TRUE(dead.empty()) << "after hostile " << t.name << ":" << dead;
+    EXPECT_TRUE(dead.empty()) << "after hostile " << t.name << ":" << dead << "; roslaunch:" << launchDeaths();
   }
   feeder.shutdown();
   {
