@@ -28,6 +28,12 @@ if(nav_core_FOUND AND costmap_2d_FOUND)
     foreach(t move_base_energy_obstacle move_base_energy_corridor move_base_energy_turtlebot_style move_base_dwa_obstacle)
       add_rostest(test/ros/${t}.test DEPENDENCIES test_move_base energy_dwa_planner_ros sim_node estimator_node)
     endforeach()
+    # The plugin's cycle on a real Costmap2DROS, loaded through pluginlib: no allocation once warm.
+    add_executable(test_plugin_cycle EXCLUDE_FROM_ALL test/ros/test_plugin_cycle.cpp)
+    target_include_directories(test_plugin_cycle SYSTEM PRIVATE ${nav_core_INCLUDE_DIRS} ${costmap_2d_INCLUDE_DIRS})
+    target_link_libraries(test_plugin_cycle ${costmap_2d_LIBRARIES} ${catkin_LIBRARIES} GTest::gtest)
+    add_dependencies(tests test_plugin_cycle energy_dwa_planner_ros)
+    add_rostest(test/ros/plugin_cycle.test DEPENDENCIES test_plugin_cycle energy_dwa_planner_ros)
     # Hostile messages on the plugin's and the simulator's inputs (test_hostile_messages: ros_nodes.cmake).
     add_rostest(test/ros/hostile_move_base.test DEPENDENCIES test_hostile_messages energy_dwa_planner_ros sim_node estimator_node)
     # rviz/energy_dwa.rviz and rviz/move_base_dwa.rviz name what these stacks advertise (no RViz needed).

@@ -1,6 +1,8 @@
 #include "energy_dwa_local_planner/planning/local_grid.hpp"
 
+#include <algorithm>
 #include <cmath>
+#include <cstdint>
 
 #include <opencv2/imgproc.hpp>
 
@@ -30,15 +32,22 @@ LocalGrid::LocalGrid(std::shared_ptr<const OccupancyMap> map, const LocalGridPar
 void LocalGrid::clearObstacles() { marks_.setTo(0); }
 
 void LocalGrid::clearFootprint(const Pose2D& robot, double length_m, double width_m) {
+  // The cells whose centres lie within the body grown by half a cell: every cell the body covers
+  // more than a sliver of. A loop over the body's bounding box (cv::fillConvexPoly allocates).
   const OccupancyMap& m = *map_;
-  const double c = std::cos(robot.yaw_rad), s = std::sin(robot.yaw_rad);
-  cv::Point corners[4];
-  const double hx[4] = {0.5, 0.5, -0.5, -0.5}, hy[4] = {0.5, -0.5, -0.5, 0.5};
-  for (int k = 0; k < 4; ++k) {
-    const double x = hx[k] * length_m, y = hy[k] * width_m;
-    corners[k] = cv::Point(m.cellX(robot.x_m + c * x - s * y), m.cellY(robot.y_m + s * x + c * y));
+  const double c = std::cos(robot.yaw_rad), s = std::sin(robot.yaw_rad), res = m.resolution();
+  const double hx = 0.5 * length_m + 0.5 * res, hy = 0.5 * width_m + 0.5 * res;
+  const double ex = std::abs(c) * hx + std::abs(s) * hy, ey = std::abs(s) * hx + std::abs(c) * hy;
+  const int i0 = std::max(m.cellX(robot.x_m - ex), 0), i1 = std::min(m.cellX(robot.x_m + ex), m.width() - 1);
+  const int j0 = std::max(m.cellY(robot.y_m - ey), 0), j1 = std::min(m.cellY(robot.y_m + ey), m.height() - 1);
+  for (int j = j0; j <= j1; ++j) {
+    std::uint8_t* row = marks_.ptr<std::uint8_t>(j);
+    const double dy = m.originY() + (j + 0.5) * res - robot.y_m;
+    for (int i = i0; i <= i1; ++i) {
+      const double dx = m.originX() + (i + 0.5) * res - robot.x_m;
+      if (std::abs(c * dx + s * dy) <= hx && std::abs(-s * dx + c * dy) <= hy) row[i] = 0;
+    }
   }
-  cv::fillConvexPoly(marks_, corners, 4, cv::Scalar(0));  // clipped to the grid
 }
 
 void LocalGrid::addScan(const Pose2D& sensor, const LaserScanData& scan) {
@@ -84,13 +93,22 @@ void LocalGrid::update(double robot_x_m, double robot_y_m) {
   const OccupancyMap& m = *map_;
   const int i0 = m.cellX(robot_x_m) - window_cells_ / 2, j0 = m.cellY(robot_y_m) - window_cells_ / 2;
   field_.setOrigin(m.originX() + i0 * m.resolution(), m.originY() + j0 * m.resolution());
+  // Outside the map is lethal; inside, the static map's cells or the lidar's marks. Loops:
+  // cv::Mat::setTo and cv::bitwise_or allocate, and this runs every cycle.
   cv::Mat& out = field_.lethal();
-  out.setTo(255);  // outside the map is lethal
-  const cv::Rect window(i0, j0, window_cells_, window_cells_);
-  const cv::Rect inside = window & cv::Rect(0, 0, m.width(), m.height());
-  if (inside.area() > 0) {
-    const cv::Rect dst(inside.x - i0, inside.y - j0, inside.width, inside.height);
-    cv::bitwise_or(static_(inside), marks_(inside), out(dst));
+  for (int j = 0; j < window_cells_; ++j) {
+    std::uint8_t* row = out.ptr<std::uint8_t>(j);
+    const int mj = j0 + j;
+    if (mj < 0 || mj >= m.height()) {
+      std::fill(row, row + window_cells_, std::uint8_t{255});
+      continue;
+    }
+    const std::uint8_t* fixed = static_.ptr<std::uint8_t>(mj);
+    const std::uint8_t* marked = marks_.ptr<std::uint8_t>(mj);
+    for (int i = 0; i < window_cells_; ++i) {
+      const int mi = i0 + i;
+      row[i] = mi < 0 || mi >= m.width() ? 255 : (fixed[mi] | marked[mi]);
+    }
   }
   field_.recompute();
 }

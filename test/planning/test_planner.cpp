@@ -3,8 +3,10 @@
 #include <cmath>
 #include <cstdlib>
 #include <new>
+#include <random>
 
 #include <gtest/gtest.h>
+#include <opencv2/imgproc.hpp>
 
 #include "../support/open_floor.hpp"
 #include "../support/allocation_counter.hpp"
@@ -239,6 +241,71 @@ TEST(LocalGrid, MarksUnderTheRobotsBodyAreClearedAndOthersStay) {
   float east = 1.0f;  // the ring's east side, ahead of the body, stays marked
   for (float x = 4.1f; x < 4.3f; x += 0.01f) east = std::min(east, grid.field().clearance(x, 2.5f));
   EXPECT_LE(east, 0.0f);
+}
+
+// ObstacleField's own exact Euclidean distance transform (it runs in the control loop, where
+// OpenCV's allocates) gives cv::distanceTransform's precise distances, on windows of several
+// shapes and obstacle densities; without any lethal cell every distance is kNoObstacleM.
+TEST(ObstacleField, DistancesAreOpenCvsPreciseTransformAndRecomputingAllocatesNothing) {
+  std::mt19937 rng(7);
+  const int sizes[][2] = {{1, 1}, {1, 9}, {9, 1}, {160, 160}, {97, 131}, {200, 40}};
+  double worst = 0.0;
+  int compared = 0;
+  for (const auto& wh : sizes)
+    for (const double density : {0.0005, 0.01, 0.1, 0.6, 1.0}) {
+      ObstacleField f;
+      f.resize(wh[0], wh[1], 0.05);
+      std::bernoulli_distribution lethal(density);
+      int n_lethal = 0;
+      for (int j = 0; j < wh[1]; ++j)
+        for (int i = 0; i < wh[0]; ++i) n_lethal += (f.lethal().at<std::uint8_t>(j, i) = lethal(rng) ? 255 : 0) != 0;
+      const std::size_t before = g_allocations;
+      f.recompute();
+      EXPECT_EQ(g_allocations - before, 0u) << wh[0] << " x " << wh[1];
+      if (n_lethal == 0) {
+        for (int j = 0; j < wh[1]; ++j)
+          for (int i = 0; i < wh[0]; ++i) ASSERT_EQ(f.distance().at<float>(j, i), ObstacleField::kNoObstacleM);
+        continue;
+      }
+      cv::Mat free_cells, cv_distance;
+      cv::compare(f.lethal(), 0, free_cells, cv::CMP_EQ);
+      cv::distanceTransform(free_cells, cv_distance, cv::DIST_L2, cv::DIST_MASK_PRECISE);
+      for (int j = 0; j < wh[1]; ++j)
+        for (int i = 0; i < wh[0]; ++i) {
+          const double expected = 0.05 * cv_distance.at<float>(j, i), got = f.distance().at<float>(j, i);
+          worst = std::max(worst, std::abs(got - expected));
+          ++compared;
+          ASSERT_NEAR(got, expected, 1e-5) << "cell (" << i << ", " << j << ") of " << wh[0] << " x " << wh[1]
+                                           << " at density " << density;
+        }
+    }
+  std::printf("ObstacleField against cv::distanceTransform: %d cells, worst difference %.2e m\n", compared, worst);
+}
+
+// planner_node's grid refresh (static map, marks, the window, the distances) allocates nothing.
+TEST(LocalGrid, UpdateAllocatesNothing) {
+  auto map = std::make_shared<const OccupancyMap>(200, 100, 0.05, 0.0, 0.0,
+                                                  std::vector<OccupancyMap::Cell>(200 * 100, OccupancyMap::Cell::kFree));
+  LocalGridParams gp;
+  gp.window_m = 8.0;
+  LocalGrid grid(map, gp);
+  LaserScanData scan;
+  scan.angle_min_rad = -1.0;
+  scan.angle_increment_rad = 0.01;
+  scan.ranges.assign(200, 2.0f);
+  grid.addScan({5.0, 2.5, 0.0}, scan);
+  grid.update(5.0, 2.5);  // warm
+  const std::size_t before = g_allocations;
+  for (int i = 0; i < 10; ++i) {
+    grid.clearFootprint({5.0 + 0.01 * i, 2.5, 0.0}, 1.65, 0.76);
+    grid.addScan({5.0 + 0.01 * i, 2.5, 0.0}, scan);
+    grid.update(5.0 + 0.01 * i, 2.5);
+  }
+  EXPECT_EQ(g_allocations - before, 0u);
+  // The scans' arcs, 2 m around where the scanner was (5.00 to 5.09 m), are in the field.
+  const float c = grid.field().clearance(5.5f, 2.5f);
+  EXPECT_GT(c, 1.4f);
+  EXPECT_LT(c, 1.65f);
 }
 
 TEST(GridDistance, ChamferDistancesAroundWallsAndSoftWallsAndNoneIntoEnclosures) {

@@ -1,7 +1,9 @@
 // ObstacleField: a local window of the costmap as lethal cells and the distance from every cell
-// to the nearest lethal one (cv::distanceTransform). The planner's obstacle critic reads only
-// this, so it runs the same on costmap_2d (plugin) and on the core's LocalGrid.
+// to the nearest lethal one (the exact Euclidean distance transform). The planner's obstacle
+// critic reads only this, so it runs the same on costmap_2d (plugin) and on the core's LocalGrid.
 #pragma once
+
+#include <vector>
 
 #include <opencv2/core.hpp>
 
@@ -15,9 +17,14 @@ class ObstacleField {
   void setOrigin(double x_m, double y_m) { origin_x_ = x_m, origin_y_ = y_m; }
   cv::Mat& lethal() { return lethal_; }  // CV_8U, 255 = lethal, 0 = free; fill, then recompute()
   const cv::Mat& lethal() const { return lethal_; }
-  // Recomputes the distances (metres) from the lethal mask. OpenCV allocates scratch inside, so
-  // this is the costmap's update, done when the costmap changes, not part of the planning cycle.
+  // Recomputes the distances (metres) from the lethal mask, every cycle of both hosts: the exact
+  // Euclidean distance transform (Felzenszwalb and Huttenlocher's lower envelope of parabolas,
+  // row by row over each column's distances), the same distances as cv::distanceTransform with
+  // DIST_MASK_PRECISE (test_planner checks it), into buffers sized by resize(): OpenCV's
+  // allocates scratch on every call, and this runs in the control loop. With no lethal cell at
+  // all every distance is kNoObstacleM.
   void recompute();
+  static constexpr float kNoObstacleM = 1e6f;
 
   int width() const { return lethal_.cols; }
   int height() const { return lethal_.rows; }
@@ -38,7 +45,12 @@ class ObstacleField {
   }
 
  private:
-  cv::Mat lethal_, free_, distance_;
+  cv::Mat lethal_, distance_;
+  // recompute()'s scratch: squared distances (cells²) along the columns, the run since the last
+  // lethal cell per column, the lower envelope of one row's parabolas (apexes, boundaries).
+  std::vector<float> column_sq_, run_;
+  std::vector<int> apex_;
+  std::vector<double> boundary_;
   double resolution_ = 0.05, origin_x_ = 0.0, origin_y_ = 0.0;
   float inv_res_ = 20.0f;
 };
