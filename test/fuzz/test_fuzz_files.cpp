@@ -18,6 +18,7 @@
 #include <gtest/gtest.h>
 
 #include "../support/open_floor.hpp"
+#include "../support/temp_dir.hpp"
 #include "../support/test_config.hpp"
 #include "energy_dwa_local_planner/common/invalid_input.hpp"
 #include "energy_dwa_local_planner/learning/mlp_model.hpp"
@@ -103,12 +104,6 @@ Tally fuzz(const std::string& name, const std::string& seed_path, const std::str
   return t;
 }
 
-std::string tempDir() {
-  char name[] = "/tmp/edwa_fuzz_XXXXXX";
-  const char* d = mkdtemp(name);
-  return d ? d : "/tmp";
-}
-
 const SgvConfig& sgv() { return test::shippedConfig(); }
 SimParams simParams() { return loadSimParams(test::sourcePath("config/sim.yaml")); }
 
@@ -127,7 +122,8 @@ constexpr int kCases = 400;
 constexpr double kWallS = 20.0;
 
 TEST(Fuzz, ConfigFilesAreAcceptedOrRefusedWithInvalidInput) {
-  const std::string dir = tempDir();
+  const test::TempDir folder("edwa_fuzz");
+  const std::string& dir = folder.path();
   Tally all;
   const auto add = [&](const Tally& t) {
     all.cases += t.cases, all.accepted += t.accepted, all.rejected += t.rejected, all.failures += t.failures;
@@ -168,7 +164,8 @@ TEST(Fuzz, ConfigFilesAreAcceptedOrRefusedWithInvalidInput) {
 TEST(Fuzz, WorldFilesAreAcceptedOrRefusedWithInvalidInput) {
   Tally all;
   for (const char* world : {"obstacle", "corridor", "warehouse", "lab"}) {
-    const std::string dir = tempDir();
+    const test::TempDir folder("edwa_fuzz");
+    const std::string& dir = folder.path();
     const std::string src = test::sourcePath(std::string("worlds/") + world);
     std::ofstream(dir + "/map.png", std::ios::binary) << readText(src + "/map.png");
     const Scenario shipped = loadScenario(src + "/scenario.yaml", sgv());

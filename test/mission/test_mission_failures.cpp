@@ -8,6 +8,7 @@
 #include <gtest/gtest.h>
 #include <yaml-cpp/yaml.h>
 
+#include "../support/temp_dir.hpp"
 #include "../support/test_config.hpp"
 #include "energy_dwa_local_planner/common/invalid_input.hpp"
 #include "energy_dwa_local_planner/mission/mission_report.hpp"
@@ -27,7 +28,8 @@ using test::sourcePath;
 // motors can accelerate at acc_lim_x), the fourth is an ordinary 2.5 m drive. The wall and the
 // pen exist only on their sections.
 std::string writeFailingScenario() {
-  const std::string path = "/tmp/edwa_test_failing_scenario.yaml";
+  static const test::TempDir folder("edwa_test_failing");  // for the whole run of this binary
+  const std::string path = folder.file("scenario.yaml");
   std::ofstream(path) << "name: failing\n"
                          "description: a blocked corridor, an unreachable goal, an overload, then a normal section\n"
                          "map: " << sourcePath("worlds/obstacle/map.yaml") << "\n"

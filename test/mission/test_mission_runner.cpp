@@ -9,6 +9,7 @@
 
 #include <gtest/gtest.h>
 
+#include "../support/temp_dir.hpp"
 #include "../support/test_config.hpp"
 #include "energy_dwa_local_planner/mission/mission_runner.hpp"
 #include "energy_dwa_local_planner/planning/planner_params.hpp"
@@ -67,8 +68,8 @@ obstacles:
 )";
 
 std::string writeWorld() {
-  const std::string dir = "/tmp/edwa_mission_test";
-  std::system(("mkdir -p " + dir).c_str());
+  static const test::TempDir folder("edwa_mission_test");  // for the whole run of this binary
+  const std::string& dir = folder.path();
   const int w = 240, h = 140;  // 0.05 m cells
   std::ofstream pgm(dir + "/map.pgm", std::ios::binary);
   pgm << "P5\n" << w << " " << h << "\n255\n";

@@ -6,7 +6,6 @@
 #include <functional>
 
 #include <gtest/gtest.h>
-#include <yaml-cpp/yaml.h>
 
 #include "../learning/mlp_test_models.hpp"
 #include "../support/test_config.hpp"
@@ -39,20 +38,16 @@ std::string writeFile(const std::string& name, const std::string& text) {
 
 // A straight acceleration from rest to 0.8 m/s at 0.5 and 1.0 m/s², then holding, with the
 // paper's 68 kg container load: the shipped model 2 (trained on the ODE simulator, which follows
-// eq. 6 to 0.03 N*m here) and the inverse dynamics of eq. 6 should tell the same torques, within
-// the model's own accuracy: its RMS gap below its test RMSE against the clean torques (its metrics
-// file, over all test motions, ≈ 0.7 N*m), its largest gap below twice that. A fixed bound does not
-// hold across retraining: three initialisations on one split measured 0.26 to 0.59 N*m RMS here.
+// eq. 6 to 0.03 N*m here) and the inverse dynamics of eq. 6 should tell the same torques within a
+// fixed bound: RMS gap below 0.8 N*m and largest gap below 1.6 N*m, about 7 % and 15 % of the
+// ~11 N*m per wheel this SGV needs at 1 m/s² (printed), the error at which the energy of a
+// candidate would be misjudged by more than the gaps between the candidates the planner ranks.
+// Three initialisations on one split measured 0.26 to 0.59 N*m RMS here; a retrained model that
+// does worse fails this test rather than loosening it.
 TEST(MlpTorquePredictor, AgreesWithThePhysicsOnAStraightAcceleration) {
+  constexpr double kMaxRmsNm = 0.8, kMaxGapNm = 1.6;
   MlpTorquePredictor mlp(defaultEnergyModelPath(), sgv(), cfg().resistance);
   PhysicsTorquePredictor physics(sgv(), cfg().resistance);
-  std::string metrics_path = defaultEnergyModelPath();
-  metrics_path.replace(metrics_path.size() - 5, 5, ".metrics.json");
-  const YAML::Node test_metrics = YAML::LoadFile(metrics_path)["test"];
-  const double model_rmse = 0.5 * (test_metrics["tau_r"]["vs_clean_target"]["rmse"].as<double>() +
-                                   test_metrics["tau_l"]["vs_clean_target"]["rmse"].as<double>());
-  ASSERT_GT(model_rmse, 0.0);
-  ASSERT_LT(model_rmse, 1.0) << metrics_path << ": a model this far off is not a default";
   for (const double load_y : {0.0, 0.2}) {
     const InertialParams load = composeLoads(sgv(), {BoxLoad{68, 0.4, 0.3, 0.25, 0.1, load_y, 0.125}}).inertial;
     mlp.setLoad(load);
@@ -66,13 +61,16 @@ TEST(MlpTorquePredictor, AgreesWithThePhysicsOnAStraightAcceleration) {
     const MotionPoints in{v.data(), w.data(), vd.data(), wd.data()};
     EXPECT_EQ(mlp.predict(n, in, mr.data(), ml.data()), 0);
     physics.predict(n, in, pr.data(), pl.data());
-    double sq = 0.0, worst = 0.0;
-    for (int i = 0; i < n; ++i)
+    double sq = 0.0, worst = 0.0, peak = 0.0;
+    for (int i = 0; i < n; ++i) {
       for (const double d : {mr[i] - pr[i], ml[i] - pl[i]}) sq += d * d, worst = std::max(worst, std::abs(d));
+      peak = std::max({peak, std::abs(static_cast<double>(pr[i])), std::abs(static_cast<double>(pl[i]))});
+    }
     const double rms = std::sqrt(sq / (2 * n));
-    std::printf("load y %.1f m: MLP vs physics torque RMS %.3f N*m, max %.3f N*m over %d points\n", load_y, rms, worst, n);
-    EXPECT_LT(rms, model_rmse) << "load y " << load_y << ", model test RMSE " << model_rmse;
-    EXPECT_LT(worst, 2.0 * model_rmse) << "load y " << load_y << ", model test RMSE " << model_rmse;
+    std::printf("load y %.1f m: MLP vs physics torque RMS %.3f N*m, max %.3f N*m over %d points (physics peak %.1f N*m "
+                "per wheel)\n", load_y, rms, worst, n, peak);
+    EXPECT_LT(rms, kMaxRmsNm) << "load y " << load_y;
+    EXPECT_LT(worst, kMaxGapNm) << "load y " << load_y;
     // Accelerating harder needs more torque (same speed, 1.0 against 0.5 m/s²), and holding less.
     for (int k = 0; k < 16; ++k) EXPECT_GT(mr[16 + k] + ml[16 + k], mr[k] + ml[k]) << "v " << v[k];
     EXPECT_LT(mr[35] + ml[35], mr[15] + ml[15]);  // 0.8 m/s held against accelerating through it

@@ -43,20 +43,29 @@ TEST(EstimatorNode, EstimateAfterSetLoadsAgreesWithGroundTruth) {
   }
   ASSERT_TRUE(set.call(call) && call.response.success) << call.response.message;
   loads_set = ros::Time::now();
-  // The standard start manoeuvre at 50 Hz: 0.6 m/s, a gentle S-turn from 1 s.
+  // The standard start manoeuvre, a command every 20 ms of sim time (whatever the wall clock
+  // does): 0.6 m/s, a gentle S-turn from 1 s. The wall-time limit only guards against a hang.
   ros::Publisher cmd = nh.advertise<geometry_msgs::Twist>("cmd_vel", 5);
+  const ros::WallTime connect_by = ros::WallTime::now() + ros::WallDuration(20.0);
+  while (ros::ok() && cmd.getNumSubscribers() == 0 && ros::WallTime::now() < connect_by) ros::WallDuration(0.002).sleep();
+  ASSERT_GT(cmd.getNumSubscribers(), 0u) << "sim_node never subscribed to cmd_vel";
   const ros::Time t0 = ros::Time::now();
-  const ros::WallTime give_up = ros::WallTime::now() + ros::WallDuration(60.0);
-  while (ros::ok() && estimates == 0 && ros::WallTime::now() < give_up) {
-    const double t = (ros::Time::now() - t0).toSec();
-    geometry_msgs::Twist c;
-    c.linear.x = 0.6;
-    c.angular.z = t < 1.0 ? 0.0 : 0.35 * std::sin(2.0 * M_PI * (t - 1.0) / 2.5);
-    cmd.publish(c);
+  ros::Time next = t0;
+  const ros::WallTime give_up = ros::WallTime::now() + ros::WallDuration(100.0);  // rostest's limit is 120 s
+  while (ros::ok() && estimates == 0 && (ros::Time::now() - t0).toSec() < 30.0 && ros::WallTime::now() < give_up) {
+    const ros::Time now = ros::Time::now();
+    if (now >= next) {
+      const double t = (now - t0).toSec();
+      geometry_msgs::Twist c;
+      c.linear.x = 0.6;
+      c.angular.z = t < 1.0 ? 0.0 : 0.35 * std::sin(2.0 * M_PI * (t - 1.0) / 2.5);
+      cmd.publish(c);
+      next += ros::Duration(0.02);
+    }
     ros::spinOnce();
-    ros::WallDuration(0.01).sleep();
+    ros::WallDuration(0.001).sleep();
   }
-  ASSERT_GT(estimates, 0) << "no estimate within 60 s";
+  ASSERT_GT(estimates, 0) << "no estimate within 30 s of sim time (" << (ros::Time::now() - t0).toSec() << " s ran)";
   EXPECT_LE(estimate.window_s, 6.5);  // within the window (timeout 6 s of motion)
   energy_dwa_local_planner::GetGroundTruth gt;
   ASSERT_TRUE(truth.call(gt));

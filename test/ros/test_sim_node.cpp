@@ -94,7 +94,14 @@ class SimNodeTest : public ::testing::Test {
 };
 
 TEST_F(SimNodeTest, PublishesEveryTopicAtItsRate) {
-  spinFor(0.2);  // let the subscriptions connect
+  // Connected: every subscription has its publisher and has heard from it once.
+  ASSERT_TRUE(spinUntil([&] {
+    for (const auto& sub : subs)
+      if (sub.getNumPublishers() == 0) return false;
+    for (const char* topic : {"odom", "joint_states", "scan", "power", "clock"})
+      if (counts.n[topic] == 0) return false;
+    return got_map;
+  }, 30.0)) << "sim_node's topics never all connected";
   counts.n.clear();
   spinFor(2.0);
   EXPECT_NEAR(counts.n["odom"], 100, 15);          // 50 Hz
@@ -113,6 +120,7 @@ TEST_F(SimNodeTest, TfAgreesWithOdomAndGroundTruth) {
   cmd.linear.x = 0.4;
   cmd.angular.z = 0.2;
   ros::Publisher pub = nh.advertise<geometry_msgs::Twist>("cmd_vel", 1);
+  ASSERT_TRUE(spinUntil([&] { return pub.getNumSubscribers() > 0; }, 30.0)) << "sim_node never subscribed to cmd_vel";
   for (int i = 0; i < 40; ++i) {  // drive for a while so the poses are not trivial
     pub.publish(cmd);
     spinFor(0.05);

@@ -10,6 +10,7 @@
 #include <gtest/gtest.h>
 #include <opencv2/imgcodecs.hpp>
 
+#include "../support/temp_dir.hpp"
 #include "../support/test_config.hpp"
 #include "energy_dwa_local_planner/common/invalid_input.hpp"
 #include "energy_dwa_local_planner/dynamics/load_composition.hpp"
@@ -30,10 +31,10 @@ std::string errorOf(const std::function<void()>& f) {
 
 // A 4 × 3 map in a temp folder: row 0 of the image is the top (highest y).
 struct TempMap {
-  std::string dir = "/tmp/edwa_map_test";
+  test::TempDir folder{"edwa_map_test"};
+  std::string dir = folder.path();
   std::string yaml;
   TempMap(const std::string& yaml_text, bool write_image = true) {
-    std::system(("mkdir -p " + dir).c_str());
     if (write_image) {
       cv::Mat img(3, 4, CV_8UC1, cv::Scalar(254));
       img.at<uchar>(0, 0) = 0;    // top-left: occupied
@@ -72,7 +73,7 @@ TEST(OccupancyMap, BadFilesNameTheFieldAndValue) {
   EXPECT_NE(errorOf([] { OccupancyMap::load("/nonexistent/map.yaml"); }).find("/nonexistent/map.yaml"), std::string::npos);
   TempMap no_image("image: missing.png\nresolution: 0.05\norigin: [0, 0, 0]\n", false);
   std::string msg = errorOf([&] { OccupancyMap::load(no_image.yaml); });
-  EXPECT_NE(msg.find("image = '/tmp/edwa_map_test/missing.png'"), std::string::npos) << msg;
+  EXPECT_NE(msg.find("image = '" + no_image.dir + "/missing.png'"), std::string::npos) << msg;
   TempMap bad_res("image: m.png\nresolution: -0.05\norigin: [0, 0, 0]\n");
   msg = errorOf([&] { OccupancyMap::load(bad_res.yaml); });
   EXPECT_NE(msg.find("resolution = -0.05"), std::string::npos) << msg;
