@@ -36,7 +36,7 @@ done
 jobs=${BENCH_JOBS:-$(nproc)}
 run "$bin/mission_bench" -j "$jobs" --variants "${MISSION_VARIANTS:-E0,E,E-nominal,E-oracle,E-mlp}" --out-dir "$out" 2>"$out/mission_progress.log"
 run "$PYTHON" "$EDWA_ROOT/scripts/mission_report.py" --stem "$out/mission"
-run "$bin/mission_bench" -j "$jobs" --world lab --variants E0,E --repeat "${LAB_REPEAT:-3}" --out-dir "$out" 2>"$out/mission_lab_progress.log"
+run "$bin/mission_bench" -j "$jobs" --world lab --variants E0,E --repeat "${LAB_REPEAT:-28}" --out-dir "$out" 2>"$out/mission_lab_progress.log"
 run "$PYTHON" "$EDWA_ROOT/scripts/mission_report.py" --stem "$out/mission_lab"
 run "$PYTHON" "$EDWA_ROOT/scripts/jobs_speed.py" --jobs "$jobs" --out "$out/jobs_speed"
 # The planners inside the real move_base (skipped, saying why, where ROS navigation is absent):
