@@ -1,8 +1,7 @@
 #include "energy_dwa_local_planner/estimation/savitzky_golay.hpp"
 
-#include <Eigen/Dense>
-
 #include "energy_dwa_local_planner/common/invalid_input.hpp"
+#include "energy_dwa_local_planner/common/polynomial_fit.hpp"
 
 namespace edwa {
 
@@ -15,13 +14,7 @@ SavitzkyGolay::SavitzkyGolay(int half_window, int order, double dt_s) : k_(half_
   // value at the centre, c_0, gives the smoothing kernel s. Padded by one zero at each end; the
   // derivative kernel is s applied to central differences: d_j = (s_{j−1} − s_{j+1}) / (2 dt).
   const int n = 2 * k_ + 1;
-  Eigen::MatrixXd v(n, order + 1);
-  for (int i = 0; i < n; ++i) {
-    const double t = i - k_;
-    double p = 1.0;
-    for (int j = 0; j <= order; ++j, p *= t) v(i, j) = p;
-  }
-  const Eigen::MatrixXd pinv = (v.transpose() * v).ldlt().solve(v.transpose());
+  const Eigen::MatrixXd pinv = polynomialFitOperator(n, k_, order);
   smooth_ = Eigen::VectorXd::Zero(n + 2);
   smooth_.segment(1, n) = pinv.row(0).transpose();
   derivative_ = Eigen::VectorXd::Zero(n + 2);

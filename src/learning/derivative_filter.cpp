@@ -3,10 +3,8 @@
 #include <algorithm>
 #include <cstdio>
 
-#include <Eigen/Cholesky>
-#include <Eigen/Core>
-
 #include "energy_dwa_local_planner/common/invalid_input.hpp"
+#include "energy_dwa_local_planner/common/polynomial_fit.hpp"
 
 namespace edwa {
 
@@ -22,14 +20,8 @@ IntervalDerivative::IntervalDerivative(int half_window, int degree, double dt_s)
 }
 
 std::vector<double> IntervalDerivative::weights(int length, double position, int degree, double dt_s) {
-  const int d = std::min(degree, length - 1);
-  // Least squares fit of c_0 + c_1 x + … + c_d x^d with x_j = j − position; c_1 is the slope there.
-  Eigen::MatrixXd a(length, d + 1);
-  for (int j = 0; j < length; ++j) {
-    double x = j - position, power = 1.0;
-    for (int q = 0; q <= d; ++q) a(j, q) = power, power *= x;
-  }
-  const Eigen::MatrixXd pinv = (a.transpose() * a).ldlt().solve(a.transpose());
+  // The slope of the least-squares polynomial at `position`: the fit's c_1.
+  const Eigen::MatrixXd pinv = polynomialFitOperator(length, position, degree);
   std::vector<double> w(static_cast<std::size_t>(length));
   for (int j = 0; j < length; ++j) w[static_cast<std::size_t>(j)] = pinv(1, j) / dt_s;
   return w;
