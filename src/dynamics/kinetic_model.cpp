@@ -25,15 +25,10 @@ Eigen::Vector2d KineticModel::velocityTerm(const BodyVelocity& u) const {
 }
 
 Eigen::Vector2d KineticModel::generalizedForce(const WheelPair& torque_nm) const {
-  return {(torque_nm.right + torque_nm.left) / drive_.wheel_radius_m,
-          drive_.half_track_m * (torque_nm.right - torque_nm.left) / drive_.wheel_radius_m};
+  return edwa::generalizedForce(torque_nm, drive_);
 }
 
-WheelPair KineticModel::wheelTorques(const Eigen::Vector2d& force) const {
-  const double half_r = 0.5 * drive_.wheel_radius_m;
-  const double yaw = force.y() / drive_.half_track_m;
-  return {half_r * (force.x() + yaw), half_r * (force.x() - yaw)};
-}
+WheelPair KineticModel::wheelTorques(const Eigen::Vector2d& force) const { return edwa::wheelTorques(force, drive_); }
 
 WheelPair KineticModel::wheelLossTorque(const BodyVelocity& u) const {
   const Resistance& res = resistance_;

@@ -86,7 +86,7 @@ void LeastSquaresEstimator::add(const MotionSample& sample) {
   if (count_ < n) return;
 
   // One row pair for the window ending now: ∫ over its n − 1 intervals by the trapezoid rule.
-  const double rr = vehicle_.drive.wheel_radius_m, b = vehicle_.drive.half_track_m;
+  const double b = vehicle_.drive.half_track_m;
   Eigen::Matrix<double, 2, 8> y = Eigen::Matrix<double, 2, 8>::Zero();
   Eigen::Vector2d out = Eigen::Vector2d::Zero();
   const MotionSample* prev = nullptr;
@@ -105,9 +105,7 @@ void LeastSquaresEstimator::add(const MotionSample& sample) {
     y += w * yi;
     // Efforts are the torque held over the period ending at their stamp (a drive reports its
     // period's mean current): the window's impulse is Σ τ_i dt over the samples after the first.
-    if (i > 0)
-      out += params_.sample_period_s *
-             Eigen::Vector2d((s.torque_nm.right + s.torque_nm.left) / rr, b * (s.torque_nm.right - s.torque_nm.left) / rr);
+    if (i > 0) out += params_.sample_period_s * generalizedForce(s.torque_nm, vehicle_.drive);
     prev = &s;
   }
   // The acceleration terms integrate exactly to the change of velocity over the window.

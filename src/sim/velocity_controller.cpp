@@ -12,12 +12,6 @@ namespace {
 
 double sat(double x) { return std::clamp(x, -1.0, 1.0); }
 
-// Wheel torques from a generalised force: τ = B⁻¹ f with B = (1/r)[1 1; b −b].
-WheelPair toWheels(const Eigen::Vector2d& f, const DriveGeometry& d) {
-  const double yaw = f.y() / d.half_track_m;
-  return {0.5 * d.wheel_radius_m * (f.x() + yaw), 0.5 * d.wheel_radius_m * (f.x() - yaw)};
-}
-
 }  // namespace
 
 void AsmcGains::validate(const std::string& p) const {
@@ -64,7 +58,7 @@ WheelPair AdaptiveSlidingModeController::torque(const BodyVelocity& u, const Bod
   Eigen::Vector2d f = y * theta_;
   f.x() += gains_.k_v * s.x() + gains_.eta_v * sat(s.x() / gains_.boundary_v);
   f.y() += gains_.k_w * s.y() + gains_.eta_w * sat(s.y() / gains_.boundary_w);
-  WheelPair tau = toWheels(f, drive_);
+  WheelPair tau = wheelTorques(f, drive_);
   double limit_r = gains_.torque_limit_nm, limit_l = gains_.torque_limit_nm;
   if (gains_.traction_mu > 0.0) {
     const double grip = gains_.traction_mu * drive_.wheel_radius_m;

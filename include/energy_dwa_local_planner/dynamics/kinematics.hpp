@@ -3,6 +3,8 @@
 
 #include <cmath>
 
+#include <Eigen/Core>
+
 #include "energy_dwa_local_planner/dynamics/body_motion.hpp"
 #include "energy_dwa_local_planner/dynamics/drive_geometry.hpp"
 
@@ -28,6 +30,18 @@ inline WheelPair wheelSpeeds(const BodyVelocity& u, const DriveGeometry& g) {
 inline BodyVelocity bodyVelocity(const WheelPair& wheel_speed_rps, const DriveGeometry& g) {
   return {0.5 * g.wheel_radius_m * (wheel_speed_rps.right + wheel_speed_rps.left),
           0.5 * g.wheel_radius_m * (wheel_speed_rps.right - wheel_speed_rps.left) / g.half_track_m};
+}
+
+// The input map of eq. 6: the generalised force (F, T) of the wheel torques, (1/r)[1 1; b −b] τ,
+// and its inverse, τ = (r/2)(F ± T/b).
+inline Eigen::Vector2d generalizedForce(const WheelPair& torque_nm, const DriveGeometry& g) {
+  return {(torque_nm.right + torque_nm.left) / g.wheel_radius_m,
+          g.half_track_m * (torque_nm.right - torque_nm.left) / g.wheel_radius_m};
+}
+inline WheelPair wheelTorques(const Eigen::Vector2d& force, const DriveGeometry& g) {
+  const double half_r = 0.5 * g.wheel_radius_m;
+  const double yaw = force.y() / g.half_track_m;
+  return {half_r * (force.x() + yaw), half_r * (force.x() - yaw)};
 }
 
 }  // namespace edwa
