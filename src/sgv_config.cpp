@@ -78,6 +78,40 @@ BoxLoad SgvConfig::load(const std::string& preset, double x_m, double y_m, doubl
   return out;
 }
 
+LoadRequest LoadRequest::fromMessageFields(const std::string& preset, double mass_kg, double length_m, double width_m,
+                                           double height_m, double x_m, double y_m, double z_m) {
+  const auto set = [](double v) { return v != 0.0 ? std::optional<double>(v) : std::nullopt; };
+  LoadRequest r;
+  r.preset = preset;
+  r.mass_kg = set(mass_kg), r.length_m = set(length_m), r.width_m = set(width_m), r.height_m = set(height_m);
+  r.z_m = set(z_m);
+  r.x_m = x_m, r.y_m = y_m;
+  return r;
+}
+
+BoxLoad SgvConfig::resolveLoad(const LoadRequest& request, const std::string& field) const {
+  BoxLoad box;
+  if (!request.preset.empty()) {
+    try {
+      box = load(request.preset, 0.0, 0.0, 0.0);
+    } catch (const InvalidInput& err) {
+      throw InvalidInput(field + ".preset", "'" + request.preset + "'", std::string("a load preset (") + err.what() + ")");
+    }
+  }
+  const auto take = [&](const std::optional<double>& given, double& out, const char* name) {
+    if (given) out = *given;
+    else if (request.preset.empty()) throw InvalidInput(field + "." + name, "missing", "a value, or a preset that gives it");
+  };
+  take(request.mass_kg, box.mass_kg, "mass_kg");
+  take(request.length_m, box.length_m, "length_m");
+  take(request.width_m, box.width_m, "width_m");
+  take(request.height_m, box.height_m, "height_m");
+  box.x_m = request.x_m;
+  box.y_m = request.y_m;
+  box.z_m = request.z_m ? *request.z_m : 0.5 * box.height_m;
+  return box;
+}
+
 SgvConfig loadSgvConfig(const std::string& path) {
   const YamlReader root = YamlReader::fromFile(path);
   root.allowOnly({"default_vehicle", "vehicles", "load_presets", "resistance", "motor",

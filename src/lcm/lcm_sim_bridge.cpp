@@ -20,26 +20,12 @@ std::uint64_t periodSteps(double rate_hz, double step_s) {
   return static_cast<std::uint64_t>(std::max(1L, std::lround(1.0 / (rate_hz * step_s))));
 }
 
-// An LCM box as the simulator's BoxLoad: a preset supplies the fields left at 0 (like a scenario
-// file's `preset:`), and z_m = 0 means standing on the deck. Validation is the simulator's.
+// An LCM box as the simulator's BoxLoad (SgvConfig::resolveLoad: a preset supplies the fields left
+// at 0, z_m = 0 means standing on the deck). Validation is the simulator's.
 BoxLoad toBoxLoad(const edwa_lcm::box_load_t& in, const SgvConfig& sgv, const std::string& field) {
-  BoxLoad box;
-  if (!in.preset.empty()) {
-    try {
-      box = sgv.load(in.preset, 0.0, 0.0, 0.0);
-    } catch (const InvalidInput& err) {
-      throw InvalidInput(field + ".preset", "'" + in.preset + "'", std::string("a load preset (") + err.what() + ")");
-    }
-  }
-  const auto pick = [](double given, double preset) { return given != 0.0 ? given : preset; };
-  box.mass_kg = pick(in.mass_kg, box.mass_kg);
-  box.length_m = pick(in.length_m, box.length_m);
-  box.width_m = pick(in.width_m, box.width_m);
-  box.height_m = pick(in.height_m, box.height_m);
-  box.x_m = in.x_m;
-  box.y_m = in.y_m;
-  box.z_m = in.z_m != 0.0 ? in.z_m : 0.5 * box.height_m;
-  return box;
+  return sgv.resolveLoad(LoadRequest::fromMessageFields(in.preset, in.mass_kg, in.length_m, in.width_m, in.height_m,
+                                                        in.x_m, in.y_m, in.z_m),
+                         field);
 }
 
 }  // namespace

@@ -7,23 +7,11 @@
 namespace edwa::ros_conv {
 
 BoxLoad fromMsg(const energy_dwa_local_planner::BoxLoad& msg, const SgvConfig& sgv, std::size_t index) {
-  BoxLoad box;
-  if (!msg.preset.empty()) {
-    try {
-      box = sgv.load(msg.preset, 0.0, 0.0, 0.0);
-    } catch (const InvalidInput& err) {
-      throw InvalidInput("loads[" + std::to_string(index) + "].preset", "'" + msg.preset + "'", err.what());
-    }
-  }
-  const auto pick = [](double given, double preset) { return given != 0.0 ? given : preset; };
-  box.mass_kg = pick(msg.mass_kg, box.mass_kg);
-  box.length_m = pick(msg.length_m, box.length_m);
-  box.width_m = pick(msg.width_m, box.width_m);
-  box.height_m = pick(msg.height_m, box.height_m);
-  box.x_m = msg.x_m;
-  box.y_m = msg.y_m;
-  box.z_m = msg.z_m;
-  box.validate("loads[" + std::to_string(index) + "]");
+  const std::string field = "loads[" + std::to_string(index) + "]";
+  BoxLoad box = sgv.resolveLoad(LoadRequest::fromMessageFields(msg.preset, msg.mass_kg, msg.length_m, msg.width_m,
+                                                               msg.height_m, msg.x_m, msg.y_m, msg.z_m),
+                                field);
+  box.validate(field);
   return box;
 }
 

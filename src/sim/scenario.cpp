@@ -23,23 +23,14 @@ Pose2D readPose(const YamlReader& y) {
 
 BoxLoad readLoad(const YamlReader& y, const SgvConfig& sgv) {
   y.allowOnly({"preset", "mass_kg", "length_m", "width_m", "height_m", "x_m", "y_m", "z_m"});
-  BoxLoad box;
-  if (y.has("preset")) {
-    try {
-      box = sgv.load(y.text("preset"), 0.0, 0.0, 0.0);
-    } catch (const InvalidInput& err) {
-      throw InvalidInput(y.where("preset"), "'" + y.text("preset") + "'", std::string("a load preset (") + err.what() + ")");
-    }
-  }
-  const bool preset = y.has("preset");
-  box.mass_kg = preset ? y.number("mass_kg", box.mass_kg) : y.number("mass_kg");
-  box.length_m = preset ? y.number("length_m", box.length_m) : y.number("length_m");
-  box.width_m = preset ? y.number("width_m", box.width_m) : y.number("width_m");
-  box.height_m = preset ? y.number("height_m", box.height_m) : y.number("height_m");
-  box.x_m = y.number("x_m");
-  box.y_m = y.number("y_m");
-  box.z_m = y.number("z_m", 0.5 * box.height_m);
-  return box;
+  LoadRequest r;
+  if (y.has("preset")) r.preset = y.text("preset");
+  const auto optional = [&](const char* key) { return y.has(key) ? std::optional<double>(y.number(key)) : std::nullopt; };
+  r.mass_kg = optional("mass_kg"), r.length_m = optional("length_m"), r.width_m = optional("width_m");
+  r.height_m = optional("height_m"), r.z_m = optional("z_m");
+  r.x_m = y.number("x_m");
+  r.y_m = y.number("y_m");
+  return sgv.resolveLoad(r, y.where(""));
 }
 
 Obstacle readObstacle(const YamlReader& y) {
