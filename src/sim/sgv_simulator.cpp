@@ -4,6 +4,7 @@
 
 #include <algorithm>
 #include <array>
+#include <chrono>
 #include <cmath>
 #include <mutex>
 
@@ -28,11 +29,143 @@ void initOdeOnce() {
   std::call_once(once, [] { dInitODE2(0); });
 }
 
+// Adds the time since the previous lap to one stage of a StepProfile; does nothing without one.
+class StageClock {
+ public:
+  explicit StageClock(StepProfile* profile) : profile_(profile) {
+    if (profile_) last_ = std::chrono::steady_clock::now();
+  }
+  void lap(int stage) {
+    if (!profile_) return;
+    const auto now = std::chrono::steady_clock::now();
+    profile_->seconds[static_cast<std::size_t>(stage)] += std::chrono::duration<double>(now - last_).count();
+    last_ = now;
+  }
+
+ private:
+  StepProfile* profile_;
+  std::chrono::steady_clock::time_point last_;
+};
+
+// The broad phase of dSpaceCollide2(vehicle_space, world_space), done with an index. ODE 0.16's
+// dxHashSpace::collide2 does not use its hash: it tests every geom of the world (each merged
+// rectangle of map cells) against each vehicle geom, about 1 us a step on the warehouse. This
+// grid over the world's static AABBs finds the few that can overlap and calls the near callback
+// for exactly the pairs ODE would, in ODE's order (vehicle geoms in their space's list order,
+// world geoms in theirs) and after the same tests (enabled, body, category and collide bits,
+// AABB overlap), so the contacts, their order and everything after them are unchanged.
+// Only for the case ODE handles that way: fewer vehicle geoms than world geoms.
+class WorldBroadPhase {
+ public:
+  static constexpr double kCellM = 1.0;
+
+  // Indexes `world` (static from here on: its geoms never move or change list order).
+  void build(dSpaceID world) {
+    dSpaceClean(world);  // what the first collide2 would do: the AABBs computed, dirty flags cleared
+    const int n = dSpaceGetNumGeoms(world);
+    geoms_.clear();
+    aabb_.clear();
+    unbounded_.clear();
+    double lo[2] = {1e300, 1e300}, hi[2] = {-1e300, -1e300};
+    for (int i = 0; i < n; ++i) {
+      const dGeomID g = dSpaceGetGeom(world, i);
+      std::array<dReal, 6> b;
+      dGeomGetAABB(g, b.data());
+      geoms_.push_back(g);
+      aabb_.push_back(b);
+      if (!bounded(b)) continue;
+      lo[0] = std::min(lo[0], b[0]), hi[0] = std::max(hi[0], b[1]);
+      lo[1] = std::min(lo[1], b[2]), hi[1] = std::max(hi[1], b[3]);
+    }
+    x0_ = lo[0], y0_ = lo[1];
+    nx_ = hi[0] >= lo[0] ? static_cast<int>(std::floor((hi[0] - lo[0]) / kCellM)) + 1 : 1;
+    ny_ = hi[1] >= lo[1] ? static_cast<int>(std::floor((hi[1] - lo[1]) / kCellM)) + 1 : 1;
+    cells_.assign(static_cast<std::size_t>(nx_) * ny_, {});
+    for (int i = 0; i < n; ++i) {
+      const std::array<dReal, 6>& b = aabb_[static_cast<std::size_t>(i)];
+      if (!bounded(b)) {
+        unbounded_.push_back(i);
+        continue;
+      }
+      for (int cy = cellY(b[2]); cy <= cellY(b[3]); ++cy)
+        for (int cx = cellX(b[0]); cx <= cellX(b[1]); ++cx) cells_[static_cast<std::size_t>(cy) * nx_ + cx].push_back(i);
+    }
+    seen_.assign(static_cast<std::size_t>(n), 0);
+    stamp_ = 0;
+    candidates_.clear();
+    candidates_.reserve(static_cast<std::size_t>(n));
+  }
+
+  std::size_t size() const { return geoms_.size(); }
+
+  // dSpaceCollide2(vehicle, world) for a vehicle space with fewer geoms than the world's.
+  void collide(dSpaceID vehicle, void* data, dNearCallback* callback) {
+    const int n = dSpaceGetNumGeoms(vehicle);
+    for (int k = 0; k < n; ++k) {
+      const dGeomID v = dSpaceGetGeom(vehicle, k);
+      dReal b[6];
+      dGeomGetAABB(v, b);  // recomputed, as collide2 does
+      if (++stamp_ == 0) std::fill(seen_.begin(), seen_.end(), 0), stamp_ = 1;
+      candidates_.clear();
+      for (const int i : unbounded_) candidates_.push_back(i);
+      const int x1 = cellX(b[1]), y1 = cellY(b[3]);
+      for (int cy = cellY(b[2]); cy <= y1; ++cy)
+        for (int cx = cellX(b[0]); cx <= x1; ++cx)
+          for (const int i : cells_[static_cast<std::size_t>(cy) * nx_ + cx])
+            if (seen_[static_cast<std::size_t>(i)] != stamp_) {
+              seen_[static_cast<std::size_t>(i)] = stamp_;
+              candidates_.push_back(i);
+            }
+      std::sort(candidates_.begin(), candidates_.end());  // the world space's list order
+      const dBodyID vb = dGeomGetBody(v);
+      const unsigned long v_category = dGeomGetCategoryBits(v), v_collide = dGeomGetCollideBits(v);
+      for (const int i : candidates_) {
+        const dGeomID w = geoms_[static_cast<std::size_t>(i)];
+        if (!dGeomIsEnabled(w)) continue;
+        const dBodyID wb = dGeomGetBody(w);
+        if (wb == vb && wb) continue;
+        if (((dGeomGetCategoryBits(w) & v_collide) || (v_category & dGeomGetCollideBits(w))) == 0) continue;
+        const dReal* a = aabb_[static_cast<std::size_t>(i)].data();  // collideAABBs(world, vehicle)
+        if (a[0] > b[1] || a[1] < b[0] || a[2] > b[3] || a[3] < b[2] || a[4] > b[5] || a[5] < b[4]) continue;
+        callback(data, v, w);  // as dSpaceCollide2's swap_callback passes them
+      }
+    }
+  }
+
+ private:
+  static bool bounded(const std::array<dReal, 6>& b) {
+    return std::isfinite(b[0]) && std::isfinite(b[1]) && std::isfinite(b[2]) && std::isfinite(b[3]);
+  }
+  int cellX(double x) const { return std::clamp(static_cast<int>(std::floor((x - x0_) / kCellM)), 0, nx_ - 1); }
+  int cellY(double y) const { return std::clamp(static_cast<int>(std::floor((y - y0_) / kCellM)), 0, ny_ - 1); }
+
+  std::vector<dGeomID> geoms_;  // the world space's list order
+  std::vector<std::array<dReal, 6>> aabb_;
+  std::vector<int> unbounded_;  // infinite AABBs (the ground plane): candidates everywhere
+  double x0_ = 0.0, y0_ = 0.0;
+  int nx_ = 1, ny_ = 1;
+  std::vector<std::vector<int>> cells_;  // ascending geom indices per cell
+  std::vector<std::uint32_t> seen_;
+  std::uint32_t stamp_ = 0;
+  std::vector<int> candidates_;
+};
+
 constexpr int kMaxContactsPerPair = 8;
 constexpr int kFeedbackPool = 32;
 constexpr const char* kWheelName[2] = {"wheel_right", "wheel_left"};
 
 }  // namespace
+
+const char* StepProfile::name(int stage) {
+  static const char* const names[kStages] = {"forces", "collision", "solver", "contacts", "controller", "lidar"};
+  return stage >= 0 && stage < kStages ? names[stage] : "?";
+}
+
+double StepProfile::totalS() const {
+  double sum = 0.0;
+  for (const double s : seconds) sum += s;
+  return sum;
+}
 
 struct SgvSimulator::Ode {
   dWorldID world = nullptr;
@@ -40,6 +173,7 @@ struct SgvSimulator::Ode {
   dSpaceID vehicle_space = nullptr;
   dJointGroupID contact_group = nullptr;
   std::vector<dGeomID> obstacle_geoms;  // parallel to obstacles_
+  WorldBroadPhase broad_phase;           // over world_space, built once it is complete
   // Vehicle (rebuilt when the load set changes).
   dBodyID chassis = nullptr;
   std::array<double, 3> com_in_vehicle{};  // chassis CoM in the vehicle frame V (ground under P)
@@ -50,6 +184,8 @@ struct SgvSimulator::Ode {
   std::vector<dGeomID> vehicle_geoms;
   // Contact bookkeeping of one step.
   double erp = 0.2, cfm = 1e-5;
+  bool exact_solver = true;  // physics.solver == "step": dWorldStep, else dWorldQuickStep
+  std::array<dMass, 3> masses{};  // chassis, right and left wheel (kineticEnergyJ), set with the bodies
   double wheel_rho = 0.0;
   const PhysicsParams* physics = nullptr;
   bool touching = false;
@@ -151,6 +287,7 @@ SgvSimulator::SgvSimulator(const SgvConfig& sgv, const SimParams& params, const 
   initOdeOnce();
   Ode& o = *ode_;
   o.physics = &params_.physics;
+  o.exact_solver = params_.physics.solver == "step";
   const double h = params_.physics.step_s, k = params_.physics.contact_stiffness_n_per_m,
                c = params_.physics.contact_damping_n_s_per_m;
   o.erp = h * k / (h * k + c);  // spring-damper contact expressed as ODE's ERP/CFM
@@ -185,6 +322,7 @@ SgvSimulator::SgvSimulator(const SgvConfig& sgv, const SimParams& params, const 
     tag(g, Kind::kObstacle);
     o.obstacle_geoms.push_back(g);
   }
+  o.broad_phase.build(o.world_space);
   if (params_.lidar.enabled) {
     lidar_ = std::make_unique<Lidar>(params_.lidar, map_.get(), obstacles_);  // built for section ""
     for (const Obstacle& ob : obstacles_) present_obstacles_.push_back(ob.presentOn(""));
@@ -328,6 +466,8 @@ void SgvSimulator::buildVehicle(const Pose2D& pose, const BodyVelocity& velocity
     o.caster_geoms.push_back(g);
   }
   o.caster_normal_n.assign(v.casters.size(), 0.0);
+  dBodyGetMass(o.chassis, &o.masses[0]);  // as ODE keeps them: fixed until the vehicle is rebuilt
+  for (int k = 0; k < 2; ++k) dBodyGetMass(o.wheel[k], &o.masses[static_cast<std::size_t>(k) + 1]);
 }
 
 void SgvSimulator::reset(const Pose2D& pose) {
@@ -503,6 +643,7 @@ void SgvSimulator::controlTick(double dt) {
 
 void SgvSimulator::step() {
   Ode& o = *ode_;
+  StageClock clock(profile_);
   const double h = params_.physics.step_s;
   // Energy breakdown: the state before the step (kinetic energy, each wheel's centre and spin).
   const bool itemise = breakdown_.itemised;
@@ -545,15 +686,22 @@ void SgvSimulator::step() {
   battery_.draw(last_power_w_.sum() * h);
   addMotorStep(power_model_, applied_torque_, phi, last_power_w_, h, breakdown_);
 
+  clock.lap(StepProfile::kForces);
+
   o.touching = false;
   o.feedback_used = 0;
-  dSpaceCollide2(reinterpret_cast<dGeomID>(o.vehicle_space), reinterpret_cast<dGeomID>(o.world_space), &o, &nearCallback);
+  if (static_cast<std::size_t>(dSpaceGetNumGeoms(o.vehicle_space)) < o.broad_phase.size())
+    o.broad_phase.collide(o.vehicle_space, &o, &nearCallback);
+  else  // (a bare floor) ODE iterates the world's geoms then, and cleans the vehicle space
+    dSpaceCollide2(reinterpret_cast<dGeomID>(o.vehicle_space), reinterpret_cast<dGeomID>(o.world_space), &o, &nearCallback);
+  clock.lap(StepProfile::kCollision);
   dRandSetSeed(ode_seed_);  // ODE's row shuffling uses its global generator: keep ours per simulator
-  if (params_.physics.solver == "step")
+  if (o.exact_solver)
     dWorldStep(o.world, h);
   else
     dWorldQuickStep(o.world, h);
   ode_seed_ = dRandGetSeed();
+  clock.lap(StepProfile::kSolver);
   wheel_normal_n_ = {};
   std::fill(o.caster_normal_n.begin(), o.caster_normal_n.end(), 0.0);
   for (int i = 0; i < o.feedback_used; ++i) {
@@ -601,11 +749,16 @@ void SgvSimulator::step() {
   checkFinite();
   // The controller ticks at the end of its period: the readouts it takes are stamped now, and the
   // efforts they report are the torque held over the period just ended.
+  clock.lap(StepProfile::kContacts);
   if (steps_ % static_cast<std::uint64_t>(control_period_steps_) == 0) controlTick(control_period_steps_ * h);
+  clock.lap(StepProfile::kController);
   if (lidar_ && steps_ % static_cast<std::uint64_t>(lidar_period_steps_) == 0) {
     lidar_->scan(basePose(), time_s_, rng_, scan_);
     ++scan_sequence_;
+    if (profile_) ++profile_->scans;
   }
+  clock.lap(StepProfile::kLidar);
+  if (profile_) ++profile_->steps;
 }
 
 void SgvSimulator::run(double duration_s) {
@@ -615,7 +768,7 @@ void SgvSimulator::run(double duration_s) {
 
 void SgvSimulator::checkFinite() const {
   const Ode& o = *ode_;
-  const auto check = [&](dBodyID body, const std::string& name) {
+  const auto check = [&](dBodyID body, const char* name) {
     const dReal* p = dBodyGetPosition(body);
     const dReal* v = dBodyGetLinearVel(body);
     const dReal* w = dBodyGetAngularVel(body);
@@ -664,9 +817,10 @@ GroundTruth SgvSimulator::groundTruth() const {
 double SgvSimulator::kineticEnergyJ() const {
   const Ode& o = *ode_;
   double sum = 0.0;
-  for (const dBodyID body : {o.chassis, o.wheel[0], o.wheel[1]}) {
-    dMass m;
-    dBodyGetMass(body, &m);  // about the body's CoM, in its own frame
+  const dBodyID bodies[3] = {o.chassis, o.wheel[0], o.wheel[1]};
+  for (int k = 0; k < 3; ++k) {
+    const dBodyID body = bodies[k];
+    const dMass& m = o.masses[static_cast<std::size_t>(k)];  // about the body's CoM, in its own frame
     const dReal* v = dBodyGetLinearVel(body);
     const dReal* w_world = dBodyGetAngularVel(body);
     dVector3 w;

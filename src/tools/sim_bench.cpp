@@ -1,21 +1,32 @@
 // sim_bench: the simulator's two benchmarks (issue 3, checks 14-15), printing what they measure.
 //  1. Speed: the warehouse world headless with the lidar on (and off), driven along its route;
-//     simulated seconds per wall second on one core.
+//     simulated seconds per CPU second of the process (one thread, so one core) and per wall
+//     second, the time of each stage of a step, and the machine it ran on.
 //  2. Energy sanity: the warehouse route at a steady 0.6 m/s with Table 2's load on each section
 //     (no unexpected obstacles: the follower does not avoid them), J per metre beside Table 2.
 // Writes report/sim_bench.json and report/sim_bench.md (--out-dir).
+#include <sched.h>
+#include <time.h>
+
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
+#include <cstring>
+#include <fstream>
 #include <iostream>
+#include <random>
 #include <sstream>
 #include <string>
+#include <thread>
+#include <vector>
 
 #include <yaml-cpp/yaml.h>
 
 #include "energy_dwa_local_planner/common/invalid_input.hpp"
 #include "energy_dwa_local_planner/common/json_writer.hpp"
 #include "energy_dwa_local_planner/common/text_file.hpp"
+#include "energy_dwa_local_planner/sim/lidar.hpp"
 #include "energy_dwa_local_planner/sim/pure_pursuit.hpp"
 #include "energy_dwa_local_planner/sim/sgv_simulator.hpp"
 
@@ -66,52 +77,179 @@ std::vector<SectionRun> driveRoute(SgvSimulator& sim, const Scenario& sc, double
   return out;
 }
 
-double speedRatio(const SgvConfig& sgv, SimParams params, const Scenario& sc, std::shared_ptr<const OccupancyMap> map,
-                  bool lidar, double sim_seconds, double* wall_out) {
+double processCpuS() {
+  timespec ts{};
+  clock_gettime(CLOCK_PROCESS_CPUTIME_ID, &ts);
+  return static_cast<double>(ts.tv_sec) + 1e-9 * static_cast<double>(ts.tv_nsec);
+}
+
+// One speed run: simulated seconds against wall and process CPU seconds (the process is one
+// thread, so CPU time is what one core spent on it whatever else the machine was doing).
+struct SpeedRun {
+  double sim_s = 0, wall_s = 0, cpu_s = 0;
+  double cpuFactor() const { return sim_s / cpu_s; }
+  double wallFactor() const { return sim_s / wall_s; }
+};
+
+SpeedRun speedRun(const SgvConfig& sgv, SimParams params, const Scenario& sc, std::shared_ptr<const OccupancyMap> map,
+                  bool lidar, double sim_seconds, StepProfile* profile = nullptr) {
   params.lidar.enabled = lidar;
   SgvSimulator sim(sgv, params, sgv.vehicle(sc.vehicle), map, sc.obstacles);
   sim.reset(sc.start);
   sim.setSection(sc.sections[0].name);
   sim.setLoads(sc.sections[0].loads);
+  sim.setStepProfile(profile);
   PurePursuit follower(sc.start, sc.sections[0].waypoints, 0.6);
+  const double cpu0 = processCpuS();
   const auto start = std::chrono::steady_clock::now();
   while (sim.time() < sim_seconds) {
     sim.commandVelocity(follower.command(sim.groundTruth().pose));
     sim.run(0.02);
   }
-  const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-  *wall_out = wall;
-  return sim.time() / wall;
+  SpeedRun r;
+  r.wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  r.cpu_s = processCpuS() - cpu0;
+  r.sim_s = sim.time();
+  return r;
+}
+
+// The run of median CPU factor.
+SpeedRun median(std::vector<SpeedRun> runs) {
+  std::sort(runs.begin(), runs.end(), [](const SpeedRun& a, const SpeedRun& b) { return a.cpuFactor() < b.cpuFactor(); });
+  return runs[runs.size() / 2];
+}
+
+// The lidar alone: scans from poses every 0.25 m along the route (each section with its
+// obstacles), with the slice walk that scan() does and with OcTree::castRay (what it replaced),
+// CPU time of each and whether any range differs.
+struct LidarTiming {
+  int scans = 0, differing_scans = 0;
+  double slice_us = 0, octree_us = 0;  // CPU per scan
+};
+
+LidarTiming timeLidar(const LidarParams& params, const Scenario& sc, const OccupancyMap& map) {
+  Lidar lidar(params, &map, sc.obstacles);
+  LidarTiming t;
+  LaserScanData a, b;
+  Pose2D from = sc.start;
+  for (const Section& s : sc.sections) {
+    lidar.setSection(s.name);
+    std::vector<Pose2D> poses;
+    for (const PlanarWaypoint& w : s.waypoints) {
+      const double dx = w.x_m - from.x_m, dy = w.y_m - from.y_m, len = std::hypot(dx, dy);
+      const double yaw = len > 1e-9 ? std::atan2(dy, dx) : from.yaw_rad;
+      for (double d = 0.0; d < len; d += 0.25) poses.push_back({from.x_m + dx * d / len, from.y_m + dy * d / len, yaw});
+      from = {w.x_m, w.y_m, yaw};
+    }
+    std::mt19937_64 rng_a(1), rng_b(1);
+    double c0 = processCpuS();
+    for (const Pose2D& p : poses) lidar.scan(p, 0.0, rng_a, a);
+    double c1 = processCpuS();
+    t.slice_us += 1e6 * (c1 - c0);
+    for (const Pose2D& p : poses) lidar.scanWithOctreeCastRay(p, 0.0, rng_b, b);
+    t.octree_us += 1e6 * (processCpuS() - c1);
+    t.scans += static_cast<int>(poses.size());
+    // The last pose's ranges, and the noise generators' states after all of them.
+    if (std::memcmp(a.ranges.data(), b.ranges.data(), a.ranges.size() * sizeof(float)) != 0 || rng_a() != rng_b())
+      ++t.differing_scans;
+  }
+  t.slice_us /= t.scans;
+  t.octree_us /= t.scans;
+  return t;
+}
+
+// What the figures were measured on.
+struct Machine {
+  std::string cpu_model = "unknown";
+  unsigned logical_cpus = 0;
+  int cpus_allowed = 0;  // this process's affinity mask
+  std::string load_before, load_after;  // /proc/loadavg: 1, 5, 15 min
+  std::string compiler = __VERSION__;
+  bool native_arch = false;  // built with -march=native (EDWA_NATIVE_ARCH)
+};
+
+std::string loadAverage() {
+  std::ifstream f("/proc/loadavg");
+  std::string one, five, fifteen;
+  if (!(f >> one >> five >> fifteen)) return "unknown";
+  return one + " " + five + " " + fifteen;
+}
+
+Machine describeMachine() {
+  Machine m;
+  std::ifstream cpuinfo("/proc/cpuinfo");
+  for (std::string line; std::getline(cpuinfo, line);) {
+    if (line.rfind("model name", 0) != 0) continue;
+    const auto colon = line.find(':');
+    if (colon != std::string::npos) m.cpu_model = line.substr(line.find_first_not_of(" \t", colon + 1));
+    break;
+  }
+  m.logical_cpus = std::thread::hardware_concurrency();
+  cpu_set_t set;
+  CPU_ZERO(&set);
+  if (sched_getaffinity(0, sizeof set, &set) == 0) m.cpus_allowed = CPU_COUNT(&set);
+  m.load_before = loadAverage();
+#if defined(__AVX2__)
+  m.native_arch = true;
+#endif
+  return m;
 }
 
 int run(int argc, char** argv) {
   std::string out_dir = std::string(EDWA_SOURCE_DIR) + "/report";
   double seconds = 60.0;
+  int repeat = 3;
   for (int i = 1; i < argc; ++i) {
     const std::string a = argv[i];
     if (a == "--out-dir" && i + 1 < argc) out_dir = argv[++i];
     else if (a == "--seconds" && i + 1 < argc) seconds = std::atof(argv[++i]);
+    else if (a == "--repeat" && i + 1 < argc) repeat = std::atoi(argv[++i]);
     else if (a == "-h" || a == "--help") {
-      std::cout << "usage: sim_bench [--out-dir DIR] [--seconds S]\n"
+      std::cout << "usage: sim_bench [--out-dir DIR] [--seconds S] [--repeat N]\n"
                    "  --out-dir  where sim_bench.json/.md go (default: the package's report/)\n"
-                   "  --seconds  simulated time of each speed run (default 60)\n";
+                   "  --seconds  simulated time of each speed run (default 60)\n"
+                   "  --repeat   speed runs of each kind, lidar on and off in turn; the median is reported (default 3)\n";
       return 0;
-    } else throw InvalidInput("argument", "'" + a + "'", "--out-dir DIR, --seconds S or --help");
+    } else throw InvalidInput("argument", "'" + a + "'", "--out-dir DIR, --seconds S, --repeat N or --help");
   }
   requirePositive(seconds, "--seconds");
+  if (repeat < 1 || repeat > 100) throw InvalidInput("--repeat", std::to_string(repeat), "1..100");
+  Machine machine = describeMachine();
   const SgvConfig sgv = loadSgvConfig(defaultSgvConfigPath());
   const SimParams params = loadSimParams(defaultSimConfigPath());
   const Scenario sc = loadScenario(scenarioPath("warehouse"), sgv);
   auto map = std::make_shared<const OccupancyMap>(OccupancyMap::load(sc.map_path));
 
-  double wall_on = 0, wall_off = 0;
-  std::printf("speed: warehouse, headless, one core, %.0f s of simulated time each\n", seconds);
-  const double on = speedRatio(sgv, params, sc, map, true, seconds, &wall_on);
-  std::printf("  lidar on  (%d rays at %.0f Hz, %.0f m): %.1f x real time (%.2f s wall)\n", params.lidar.rays,
-              params.lidar.rate_hz, params.lidar.range_max_m, on, wall_on);
-  const double off = speedRatio(sgv, params, sc, map, false, seconds, &wall_off);
-  std::printf("  lidar off: %.1f x real time (%.2f s wall); target >= 50 x with the lidar on: %s\n", off, wall_off,
-              on >= 50.0 ? "met" : "NOT met");
+  std::printf("speed: warehouse, headless, one thread, %.0f s of simulated time each, %d runs each\n", seconds, repeat);
+  std::printf("  machine: %s, %u logical CPUs (%d allowed), load average %s\n", machine.cpu_model.c_str(),
+              machine.logical_cpus, machine.cpus_allowed, machine.load_before.c_str());
+  std::vector<SpeedRun> runs_on, runs_off;
+  for (int k = 0; k < repeat; ++k) {  // in turn, so both kinds see the same machine load
+    runs_on.push_back(speedRun(sgv, params, sc, map, true, seconds));
+    runs_off.push_back(speedRun(sgv, params, sc, map, false, seconds));
+  }
+  const SpeedRun on = median(runs_on), off = median(runs_off);
+  std::printf("  lidar on  (%d rays at %.0f Hz, %.0f m): %.1f x real time per CPU second (%.1f x per wall second)\n",
+              params.lidar.rays, params.lidar.rate_hz, params.lidar.range_max_m, on.cpuFactor(), on.wallFactor());
+  std::printf("  lidar off: %.1f x real time per CPU second (%.1f x per wall second)\n", off.cpuFactor(), off.wallFactor());
+  std::printf("  target >= 200 x with the lidar on, on one core: %s\n", on.cpuFactor() >= 200.0 ? "met" : "NOT met");
+  // Where the time goes: one more lidar-on run with the stage clocks on (their own cost included).
+  StepProfile profile;
+  const SpeedRun timed = speedRun(sgv, params, sc, map, true, seconds, &profile);
+  const double per_step_us = 1e6 * timed.cpu_s / static_cast<double>(profile.steps);
+  std::printf("  stages (lidar on, %.2f us CPU per 1 ms step with the clocks, %.1f x):\n", per_step_us, timed.cpuFactor());
+  const double outside_s = timed.wall_s - profile.totalS();  // the follower, the loop, sim.run()
+  for (int k = 0; k < StepProfile::kStages; ++k)
+    std::printf("    %-10s %5.1f %%  %6.2f us per step\n", StepProfile::name(k), 100.0 * profile.seconds[k] / timed.wall_s,
+                1e6 * profile.seconds[k] / static_cast<double>(profile.steps));
+  std::printf("    %-10s %5.1f %%  %6.2f us per step\n", "outside", 100.0 * outside_s / timed.wall_s,
+              1e6 * outside_s / static_cast<double>(profile.steps));
+  const LidarTiming lidar_timing = timeLidar(params.lidar, sc, *map);
+  std::printf("  lidar alone: %.1f us CPU per scan with the slice walk, %.1f us with OcTree::castRay (%.1f x), %d scans, "
+              "%d sections differing\n",
+              lidar_timing.slice_us, lidar_timing.octree_us, lidar_timing.octree_us / lidar_timing.slice_us,
+              lidar_timing.scans, lidar_timing.differing_scans);
+  machine.load_after = loadAverage();
 
   SimParams quiet = params;
   quiet.lidar.enabled = false;
@@ -120,21 +258,109 @@ int run(int argc, char** argv) {
   const YAML::Node table2 = YAML::LoadFile(std::string(EDWA_SOURCE_DIR) + "/reference/paper_tables.json")["table2_simulation_mission"]["rows"];
   std::ostringstream md;
   JsonWriter js;
-  md << "# Simulator benchmark (`sim_bench`)\n\n"
-     << "Speed, warehouse world headless on one core: **" << std::fixed;
+  md << "# Simulator benchmark (`sim_bench`)\n\n" << std::fixed;
   md.precision(1);
-  md << on << "× real time with the lidar on** (" << params.lidar.rays << " rays, " << params.lidar.rate_hz << " Hz, "
-     << params.lidar.range_max_m << " m), " << off << "× with it off (target ≥ 50× with the lidar on).\n\n"
+  md << "Speed, warehouse world headless, one thread: **" << on.cpuFactor() << "× real time with the lidar on** ("
+     << params.lidar.rays << " rays, " << params.lidar.rate_hz << " Hz, " << params.lidar.range_max_m << " m), "
+     << off.cpuFactor() << "× with it off, simulated seconds per second of the process's CPU time (target ≥ 200× with "
+     << "the lidar on, issue 15: " << (on.cpuFactor() >= 200.0 ? "met" : "NOT met") << "). Per wall second, on a machine "
+     << "shared with other work: " << on.wallFactor() << "× and " << off.wallFactor() << "×. Median of " << repeat
+     << " runs of " << seconds << " s each, the pure-pursuit follower on section a at 0.6 m/s, 1 ms physics steps "
+     << "(`dWorldStep`), the 50 Hz controller and the 10 Hz lidar.\n\n"
+     << "| run | simulated s | CPU s | wall s | × real time (CPU) | × real time (wall) |\n|---|---|---|---|---|---|\n";
+  for (int k = 0; k < repeat; ++k)
+    for (const auto* r : {&runs_on[static_cast<std::size_t>(k)], &runs_off[static_cast<std::size_t>(k)]}) {
+      md.precision(1);
+      md << "| " << (r == &runs_on[static_cast<std::size_t>(k)] ? "lidar on " : "lidar off ") << k + 1 << " | " << r->sim_s
+         << " | ";
+      md.precision(3);
+      md << r->cpu_s << " | " << r->wall_s << " | ";
+      md.precision(1);
+      md << r->cpuFactor() << " | " << r->wallFactor() << " |\n";
+    }
+  md.precision(2);
+  md << "\nWhere the time goes (one more lidar-on run with stage clocks around each part of `SgvSimulator::step`, "
+     << "steady clock, their own cost included: " << per_step_us << " µs of CPU per 1 ms step, ";
+  md.precision(1);
+  md << timed.cpuFactor() << "×):\n\n| stage | what | share | µs per step |\n|---|---|---|---|\n";
+  const char* const what[StepProfile::kStages + 1] = {
+      "motor torques, drivetrain friction, caster drag, power and energy accounting",
+      "contact generation: the vehicle's geoms against the ground, walls and obstacles (`nearCallback`)",
+      "ODE `dWorldStep`: the constraint rows of two hinges and the contacts, LCP (Dantzig) and integration",
+      "contact forces read back, wheel loads, energy breakdown, kinetic energy, collision bookkeeping, finiteness",
+      "the 50 Hz velocity controller and sensor readouts (every 20th step)",
+      "the lidar scan (every 100th step, 181 rays)",
+      "outside `step()`: the follower, the bench loop, `run()`"};
+  for (int k = 0; k <= StepProfile::kStages; ++k) {
+    const double sec = k < StepProfile::kStages ? profile.seconds[static_cast<std::size_t>(k)] : outside_s;
+    md.precision(1);
+    md << "| " << (k < StepProfile::kStages ? StepProfile::name(k) : "outside") << " | " << what[k] << " | "
+       << 100.0 * sec / timed.wall_s << " % | ";
+    md.precision(2);
+    md << 1e6 * sec / static_cast<double>(profile.steps) << " |\n";
+  }
+  md.precision(2);
+  md << "\nThe lidar alone, " << lidar_timing.scans << " scans from poses every 0.25 m along the route: "
+     << lidar_timing.slice_us << " µs of CPU per scan of " << params.lidar.rays << " rays with the walk over the octree's "
+     << "flat slice that `Lidar::scan` does, " << lidar_timing.octree_us << " µs with OctoMap's `OcTree::castRay` (what it "
+     << "replaced; ";
+  md.precision(1);
+  md << lidar_timing.octree_us / lidar_timing.slice_us << "× slower), "
+     << (lidar_timing.differing_scans == 0 ? "the same ranges" : "RANGES DIFFERING") << " (`test_lidar` compares "
+     << "them bit for bit on every world).\n\n"
+     << "Machine: " << machine.cpu_model << ", " << machine.logical_cpus << " logical CPUs (" << machine.cpus_allowed
+     << " allowed to this process), load average " << machine.load_before << " before and " << machine.load_after
+     << " after (1, 5, 15 min); " << machine.compiler << (machine.native_arch ? ", -march=native" : ", portable build")
+     << ".\n\n"
      << "Energy at a steady 0.6 m/s along the warehouse route with Table 2's load on each section (pure pursuit, "
         "no unexpected obstacles), `dc_motor` power model:\n\n"
      << "| section | mass kg | distance m | time s | energy J | J/m | paper E0 J/m | collisions |\n|---|---|---|---|---|---|---|---|\n";
+  const auto speedJson = [&](const SpeedRun& r) {
+    js.beginObject()
+        .field("sim_s", r.sim_s)
+        .field("cpu_s", r.cpu_s)
+        .field("wall_s", r.wall_s)
+        .field("x_real_time_cpu", r.cpuFactor())
+        .field("x_real_time_wall", r.wallFactor())
+        .endObject();
+  };
   js.beginObject()
+      .key("machine")
+      .beginObject()
+      .field("cpu_model", machine.cpu_model)
+      .field("logical_cpus", static_cast<int>(machine.logical_cpus))
+      .field("cpus_allowed", machine.cpus_allowed)
+      .field("load_average_before", machine.load_before)
+      .field("load_average_after", machine.load_after)
+      .field("compiler", machine.compiler)
+      .field("native_arch", machine.native_arch)
+      .endObject()
       .key("speed")
       .beginObject()
-      .field("lidar_on_x_real_time", on)
-      .field("lidar_off_x_real_time", off)
+      .field("lidar_on_x_real_time", on.cpuFactor())
+      .field("lidar_off_x_real_time", off.cpuFactor())
+      .field("lidar_on_x_real_time_wall", on.wallFactor())
+      .field("lidar_off_x_real_time_wall", off.wallFactor())
+      .field("basis", "simulated s per CPU s of the process (one thread); the _wall figures per wall s")
+      .field("target_x_real_time", 200.0)
       .field("sim_seconds", seconds)
+      .field("repeat", repeat)
       .field("rays", params.lidar.rays)
+      .key("runs_lidar_on")
+      .beginArray();
+  for (const SpeedRun& r : runs_on) speedJson(r);
+  js.endArray().key("runs_lidar_off").beginArray();
+  for (const SpeedRun& r : runs_off) speedJson(r);
+  js.endArray()
+      .key("stages_lidar_on")
+      .beginObject()
+      .field("cpu_us_per_step", per_step_us)
+      .field("steps", profile.steps)
+      .field("scans", profile.scans);
+  for (int k = 0; k < StepProfile::kStages; ++k)
+    js.field(std::string(StepProfile::name(k)) + "_us_per_step", 1e6 * profile.seconds[static_cast<std::size_t>(k)] / static_cast<double>(profile.steps));
+  js.field("outside_us_per_step", 1e6 * outside_s / static_cast<double>(profile.steps))
+      .endObject()
       .endObject()
       .key("route_0_6_mps")
       .beginArray();

@@ -12,6 +12,7 @@
 // Non-finite state is detected after every step and throws SimulationDiverged naming the body.
 #pragma once
 
+#include <array>
 #include <cstdint>
 #include <memory>
 #include <random>
@@ -81,6 +82,17 @@ struct CollisionReadout {
   double last_x_m = 0.0, last_y_m = 0.0;
 };
 
+// Where step() spends its time (sim_bench): steady-clock seconds per stage, summed over the steps
+// taken while a profile is attached (SgvSimulator::setStepProfile). Costs two clock reads a stage.
+struct StepProfile {
+  enum Stage : int { kForces, kCollision, kSolver, kContacts, kController, kLidar, kStages };
+  std::array<double, kStages> seconds{};
+  std::uint64_t steps = 0;
+  std::uint64_t scans = 0;
+  static const char* name(int stage);  // "forces", "collision", ...
+  double totalS() const;
+};
+
 class SgvSimulator {
  public:
   // `map` may be null (flat open ground). Throws InvalidInput for bad parameters.
@@ -147,6 +159,8 @@ class SgvSimulator {
   const char* controllerName() const { return controller_->name(); }
   // Ignored (non-finite) commands so far, for throttled warnings.
   std::uint64_t ignoredCommands() const { return ignored_commands_; }
+  // Times every later step() by stage into `profile` (not owned; null: stop timing).
+  void setStepProfile(StepProfile* profile) { profile_ = profile; }
 
  struct Ode;  // ODE handles, defined in the .cpp so no ODE header leaks into users
 
@@ -204,6 +218,7 @@ class SgvSimulator {
   LaserScanData scan_;
   std::uint64_t scan_sequence_ = 0;
   std::uint64_t ignored_commands_ = 0;
+  StepProfile* profile_ = nullptr;
 };
 
 }  // namespace edwa
