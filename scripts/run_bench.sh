@@ -1,6 +1,7 @@
 #!/usr/bin/env bash
 # Every benchmark of the project (make bench), each printing its figures and refreshing report/:
-#   sim_bench        simulator speed and route energy            report/sim_bench.{json,md}
+#   sim_bench        simulator speed (CPU and wall), its stages,  report/sim_bench.{json,md}
+#                    the machine, and route energy
 #   estimator_bench  load estimation accuracy (LS and MLP)       report/estimator.{json,md}
 #   planner_bench    planning cycle time over the mission        report/planner_bench.{json,md}
 #   energy_floor     the least energy and time of every section report/floor_<world>.{json,md} + paths figure

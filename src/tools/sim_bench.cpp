@@ -113,11 +113,13 @@ SpeedRun speedRun(const SgvConfig& sgv, SimParams params, const Scenario& sc, st
   return r;
 }
 
-// The run of median CPU factor.
-SpeedRun median(std::vector<SpeedRun> runs) {
+// The run of median CPU factor, and the best (the least disturbed by other work on the machine).
+std::vector<SpeedRun> byCpuFactor(std::vector<SpeedRun> runs) {
   std::sort(runs.begin(), runs.end(), [](const SpeedRun& a, const SpeedRun& b) { return a.cpuFactor() < b.cpuFactor(); });
-  return runs[runs.size() / 2];
+  return runs;
 }
+SpeedRun median(const std::vector<SpeedRun>& runs) { return byCpuFactor(runs)[runs.size() / 2]; }
+SpeedRun best(const std::vector<SpeedRun>& runs) { return byCpuFactor(runs).back(); }
 
 // The lidar alone: scans from poses every 0.25 m along the route (each section with its
 // obstacles), with the slice walk that scan() does and with OcTree::castRay (what it replaced),
@@ -164,7 +166,7 @@ struct Machine {
   unsigned logical_cpus = 0;
   int cpus_allowed = 0;  // this process's affinity mask
   std::string load_before, load_after;  // /proc/loadavg: 1, 5, 15 min
-  std::string compiler = __VERSION__;
+  std::string compiler = std::string("GCC ") + __VERSION__;
   bool native_arch = false;  // built with -march=native (EDWA_NATIVE_ARCH)
 };
 
@@ -198,7 +200,7 @@ Machine describeMachine() {
 int run(int argc, char** argv) {
   std::string out_dir = std::string(EDWA_SOURCE_DIR) + "/report";
   double seconds = 60.0;
-  int repeat = 3;
+  int repeat = 5;
   for (int i = 1; i < argc; ++i) {
     const std::string a = argv[i];
     if (a == "--out-dir" && i + 1 < argc) out_dir = argv[++i];
@@ -208,7 +210,7 @@ int run(int argc, char** argv) {
       std::cout << "usage: sim_bench [--out-dir DIR] [--seconds S] [--repeat N]\n"
                    "  --out-dir  where sim_bench.json/.md go (default: the package's report/)\n"
                    "  --seconds  simulated time of each speed run (default 60)\n"
-                   "  --repeat   speed runs of each kind, lidar on and off in turn; the median is reported (default 3)\n";
+                   "  --repeat   speed runs of each kind, lidar on and off in turn; the median is reported (default 5)\n";
       return 0;
     } else throw InvalidInput("argument", "'" + a + "'", "--out-dir DIR, --seconds S, --repeat N or --help");
   }
@@ -228,22 +230,27 @@ int run(int argc, char** argv) {
     runs_on.push_back(speedRun(sgv, params, sc, map, true, seconds));
     runs_off.push_back(speedRun(sgv, params, sc, map, false, seconds));
   }
-  const SpeedRun on = median(runs_on), off = median(runs_off);
+  const SpeedRun on = median(runs_on), off = median(runs_off), on_best = best(runs_on), off_best = best(runs_off);
   std::printf("  lidar on  (%d rays at %.0f Hz, %.0f m): %.1f x real time per CPU second (%.1f x per wall second)\n",
               params.lidar.rays, params.lidar.rate_hz, params.lidar.range_max_m, on.cpuFactor(), on.wallFactor());
   std::printf("  lidar off: %.1f x real time per CPU second (%.1f x per wall second)\n", off.cpuFactor(), off.wallFactor());
+  std::printf("  best of %d: %.1f x with the lidar on, %.1f x off (per CPU second)\n", repeat, on_best.cpuFactor(), off_best.cpuFactor());
   std::printf("  target >= 200 x with the lidar on, on one core: %s\n", on.cpuFactor() >= 200.0 ? "met" : "NOT met");
   // Where the time goes: one more lidar-on run with the stage clocks on (their own cost included).
   StepProfile profile;
   const SpeedRun timed = speedRun(sgv, params, sc, map, true, seconds, &profile);
   const double per_step_us = 1e6 * timed.cpu_s / static_cast<double>(profile.steps);
-  std::printf("  stages (lidar on, %.2f us CPU per 1 ms step with the clocks, %.1f x):\n", per_step_us, timed.cpuFactor());
-  const double outside_s = timed.wall_s - profile.totalS();  // the follower, the loop, sim.run()
+  // Shares of the run's wall time by the stage clocks (steady clock: a preemption lands in a
+  // stage in proportion to its length), and the CPU time of a step split by those shares.
+  std::array<double, StepProfile::kStages + 1> share{};
   for (int k = 0; k < StepProfile::kStages; ++k)
-    std::printf("    %-10s %5.1f %%  %6.2f us per step\n", StepProfile::name(k), 100.0 * profile.seconds[k] / timed.wall_s,
-                1e6 * profile.seconds[k] / static_cast<double>(profile.steps));
-  std::printf("    %-10s %5.1f %%  %6.2f us per step\n", "outside", 100.0 * outside_s / timed.wall_s,
-              1e6 * outside_s / static_cast<double>(profile.steps));
+    share[static_cast<std::size_t>(k)] = profile.seconds[static_cast<std::size_t>(k)] / timed.wall_s;
+  share[StepProfile::kStages] = 1.0 - profile.totalS() / timed.wall_s;  // outside step(): the follower, the loop
+  const auto stageName = [](int k) { return k < StepProfile::kStages ? StepProfile::name(k) : "outside"; };
+  std::printf("  stages (lidar on, %.2f us CPU per 1 ms step with the clocks, %.1f x):\n", per_step_us, timed.cpuFactor());
+  for (int k = 0; k <= StepProfile::kStages; ++k)
+    std::printf("    %-10s %5.1f %%  %6.2f us CPU per step\n", stageName(k), 100.0 * share[static_cast<std::size_t>(k)],
+                share[static_cast<std::size_t>(k)] * per_step_us);
   const LidarTiming lidar_timing = timeLidar(params.lidar, sc, *map);
   std::printf("  lidar alone: %.1f us CPU per scan with the slice walk, %.1f us with OcTree::castRay (%.1f x), %d scans, "
               "%d sections differing\n",
@@ -265,7 +272,8 @@ int run(int argc, char** argv) {
      << off.cpuFactor() << "× with it off, simulated seconds per second of the process's CPU time (target ≥ 200× with "
      << "the lidar on, issue 15: " << (on.cpuFactor() >= 200.0 ? "met" : "NOT met") << "). Per wall second, on a machine "
      << "shared with other work: " << on.wallFactor() << "× and " << off.wallFactor() << "×. Median of " << repeat
-     << " runs of " << seconds << " s each, the pure-pursuit follower on section a at 0.6 m/s, 1 ms physics steps "
+     << " runs of " << seconds << " s each (best: " << on_best.cpuFactor() << "× and " << off_best.cpuFactor()
+     << "×), the pure-pursuit follower on section a at 0.6 m/s, 1 ms physics steps "
      << "(`dWorldStep`), the 50 Hz controller and the 10 Hz lidar.\n\n"
      << "| run | simulated s | CPU s | wall s | × real time (CPU) | × real time (wall) |\n|---|---|---|---|---|---|\n";
   for (int k = 0; k < repeat; ++k)
@@ -282,7 +290,8 @@ int run(int argc, char** argv) {
   md << "\nWhere the time goes (one more lidar-on run with stage clocks around each part of `SgvSimulator::step`, "
      << "steady clock, their own cost included: " << per_step_us << " µs of CPU per 1 ms step, ";
   md.precision(1);
-  md << timed.cpuFactor() << "×):\n\n| stage | what | share | µs per step |\n|---|---|---|---|\n";
+  md << timed.cpuFactor() << "×; a stage's µs are its share of that):\n\n| stage | what | share | µs of CPU per step |\n"
+     << "|---|---|---|---|\n";
   const char* const what[StepProfile::kStages + 1] = {
       "motor torques, drivetrain friction, caster drag, power and energy accounting",
       "contact generation: the vehicle's geoms against the ground, walls and obstacles (`nearCallback`)",
@@ -292,14 +301,18 @@ int run(int argc, char** argv) {
       "the lidar scan (every 100th step, 181 rays)",
       "outside `step()`: the follower, the bench loop, `run()`"};
   for (int k = 0; k <= StepProfile::kStages; ++k) {
-    const double sec = k < StepProfile::kStages ? profile.seconds[static_cast<std::size_t>(k)] : outside_s;
     md.precision(1);
-    md << "| " << (k < StepProfile::kStages ? StepProfile::name(k) : "outside") << " | " << what[k] << " | "
-       << 100.0 * sec / timed.wall_s << " % | ";
+    md << "| " << stageName(k) << " | " << what[k] << " | " << 100.0 * share[static_cast<std::size_t>(k)] << " % | ";
     md.precision(2);
-    md << 1e6 * sec / static_cast<double>(profile.steps) << " |\n";
+    md << share[static_cast<std::size_t>(k)] * per_step_us << " |\n";
   }
+  const double solver_us = share[StepProfile::kSolver] * per_step_us;
   md.precision(2);
+  md << "\nODE's `dWorldStep` alone, " << solver_us << " µs a step, caps the speed at ";
+  md.precision(0);
+  md << 1000.0 / solver_us << "× real time whatever the rest costs: the exact LCP of two hinges (5 rows each) and six "
+     << "ground contacts (two wheels with normal, two friction and three rolling rows, two of those with zero bounds; four "
+     << "frictionless casters with one), 26 rows, factorised and pivoted every 1 ms step.\n";  md.precision(2);
   md << "\nThe lidar alone, " << lidar_timing.scans << " scans from poses every 0.25 m along the route: "
      << lidar_timing.slice_us << " µs of CPU per scan of " << params.lidar.rays << " rays with the walk over the octree's "
      << "flat slice that `Lidar::scan` does, " << lidar_timing.octree_us << " µs with OctoMap's `OcTree::castRay` (what it "
@@ -341,6 +354,8 @@ int run(int argc, char** argv) {
       .field("lidar_off_x_real_time", off.cpuFactor())
       .field("lidar_on_x_real_time_wall", on.wallFactor())
       .field("lidar_off_x_real_time_wall", off.wallFactor())
+      .field("lidar_on_x_real_time_best", on_best.cpuFactor())
+      .field("lidar_off_x_real_time_best", off_best.cpuFactor())
       .field("basis", "simulated s per CPU s of the process (one thread); the _wall figures per wall s")
       .field("target_x_real_time", 200.0)
       .field("sim_seconds", seconds)
@@ -357,9 +372,17 @@ int run(int argc, char** argv) {
       .field("cpu_us_per_step", per_step_us)
       .field("steps", profile.steps)
       .field("scans", profile.scans);
-  for (int k = 0; k < StepProfile::kStages; ++k)
-    js.field(std::string(StepProfile::name(k)) + "_us_per_step", 1e6 * profile.seconds[static_cast<std::size_t>(k)] / static_cast<double>(profile.steps));
-  js.field("outside_us_per_step", 1e6 * outside_s / static_cast<double>(profile.steps))
+  for (int k = 0; k <= StepProfile::kStages; ++k) {
+    js.field(std::string(stageName(k)) + "_share", share[static_cast<std::size_t>(k)]);
+    js.field(std::string(stageName(k)) + "_cpu_us_per_step", share[static_cast<std::size_t>(k)] * per_step_us);
+  }
+  js.endObject()
+      .key("lidar_alone")
+      .beginObject()
+      .field("scans", lidar_timing.scans)
+      .field("slice_walk_cpu_us_per_scan", lidar_timing.slice_us)
+      .field("octree_castray_cpu_us_per_scan", lidar_timing.octree_us)
+      .field("sections_differing", lidar_timing.differing_scans)
       .endObject()
       .endObject()
       .key("route_0_6_mps")
