@@ -49,8 +49,9 @@ class StageClock {
 
 // The broad phase of dSpaceCollide2(vehicle_space, world_space), done with an index. ODE 0.16's
 // dxHashSpace::collide2 does not use its hash: it tests every geom of the world (each merged
-// rectangle of map cells) against each vehicle geom, about 1 us a step on the warehouse. This
-// grid over the world's static AABBs finds the few that can overlap and calls the near callback
+// rectangle of map cells) against each vehicle geom, a cost that grows with the map (a fifth of
+// the collision stage on the warehouse, sim_bench). This grid over the world's static AABBs
+// finds the few that can overlap and calls the near callback
 // for exactly the pairs ODE would, in ODE's order (vehicle geoms in their space's list order,
 // world geoms in theirs) and after the same tests (enabled, body, category and collide bits,
 // AABB overlap), so the contacts, their order and everything after them are unchanged.
@@ -690,7 +691,7 @@ void SgvSimulator::step() {
 
   o.touching = false;
   o.feedback_used = 0;
-  if (static_cast<std::size_t>(dSpaceGetNumGeoms(o.vehicle_space)) < o.broad_phase.size())
+  if (indexed_broad_phase_ && static_cast<std::size_t>(dSpaceGetNumGeoms(o.vehicle_space)) < o.broad_phase.size())
     o.broad_phase.collide(o.vehicle_space, &o, &nearCallback);
   else  // (a bare floor) ODE iterates the world's geoms then, and cleans the vehicle space
     dSpaceCollide2(reinterpret_cast<dGeomID>(o.vehicle_space), reinterpret_cast<dGeomID>(o.world_space), &o, &nearCallback);

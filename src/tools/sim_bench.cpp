@@ -92,13 +92,14 @@ struct SpeedRun {
 };
 
 SpeedRun speedRun(const SgvConfig& sgv, SimParams params, const Scenario& sc, std::shared_ptr<const OccupancyMap> map,
-                  bool lidar, double sim_seconds, StepProfile* profile = nullptr) {
+                  bool lidar, double sim_seconds, StepProfile* profile = nullptr, bool indexed_broad_phase = true) {
   params.lidar.enabled = lidar;
   SgvSimulator sim(sgv, params, sgv.vehicle(sc.vehicle), map, sc.obstacles);
   sim.reset(sc.start);
   sim.setSection(sc.sections[0].name);
   sim.setLoads(sc.sections[0].loads);
   sim.setStepProfile(profile);
+  sim.setIndexedBroadPhase(indexed_broad_phase);
   PurePursuit follower(sc.start, sc.sections[0].waypoints, 0.6);
   const double cpu0 = processCpuS();
   const auto start = std::chrono::steady_clock::now();
@@ -239,6 +240,12 @@ int run(int argc, char** argv) {
   // Where the time goes: one more lidar-on run with the stage clocks on (their own cost included).
   StepProfile profile;
   const SpeedRun timed = speedRun(sgv, params, sc, map, true, seconds, &profile);
+  // The same with ODE's own broad phase (dSpaceCollide2 over every map box): what the grid saves.
+  StepProfile ode_profile;
+  const SpeedRun ode_timed = speedRun(sgv, params, sc, map, true, seconds, &ode_profile, false);
+  const double collision_us = 1e6 * timed.cpu_s * profile.seconds[StepProfile::kCollision] / timed.wall_s / static_cast<double>(profile.steps);
+  const double ode_collision_us =
+      1e6 * ode_timed.cpu_s * ode_profile.seconds[StepProfile::kCollision] / ode_timed.wall_s / static_cast<double>(ode_profile.steps);
   const double per_step_us = 1e6 * timed.cpu_s / static_cast<double>(profile.steps);
   // Shares of the run's wall time by the stage clocks (steady clock: a preemption lands in a
   // stage in proportion to its length), and the CPU time of a step split by those shares.
@@ -251,6 +258,8 @@ int run(int argc, char** argv) {
   for (int k = 0; k <= StepProfile::kStages; ++k)
     std::printf("    %-10s %5.1f %%  %6.2f us CPU per step\n", stageName(k), 100.0 * share[static_cast<std::size_t>(k)],
                 share[static_cast<std::size_t>(k)] * per_step_us);
+  std::printf("  collision: %.2f us CPU per step with the grid broad phase, %.2f us with dSpaceCollide2 over every box\n",
+              collision_us, ode_collision_us);
   const LidarTiming lidar_timing = timeLidar(params.lidar, sc, *map);
   std::printf("  lidar alone: %.1f us CPU per scan with the slice walk, %.1f us with OcTree::castRay (%.1f x), %d scans, "
               "%d sections differing\n",
@@ -308,6 +317,9 @@ int run(int argc, char** argv) {
   }
   const double solver_us = share[StepProfile::kSolver] * per_step_us;
   md.precision(2);
+  md << "\nThe collision stage takes " << collision_us << " µs of CPU a step with the grid over the world's boxes, "
+     << ode_collision_us << " µs with ODE's `dSpaceCollide2` over every one of them (the same contacts in the same "
+     << "order: `Simulator.IndexedBroadPhaseGivesOdesContactsBitForBit`).\n";
   md << "\nODE's `dWorldStep` alone, " << solver_us << " µs a step, caps the speed at ";
   md.precision(0);
   md << 1000.0 / solver_us << "× real time whatever the rest costs: the exact LCP of two hinges (5 rows each) and six "
@@ -383,6 +395,11 @@ int run(int argc, char** argv) {
       .field("slice_walk_cpu_us_per_scan", lidar_timing.slice_us)
       .field("octree_castray_cpu_us_per_scan", lidar_timing.octree_us)
       .field("sections_differing", lidar_timing.differing_scans)
+      .endObject()
+      .key("broad_phase")
+      .beginObject()
+      .field("grid_collision_cpu_us_per_step", collision_us)
+      .field("ode_dspacecollide2_collision_cpu_us_per_step", ode_collision_us)
       .endObject()
       .endObject()
       .key("route_0_6_mps")

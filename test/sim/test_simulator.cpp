@@ -294,6 +294,47 @@ TEST(Simulator, DrivingIntoAWallCountsOneCollision) {
   EXPECT_GT(sim.groundTruth().pose.x_m, box.x_m);
 }
 
+// The grid broad phase against ODE's dSpaceCollide2 (issue 15): runs that scrape along walls,
+// push into obstacles and into the warehouse's corner (the body against two wall boxes at once)
+// give the same bits either way.
+TEST(Simulator, IndexedBroadPhaseGivesOdesContactsBitForBit) {
+  struct World { const char* name; BodyVelocity command; double seconds; bool corner; };
+  for (const World w : {World{"obstacle", {0.8, 0.0}, 12.0, false}, World{"obstacle", {0.6, 0.5}, 15.0, false},
+                        World{"warehouse", {0.9, -0.35}, 20.0, false}, World{"corridor", {0.7, 0.25}, 20.0, false},
+                        World{"warehouse", {0.5, 0.05}, 8.0, true}}) {
+    const Scenario sc = loadScenario(scenarioPath(w.name), cfg());
+    auto map = std::make_shared<const OccupancyMap>(OccupancyMap::load(sc.map_path));
+    const auto run = [&](bool indexed) {
+      auto sim = std::make_unique<SgvSimulator>(cfg(), params(), cfg().vehicle(sc.vehicle), map, sc.obstacles);
+      sim->setIndexedBroadPhase(indexed);
+      // (the corner: the hall's walls are 0.25 m thick, the body faces (0.25, 0.25) m)
+      sim->reset(w.corner ? Pose2D{1.6, 1.6, -0.75 * M_PI} : sc.start);
+      sim->setSection(sc.sections[0].name);
+      sim->setLoads(sc.sections[0].loads);
+      std::vector<double> trace;
+      for (int k = 0; k < static_cast<int>(w.seconds * 1000); ++k) {
+        if (k % 50 == 0) sim->commandVelocity(w.command);
+        sim->step();
+        if (k % 100 == 0) {
+          const GroundTruth g = sim->groundTruth();
+          for (const double x : {g.pose.x_m, g.pose.y_m, g.pose.yaw_rad, g.velocity.v_mps, g.velocity.omega_rps,
+                                 sim->wheelNormalForce().right, sim->wheelNormalForce().left, sim->power().total_energy_j})
+            trace.push_back(x);
+        }
+      }
+      return std::make_pair(trace, sim->collisions().events);
+    };
+    const auto [indexed, indexed_events] = run(true);
+    const auto [ode, ode_events] = run(false);
+    std::cout << "  " << w.name << ", (" << w.command.v_mps << ", " << w.command.omega_rps << "): " << ode_events
+              << " collision(s)\n";
+    EXPECT_GE(ode_events, 1) << w.name;  // it did meet something
+    EXPECT_EQ(indexed_events, ode_events) << w.name;
+    ASSERT_EQ(indexed.size(), ode.size());
+    EXPECT_EQ(0, std::memcmp(indexed.data(), ode.data(), indexed.size() * sizeof(double))) << w.name;
+  }
+}
+
 TEST(Simulator, TheBodyNotTheWheelsMeetsObstacles) {
   // Passing the box 5 cm off the body's side: the wheel's contact sphere (radius r at b = W/2)
   // would reach 5 cm into the box; only the body box, the planners' footprint, may touch it.

@@ -161,6 +161,10 @@ class SgvSimulator {
   std::uint64_t ignoredCommands() const { return ignored_commands_; }
   // Times every later step() by stage into `profile` (not owned; null: stop timing).
   void setStepProfile(StepProfile* profile) { profile_ = profile; }
+  // The vehicle's contacts found through the grid over the world's boxes (true, the default) or
+  // by ODE's dSpaceCollide2 over every one of them: the same contacts in the same order (tested
+  // bit for bit), the grid cheaper. For that test and sim_bench.
+  void setIndexedBroadPhase(bool indexed) { indexed_broad_phase_ = indexed; }
 
  struct Ode;  // ODE handles, defined in the .cpp so no ODE header leaks into users
 
@@ -219,6 +223,7 @@ class SgvSimulator {
   std::uint64_t scan_sequence_ = 0;
   std::uint64_t ignored_commands_ = 0;
   StepProfile* profile_ = nullptr;
+  bool indexed_broad_phase_ = true;
 };
 
 }  // namespace edwa
