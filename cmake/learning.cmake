@@ -40,6 +40,7 @@ target_link_libraries(make_dataset edwa_learning)
 
 add_executable(mlp_bench src/tools/mlp_bench.cpp)
 target_link_libraries(mlp_bench edwa_core)
+target_compile_definitions(mlp_bench PRIVATE EDWA_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 
 # Tests (gtest, no ROS master).
 edwa_core_gtest(test_mlp_model test/learning/test_mlp_model.cpp)

@@ -4,6 +4,7 @@
 #include <cstdlib>
 #include <stdexcept>
 #include <string>
+#include <utility>
 
 #include "energy_dwa_local_planner/common/invalid_input.hpp"
 #include "mlp_kernel.hpp"
@@ -63,6 +64,19 @@ double mlpKernelMultiplyAddRate(MlpKernel k, long iterations) {
   }
 }
 
+double mlpKernelTanhRate(MlpKernel k, long iterations) {
+  const std::vector<MlpKernel> kernels = availableMlpKernels();
+  if (std::find(kernels.begin(), kernels.end(), k) == kernels.end())
+    throw InvalidInput("MLP kernel", toString(k), "one this CPU runs");
+  switch (k) {
+#ifdef EDWA_MLP_KERNEL_X86
+    case MlpKernel::kAvx2: return mlp_kernel::tanhRateAvx2(iterations);
+    case MlpKernel::kAvx512: return mlp_kernel::tanhRateAvx512(iterations);
+#endif
+    default: return mlp_kernel::tanhRateGeneric(iterations);
+  }
+}
+
 void MlpEvaluator::AlignedFree::operator()(float* p) const { std::free(p); }
 
 MlpEvaluator::MlpEvaluator(const MlpModel& model, Eigen::Index max_batch)
@@ -70,13 +84,22 @@ MlpEvaluator::MlpEvaluator(const MlpModel& model, Eigen::Index max_batch)
   if (max_batch < 1) throw InvalidInput("max_batch", std::to_string(max_batch), "at least 1 sample");
   Eigen::Index widest = std::max(n_in_, n_out_);
   for (const MlpLayer& l : model.layers()) {
-    layers_.push_back({l.weights, l.biases});
-    widest = std::max(widest, l.weights.rows());
+    // The kernel's layout (mlp_kernel.hpp, Args::weights): blocks of kRowBlock neurons, each
+    // input's weights of the block side by side.
+    const Eigen::Index rows = l.weights.rows(), cols = l.weights.cols();
+    Eigen::VectorXf packed(rows * cols);
+    for (Eigen::Index o = 0; o < rows; o += mlp_kernel::kRowBlock) {
+      const Eigen::Index block = std::min<Eigen::Index>(mlp_kernel::kRowBlock, rows - o);
+      for (Eigen::Index i = 0; i < cols; ++i)
+        for (Eigen::Index r = 0; r < block; ++r) packed[o * cols + i * block + r] = l.weights(o + r, i);
+    }
+    layers_.push_back({std::move(packed), l.biases});
+    widest = std::max(widest, rows);
   }
   for (const Layer& l : layers_) {
     weight_ptrs_.push_back(l.weights.data());
     bias_ptrs_.push_back(l.biases.data());
-    rows_.push_back(static_cast<int>(l.weights.rows()));
+    rows_.push_back(static_cast<int>(l.biases.size()));
   }
   in_mean_ = model.inputMean();
   in_scale_ = model.inputStd().cwiseInverse();

@@ -13,10 +13,14 @@ namespace edwa::mlp_kernel {
 
 constexpr int kMaxTile = 64;      // samples per tile of the widest kernel (AVX-512: 4 × 16)
 constexpr int kAlignBytes = 64;   // tile buffers are aligned for AVX-512 loads
+constexpr int kRowBlock = 5;      // neurons per register block (every kernel), see Args::weights
 
 struct Args {
-  // The model: n_layers dense layers, layer l with rows[l] neurons (weights row-major, rows[l] ×
-  // its input width), tanh on all but the last; standardisation as training did.
+  // The model: n_layers dense layers, layer l with rows[l] neurons, tanh on all but the last;
+  // standardisation as training did. Weights packed by blocks of kRowBlock neurons (the last block
+  // the remaining R < kRowBlock): block o (its first neuron) starts at o × input width, and holds
+  // for each input i the block's R weights W(o..o+R−1, i) side by side, i.e. W(o + r, i) at
+  // o·n + i·R + r (n the layer's input width), so that each step of the kernel reads adjacent floats.
   int n_in = 0, n_out = 0, n_layers = 0;
   const float* const* weights = nullptr;
   const float* const* biases = nullptr;
@@ -35,16 +39,21 @@ struct Args {
 
 // Each returns the number of invalid samples. The avx2/avx512 ones exist only on x86-64 and
 // may only be called on a CPU that has the instructions (cpuHas below).
-// multiplyAddRate*: floats multiply-added per second by this core with the kernel's vectors, over
-// `iterations` rounds of 12 independent packet multiply-adds (what the kernel can reach at best).
+// multiplyAddRate*: floats multiply-added per second of this thread's CPU time with the kernel's
+// vectors, over `iterations` rounds of 16 (AVX-512) or 12 independent packet multiply-adds (what the kernel can
+// reach at best). tanhRate*: tanh values per second of CPU time of the kernel's activation pass,
+// over `iterations` passes over a tile of 40 neurons.
 int runGeneric(const Args& a);
 double multiplyAddRateGeneric(long iterations);
+double tanhRateGeneric(long iterations);
 #if defined(__x86_64__) && (defined(__GNUC__) || defined(__clang__))
 #define EDWA_MLP_KERNEL_X86 1
 int runAvx2(const Args& a);
 double multiplyAddRateAvx2(long iterations);
+double tanhRateAvx2(long iterations);
 int runAvx512(const Args& a);
 double multiplyAddRateAvx512(long iterations);
+double tanhRateAvx512(long iterations);
 #endif
 
 // The SIMD width (floats per vector) each was compiled for.

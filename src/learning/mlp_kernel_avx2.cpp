@@ -4,4 +4,5 @@
 #define Eigen EdwaEigenAvx2
 #define EDWA_MLP_KERNEL_RUN runAvx2
 #define EDWA_MLP_KERNEL_FMA multiplyAddRateAvx2
+#define EDWA_MLP_KERNEL_TANH tanhRateAvx2
 #include "mlp_kernel_impl.hpp"

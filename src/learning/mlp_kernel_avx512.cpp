@@ -13,4 +13,5 @@
 #define Eigen EdwaEigenAvx512
 #define EDWA_MLP_KERNEL_RUN runAvx512
 #define EDWA_MLP_KERNEL_FMA multiplyAddRateAvx512
+#define EDWA_MLP_KERNEL_TANH tanhRateAvx512
 #include "mlp_kernel_impl.hpp"

@@ -9,6 +9,7 @@
 
 #define EDWA_MLP_KERNEL_RUN runGeneric
 #define EDWA_MLP_KERNEL_FMA multiplyAddRateGeneric
+#define EDWA_MLP_KERNEL_TANH tanhRateGeneric
 #include "mlp_kernel_impl.hpp"
 
 namespace edwa::mlp_kernel {

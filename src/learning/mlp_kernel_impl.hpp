@@ -6,12 +6,18 @@
 // code that runs on a CPU without them.
 //
 // Why not Eigen's matrix product: with layers of 20-40 neurons, Eigen's GEMM spends its time
-// packing; this kernel keeps a tile of samples in vector registers (Eigen's packet primitives, so
-// it vectorises for SSE, AVX or AVX-512 alike) and applies Eigen's vectorised tanh in place. Each
-// sample stays in its own SIMD lane: a NaN sample cannot spill into its neighbours.
+// packing; this kernel keeps a block of kRowBlock neurons × a tile of samples in vector registers
+// (Eigen's packet primitives, so it vectorises for SSE, AVX or AVX-512 alike), the weights packed
+// by MlpEvaluator so that each step's kRowBlock broadcasts are adjacent. Each sample stays in its
+// own SIMD lane: a NaN sample cannot spill into its neighbours.
+//
+// Where the time goes (mlp_bench, model 2: 2620 multiply-adds and 100 tanh per evaluation): the
+// multiply-adds run at the core's full rate; tanh is a rational function (tanhRational) whose 10
+// multiply-adds and one division per value run on the same vector units, so 100 tanh cost about as
+// much as 1 000-1 300 of the model's multiply-adds.
 #include <algorithm>
-#include <chrono>
 #include <cmath>
+#include <ctime>
 
 #include <Eigen/Core>
 
@@ -24,16 +30,36 @@ namespace ei = Eigen::internal;
 using Packet = ei::packet_traits<float>::type;
 constexpr int kPacketSize = ei::packet_traits<float>::size;
 // Register blocking: kRowBlock neurons × kTilePackets packets of samples are accumulated in
-// registers (5 × 4 = 20 of AVX-512's 32 vector registers; 5 × 2 of AVX's 16).
+// registers (5 × 4 = 20 of AVX-512's 32 vector registers; 5 × 2 of AVX's or SSE's 16).
 constexpr int kTilePackets = kPacketSize >= 16 ? 4 : (kPacketSize > 1 ? 2 : 8);
 constexpr int kTile = kTilePackets * kPacketSize;  // samples per tile
-constexpr int kRowBlock = 5;
 static_assert(kRowBlock == 5, "denseLayer handles a remainder of up to 4 neurons");
 static_assert(kTile <= kMaxTile, "the tile buffers hold kMaxTile samples");
 
-// out[o][s] = act(b[o] + Σ_i w[o][i] in[i][s]) for R neurons starting at `w` (rows of n_in) and the
-// first S packets of samples of the tile.
-template <int R, int S, bool kTanh>
+// tanh(x) = x·P(x²)/Q(x²) on |x| ≤ 8.5 (clamped beyond, where tanh is 1 within 8e-8): a minimax
+// rational of degrees 9/8, absolute error 6e-8 in exact arithmetic, 3.5e-7 evaluated in float32
+// (Eigen 3.4's ptanh: 3.4e-7, degrees 13/6 and a select for |x| < 4e-4, which this one does not
+// need: its error is absolute and P(0)/Q(0) = 1 within 1e-8). Fitted by iterated weighted least
+// squares (Lawson) on [0, 8.5]; tanh is odd, so one side suffices. A NaN stays NaN: Eigen's
+// pmin/pmax keep std::min's order, which returns a NaN first argument.
+inline Packet tanhRational(const Packet& a) {
+  const Packet x = ei::pmax(ei::pmin(a, ei::pset1<Packet>(8.5f)), ei::pset1<Packet>(-8.5f));
+  const Packet x2 = ei::pmul(x, x);
+  Packet p = ei::pmadd(x2, ei::pset1<Packet>(1.5351936549306385e-08f), ei::pset1<Packet>(2.200250899428827e-05f));
+  p = ei::pmadd(x2, p, ei::pset1<Packet>(0.003578692173702963f));
+  p = ei::pmadd(x2, p, ei::pset1<Packet>(0.13450587218785412f));
+  p = ei::pmadd(x2, p, ei::pset1<Packet>(0.9999999913785649f));
+  p = ei::pmul(x, p);
+  Packet q = ei::pmadd(x2, ei::pset1<Packet>(8.578836237153491e-07f), ei::pset1<Packet>(0.00034225644939536303f));
+  q = ei::pmadd(x2, q, ei::pset1<Packet>(0.026191816965884664f));
+  q = ei::pmadd(x2, q, ei::pset1<Packet>(0.46783915425278055f));
+  q = ei::pmadd(x2, q, ei::pset1<Packet>(1.0f));
+  return ei::pdiv(p, q);
+}
+
+// out[o][s] = b[o] + Σ_i w[o][i] in[i][s] for R neurons (weights packed: step i's R weights at
+// w + i·R) and the first S packets of samples of the tile.
+template <int R, int S>
 inline void neuronBlock(const float* w, const float* b, int n_in, const float* in, float* out) {
   Packet acc[R][S];
   for (int r = 0; r < R; ++r)
@@ -42,104 +68,169 @@ inline void neuronBlock(const float* w, const float* b, int n_in, const float* i
     Packet x[S];
     for (int s = 0; s < S; ++s) x[s] = ei::pload<Packet>(in + i * kTile + s * kPacketSize);
     for (int r = 0; r < R; ++r) {
-      const Packet wv = ei::pset1<Packet>(w[r * n_in + i]);
+      const Packet wv = ei::pset1<Packet>(w[i * R + r]);
       for (int s = 0; s < S; ++s) acc[r][s] = ei::pmadd(wv, x[s], acc[r][s]);
     }
   }
   for (int r = 0; r < R; ++r)
-    for (int s = 0; s < S; ++s)
-      ei::pstore(out + r * kTile + s * kPacketSize, kTanh ? ei::ptanh(acc[r][s]) : acc[r][s]);
+    for (int s = 0; s < S; ++s) ei::pstore(out + r * kTile + s * kPacketSize, acc[r][s]);
 }
 
-template <int S, bool kTanh>
-void denseLayer(const float* w, const float* b, int n_in, int n_out, const float* in, float* out) {
+// tanh in place over `rows` rows of S packets: a separate pass, so that the accumulators above
+// need no registers for tanh's constants and consecutive packets overlap in the pipeline.
+template <int S>
+inline void tanhRows(float* y, int rows) {
+  for (int o = 0; o < rows; ++o)
+    for (int s = 0; s < S; ++s) {
+      float* p = y + o * kTile + s * kPacketSize;
+      ei::pstore(p, tanhRational(ei::pload<Packet>(p)));
+    }
+}
+
+template <int S>
+void denseLayer(const float* w, const float* b, int n_in, int n_out, const float* in, float* out, bool act) {
   int o = 0;
   for (; o + kRowBlock <= n_out; o += kRowBlock)
-    neuronBlock<kRowBlock, S, kTanh>(w + o * n_in, b + o, n_in, in, out + o * kTile);
+    neuronBlock<kRowBlock, S>(w + o * n_in, b + o, n_in, in, out + o * kTile);
   // The remaining 0-4 neurons in one block: independent accumulators hide the FMA latency.
   const float *wo = w + o * n_in, *bo = b + o;
   float* oo = out + o * kTile;
   switch (n_out - o) {
-    case 4: neuronBlock<4, S, kTanh>(wo, bo, n_in, in, oo); break;
-    case 3: neuronBlock<3, S, kTanh>(wo, bo, n_in, in, oo); break;
-    case 2: neuronBlock<2, S, kTanh>(wo, bo, n_in, in, oo); break;
-    case 1: neuronBlock<1, S, kTanh>(wo, bo, n_in, in, oo); break;
+    case 4: neuronBlock<4, S>(wo, bo, n_in, in, oo); break;
+    case 3: neuronBlock<3, S>(wo, bo, n_in, in, oo); break;
+    case 2: neuronBlock<2, S>(wo, bo, n_in, in, oo); break;
+    case 1: neuronBlock<1, S>(wo, bo, n_in, in, oo); break;
     default: break;
   }
+  if (act) tanhRows<S>(out, n_out);
 }
 
 // All layers over the tile in a.tile_a; returns the buffer holding the output layer's result.
 template <int S>
-const float* runTile(const Args& a) {
+float* runTile(const Args& a) {
   float* x = a.tile_a;
   float* y = a.tile_b;
   int width = a.n_in;
   for (int l = 0; l < a.n_layers; ++l) {
-    if (l + 1 < a.n_layers) denseLayer<S, true>(a.weights[l], a.biases[l], width, a.rows[l], x, y);
-    else denseLayer<S, false>(a.weights[l], a.biases[l], width, a.rows[l], x, y);
+    denseLayer<S>(a.weights[l], a.biases[l], width, a.rows[l], x, y, l + 1 < a.n_layers);
     std::swap(x, y);
     width = a.rows[l];
   }
   return x;
 }
 
+double threadCpuSeconds() {
+  timespec t{};
+  clock_gettime(CLOCK_THREAD_CPUTIME_ID, &t);
+  return static_cast<double>(t.tv_sec) + 1e-9 * static_cast<double>(t.tv_nsec);
+}
+
 }  // namespace
 
 double EDWA_MLP_KERNEL_FMA(long iterations) {
-  // 12 independent chains of packet multiply-adds, so that latency does not count.
+  // kChains independent chains of packet multiply-adds, so that latency does not count: a core
+  // with two FMA pipes of latency 4 (Zen 4/5, Skylake-X) needs 8 in flight, SSE2's multiply then
+  // add about 12. All chains and the two constants stay in registers: 16 chains with AVX-512's 32
+  // vector registers, 12 with the 16 of AVX2 and SSE (more would spill to the stack, and the bound
+  // would be the store-to-load latency). Timed in this thread's CPU time like mlp_bench's kernel
+  // figures, so that another process sharing the core does not lower the bound.
+  constexpr int kChains = kPacketSize >= 16 ? 16 : 12;
   const Packet m = ei::pset1<Packet>(0.999f), c = ei::pset1<Packet>(1e-3f);
-  Packet y[12];
-  for (int j = 0; j < 12; ++j) y[j] = ei::pset1<Packet>(0.1f * static_cast<float>(j));
-  const auto t0 = std::chrono::steady_clock::now();
+  Packet y[kChains];
+  for (int j = 0; j < kChains; ++j) y[j] = ei::pset1<Packet>(0.1f * static_cast<float>(j));
+  const double t0 = threadCpuSeconds();
   for (long k = 0; k < iterations; ++k) {
-#pragma GCC unroll 12
-    for (int j = 0; j < 12; ++j) y[j] = ei::pmadd(y[j], m, c);
+#pragma GCC unroll 16
+    for (int j = 0; j < kChains; ++j) y[j] = ei::pmadd(y[j], m, c);
   }
-  const double elapsed = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  const double elapsed = threadCpuSeconds() - t0;
   Packet sum = y[0];
-  for (int j = 1; j < 12; ++j) sum = ei::padd(sum, y[j]);
+  for (int j = 1; j < kChains; ++j) sum = ei::padd(sum, y[j]);
   volatile float keep = ei::predux(sum);  // keeps the loop
   (void)keep;
-  return 12.0 * kPacketSize * static_cast<double>(iterations) / elapsed;
+  return kChains * kPacketSize * static_cast<double>(iterations) / elapsed;
+}
+
+double EDWA_MLP_KERNEL_TANH(long iterations) {
+  // The kernel's own pass (tanhRows) over a tile of 40 neurons, in place, in L1: values per
+  // second of this thread's CPU time. Values stay in tanh's range, so every pass does the same work.
+  alignas(kAlignBytes) float y[40 * kTile];
+  for (int k = 0; k < 40 * kTile; ++k) y[k] = 0.05f * static_cast<float>(k % 97) - 2.4f;
+  const double t0 = threadCpuSeconds();
+  for (long k = 0; k < iterations; ++k) {
+    tanhRows<kTilePackets>(y, 40);
+    asm volatile("" : : "r"(y) : "memory");  // each pass reads the previous one's results
+  }
+  const double elapsed = threadCpuSeconds() - t0;
+  volatile float keep = y[7];
+  (void)keep;
+  return 40.0 * kTile * static_cast<double>(iterations) / elapsed;
 }
 
 int EDWA_MLP_KERNEL_RUN(const Args& a) {
   int invalid = 0;
+  alignas(kAlignBytes) float probe[kMaxTile];
   for (std::ptrdiff_t c0 = 0; c0 < a.n; c0 += kTile) {
     const int count = static_cast<int>(std::min<std::ptrdiff_t>(kTile, a.n - c0));
-    // Gather the tile feature-major and standardise it as training did, (x − mean)/std (here times
-    // 1/std: within an ulp). `probe` turns NaN for a sample with any non-finite value (inf·0, NaN·0).
-    float* x = a.tile_a;
-    for (int s = 0; s < count; ++s) {
-      const float* column = a.in + (c0 + s) * a.in_stride;
-      float probe = 0.0f;
-      for (int i = 0; i < a.n_in; ++i) {
-        const float z = (column[i] - a.in_mean[i]) * a.in_scale[i];
-        probe += z * 0.0f;
-        x[i * kTile + s] = z;
-      }
-      a.tile_ok[s] = probe == probe;
-    }
     const int packets = (count + kPacketSize - 1) / kPacketSize;
-    for (int s = count; s < packets * kPacketSize; ++s)
-      for (int i = 0; i < a.n_in; ++i) x[i * kTile + s] = 0.0f;
+    // Gather the tile feature-major (copies only): whole packets with strided loads (AVX2 and
+    // AVX-512 gathers), the last partial packet sample by sample, its lanes past the batch's end 0.
+    float* x = a.tile_a;
+    const int whole = count / kPacketSize;
+    const float* first = a.in + c0 * a.in_stride;
+    for (int s = 0; s < whole; ++s)
+      for (int i = 0; i < a.n_in; ++i)
+        ei::pstore(x + i * kTile + s * kPacketSize,
+                   ei::pgather<float, Packet>(first + s * kPacketSize * a.in_stride + i, static_cast<Eigen::Index>(a.in_stride)));
+    for (int s = whole * kPacketSize; s < packets * kPacketSize; ++s)
+      for (int i = 0; i < a.n_in; ++i) x[i * kTile + s] = s < count ? first[s * a.in_stride + i] : 0.0f;
+    // Standardise as training did, (x − mean)/std (here times 1/std: within an ulp), packet by
+    // packet. `pr` turns NaN in the lane of a sample with any non-finite value (inf·0, NaN·0).
+    const Packet zero = ei::pzero(Packet());
+    for (int s = 0; s < packets; ++s) {
+      Packet pr = zero;
+      for (int i = 0; i < a.n_in; ++i) {
+        float* p = x + i * kTile + s * kPacketSize;
+        const Packet z = ei::pmul(ei::psub(ei::pload<Packet>(p), ei::pset1<Packet>(a.in_mean[i])),
+                                  ei::pset1<Packet>(a.in_scale[i]));
+        pr = ei::padd(pr, ei::pmul(z, zero));
+        ei::pstore(p, z);
+      }
+      ei::pstore(probe + s * kPacketSize, pr);
+    }
     // Short tiles (small batches, the last tile) run a narrower kernel: fewer wasted lanes.
-    const float* y = packets <= 1                   ? runTile<1>(a)
-                     : packets <= kTilePackets / 2 ? runTile<kTilePackets / 2>(a)
-                                                    : runTile<kTilePackets>(a);
-    for (int s = 0; s < count; ++s) {
-      bool ok = a.tile_ok[s] != 0;
-      float* column = a.out + (c0 + s) * a.out_stride;
+    float* y = packets <= 1                   ? runTile<1>(a)
+               : packets <= kTilePackets / 2 ? runTile<kTilePackets / 2>(a)
+                                              : runTile<kTilePackets>(a);
+    // Undo the output standardisation, y·std + mean, and probe the outputs for non-finite values.
+    // A whole packet whose lanes are all finite (the sum of the probe's lanes is not NaN) is
+    // scattered to its columns at once; any other sample by sample.
+    for (int s = 0; s < packets; ++s) {
+      Packet pr = ei::pload<Packet>(probe + s * kPacketSize);
       for (int o = 0; o < a.n_out; ++o) {
-        const float v = y[o * kTile + s] * a.out_std[o] + a.out_mean[o];
-        ok = ok && std::isfinite(v);
-        column[o] = v;
+        float* p = y + o * kTile + s * kPacketSize;
+        const Packet v = ei::pmadd(ei::pload<Packet>(p), ei::pset1<Packet>(a.out_std[o]), ei::pset1<Packet>(a.out_mean[o]));
+        pr = ei::padd(pr, ei::pmul(v, zero));
+        ei::pstore(p, v);
       }
-      if (!ok) {
-        for (int o = 0; o < a.n_out; ++o) column[o] = 0.0f;
-        ++invalid;
+      const float all = ei::predux(pr);
+      const std::ptrdiff_t c = c0 + s * kPacketSize;
+      if (s < whole && all == all) {
+        for (int o = 0; o < a.n_out; ++o)
+          ei::pscatter<float, Packet>(a.out + c * a.out_stride + o, ei::pload<Packet>(y + o * kTile + s * kPacketSize),
+                                      static_cast<Eigen::Index>(a.out_stride));
+        std::fill_n(a.valid + c, kPacketSize, std::uint8_t{1});
+        continue;
       }
-      a.valid[c0 + s] = ok ? 1 : 0;
+      ei::pstore(probe + s * kPacketSize, pr);
+      for (int l = 0; l < kPacketSize && s * kPacketSize + l < count; ++l) {
+        const int k = s * kPacketSize + l;
+        const bool ok = probe[k] == probe[k];
+        float* column = a.out + (c0 + k) * a.out_stride;
+        for (int o = 0; o < a.n_out; ++o) column[o] = ok ? y[o * kTile + k] : 0.0f;
+        invalid += ok ? 0 : 1;
+        a.valid[c0 + k] = ok ? 1 : 0;
+      }
     }
   }
   return invalid;

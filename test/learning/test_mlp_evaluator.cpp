@@ -63,6 +63,74 @@ TEST(MlpEvaluator, MatchesADoublePrecisionEigenReferenceForAnyShapeAndBatch) {
   }
 }
 
+// Every kernel compiled in and runnable here (generic, avx2, avx512) gives the generic kernel's
+// outputs within float rounding, at batch sizes that fill no tile, one tile, many tiles and many
+// tiles plus one sample, for the shipped model 2 and for widths that are no multiple of the
+// kernels' blocks, on inputs read through a stride (a block of a wider matrix).
+TEST(MlpEvaluator, EveryKernelAgreesWithTheGenericOneAtAnyBatch) {
+  test::TestModelSpec odd;
+  odd.inputs = {"v", "omega", "m"}, odd.hidden = {7, 3, 11}, odd.outputs = {"tau_r"}, odd.seed = 11;
+  const std::vector<MlpModel> models = {MlpModel::load(test::sourcePath("models/model2_extended.json")),
+                                        MlpModel::parse(test::modelJson(odd), "odd.json")};
+  for (const MlpModel& m : models) {
+    SCOPED_TRACE(m.name());
+    MlpEvaluator eval(m, 1001);
+    for (const Eigen::Index n : {1, 7, 64, 1000, 1001}) {
+      SCOPED_TRACE("batch " + std::to_string(n));
+      const Eigen::MatrixXf wide = test::randomInputs(m, 2 * n, 40 + static_cast<unsigned>(n));
+      const Eigen::Map<const Eigen::MatrixXf, 0, Eigen::OuterStride<>> x(wide.data(), m.inputCount(), n,
+                                                                         Eigen::OuterStride<>(2 * m.inputCount()));
+      Eigen::MatrixXf want(m.outputCount(), n), got(m.outputCount(), n);
+      ValidityFlags ok_want(n), ok(n);
+      eval.useKernel(MlpKernel::kGeneric);
+      ASSERT_EQ(eval.evaluate(x, want, ok_want), 0);
+      EXPECT_TRUE(want.allFinite());
+      EXPECT_LT((want - test::referenceOutputs(m, x.cast<double>()).cast<float>()).cwiseAbs().maxCoeff(),
+                1e-4 * m.outputStd().maxCoeff());
+      for (const MlpKernel kernel : availableMlpKernels()) {
+        SCOPED_TRACE(toString(kernel));
+        eval.useKernel(kernel);
+        got.setConstant(std::numeric_limits<float>::quiet_NaN());
+        EXPECT_EQ(eval.evaluate(x, got, ok), 0);
+        EXPECT_TRUE((ok == 1).all());
+        expectClose(m, got, want.cast<double>());
+      }
+    }
+  }
+}
+
+// A 1-1-1 network with unit weights and no standardisation computes tanh itself: every kernel's
+// activation is within 4e-7 of std::tanh (about 3 float32 ulps of 1) from −20 to 20, exactly ±1
+// far out, and a non-finite input is flagged, not clamped.
+TEST(MlpEvaluator, EveryKernelsTanhIsWithinFloatRoundingOfStdTanh) {
+  const std::string json = R"({"format": "edwa_mlp", "version": 1, "name": "tanh", "task": "torque",
+    "activation": "tanh", "inputs": [{"name": "v", "unit": "m/s"}], "outputs": [{"name": "tau_r", "unit": "N*m"}],
+    "input_normalization": {"mean": [0], "std": [1]}, "output_normalization": {"mean": [0], "std": [1]},
+    "layers": [{"weights": [[1]], "biases": [0]}, {"weights": [[1]], "biases": [0]}],
+    "training": {"data_hash": "sha256:test", "seed": 1, "epochs": 1, "source": "test"}, "metrics": {}})";
+  const MlpModel m = MlpModel::parse(json, "tanh.json");
+  const Eigen::Index n = 40001;
+  Eigen::MatrixXf x(1, n + 5), y(1, n + 5);
+  for (Eigen::Index c = 0; c < n; ++c) x(0, c) = -20.0f + 0.001f * static_cast<float>(c);
+  x(0, n) = 1e30f, x(0, n + 1) = -1e30f, x(0, n + 2) = 0.0f;
+  x(0, n + 3) = std::numeric_limits<float>::quiet_NaN(), x(0, n + 4) = -std::numeric_limits<float>::infinity();
+  MlpEvaluator eval(m, n + 5);
+  ValidityFlags ok(n + 5);
+  for (const MlpKernel kernel : availableMlpKernels()) {
+    SCOPED_TRACE(toString(kernel));
+    eval.useKernel(kernel);
+    EXPECT_EQ(eval.evaluate(x, y, ok), 2);
+    double worst = 0.0;
+    for (Eigen::Index c = 0; c < n; ++c) worst = std::max(worst, std::abs(y(0, c) - std::tanh(static_cast<double>(x(0, c)))));
+    EXPECT_LT(worst, 4e-7);
+    EXPECT_EQ(y(0, n), 1.0f);
+    EXPECT_EQ(y(0, n + 1), -1.0f);
+    EXPECT_EQ(y(0, n + 2), 0.0f);
+    EXPECT_EQ(ok[n + 3], 0);
+    EXPECT_EQ(ok[n + 4], 0);
+  }
+}
+
 TEST(MlpEvaluator, TheWidestKernelThisCpuRunsIsTheDefaultAndEdwaMlpKernelPicksAnother) {
   const std::vector<MlpKernel> kernels = availableMlpKernels();
   ASSERT_FALSE(kernels.empty());

@@ -39,9 +39,13 @@ std::vector<MlpKernel> availableMlpKernels();
 MlpKernel defaultMlpKernel();
 // Floats per vector of a kernel (generic: the build target's, e.g. 4 for SSE2).
 int mlpKernelWidth(MlpKernel k);
-// Floats this core multiply-adds per second with kernel k's vectors (12 independent chains over
-// `iterations` rounds): the bound the kernel's arithmetic puts on it (mlp_bench).
+// Floats this core multiply-adds per second of the calling thread's CPU time with kernel k's
+// vectors (16 or 12 independent chains over `iterations` rounds): the bound the kernel's arithmetic puts
+// on it (mlp_bench).
 double mlpKernelMultiplyAddRate(MlpKernel k, long iterations = 20000000);
+// tanh values per second of CPU time of kernel k's activation pass (mlp_bench: where the time
+// beyond the multiply-add bound goes).
+double mlpKernelTanhRate(MlpKernel k, long iterations = 20000);
 
 class MlpEvaluator {
  public:
@@ -73,9 +77,8 @@ class MlpEvaluator {
   int evaluate(Eigen::Index n);
 
  private:
-  using RowMajorXf = Eigen::Matrix<float, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>;
   struct Layer {
-    RowMajorXf weights;  // out × in, rows contiguous for the kernel's broadcasts
+    Eigen::VectorXf weights;  // out × in, packed by blocks of neurons (mlp_kernel.hpp, Args::weights)
     Eigen::VectorXf biases;
   };
   struct AlignedFree {
