@@ -18,8 +18,12 @@
 #include <algorithm>
 #include <cmath>
 #include <ctime>
+#include <optional>
 
 #include <Eigen/Core>
+#if defined(__AVX512F__)
+#include <immintrin.h>
+#endif
 
 #include "mlp_kernel.hpp"
 
@@ -119,6 +123,44 @@ float* runTile(const Args& a) {
   return x;
 }
 
+#if defined(__AVX512F__)
+// The inputs of 16 consecutive samples stored densely (in_stride = n_in ≤ 16: n_in registers of
+// 16 floats), transposed in registers: feature i of sample s, at s·n_in + i, goes to lane s of
+// packet i. Each packet takes one two-register permute per pair of loaded registers (the index's
+// low 5 bits pick within the pair), kept where that pair holds the lane's source. AVX-512's
+// gather does the same 16 loads one by one, about 10 times slower here (mlp_bench, perf).
+class DenseTransposer {
+ public:
+  explicit DenseTransposer(int n_in) : n_in_(n_in), pairs_((n_in + 1) / 2) {
+    const __m512i base = _mm512_mullo_epi32(_mm512_setr_epi32(0, 1, 2, 3, 4, 5, 6, 7, 8, 9, 10, 11, 12, 13, 14, 15),
+                                            _mm512_set1_epi32(n_in));
+    for (int i = 0; i < n_in; ++i) {
+      idx_[i] = _mm512_add_epi32(base, _mm512_set1_epi32(i));
+      const __m512i pair = _mm512_srli_epi32(idx_[i], 5);
+      for (int p = 0; p < pairs_; ++p) mask_[i][p] = _mm512_cmpeq_epi32_mask(pair, _mm512_set1_epi32(p));
+    }
+  }
+  static bool applies(int n_in, std::ptrdiff_t in_stride) { return n_in <= 16 && in_stride == n_in; }
+  // 16 samples from `src` (16·n_in floats) into x[i·kTile + lane].
+  void packet(const float* src, float* x) const {
+    __m512 r[16];
+    for (int k = 0; k < n_in_; ++k) r[k] = _mm512_loadu_ps(src + 16 * k);
+    if (n_in_ % 2) r[n_in_] = r[n_in_ - 1];  // the odd register's pair partner, never selected
+    for (int i = 0; i < n_in_; ++i) {
+      __m512 out = _mm512_setzero_ps();
+      for (int p = 0; p < pairs_; ++p)
+        out = _mm512_mask_mov_ps(out, mask_[i][p], _mm512_permutex2var_ps(r[2 * p], idx_[i], r[2 * p + 1]));
+      _mm512_store_ps(x + i * kTile, out);
+    }
+  }
+
+ private:
+  int n_in_, pairs_;
+  __m512i idx_[16];
+  __mmask16 mask_[16][8];
+};
+#endif
+
 double threadCpuSeconds() {
   timespec t{};
   clock_gettime(CLOCK_THREAD_CPUTIME_ID, &t);
@@ -170,14 +212,24 @@ double EDWA_MLP_KERNEL_TANH(long iterations) {
 int EDWA_MLP_KERNEL_RUN(const Args& a) {
   int invalid = 0;
   alignas(kAlignBytes) float probe[kMaxTile];
+#if defined(__AVX512F__)
+  std::optional<DenseTransposer> transposer;  // on the stack: no allocation
+  if (kPacketSize == 16 && DenseTransposer::applies(a.n_in, a.in_stride)) transposer.emplace(a.n_in);
+#endif
   for (std::ptrdiff_t c0 = 0; c0 < a.n; c0 += kTile) {
     const int count = static_cast<int>(std::min<std::ptrdiff_t>(kTile, a.n - c0));
     const int packets = (count + kPacketSize - 1) / kPacketSize;
     // Gather the tile feature-major (copies only): whole packets with strided loads (AVX2 and
-    // AVX-512 gathers), the last partial packet sample by sample, its lanes past the batch's end 0.
+    // AVX-512 gathers; dense inputs with AVX-512 transposed in registers instead), the last
+    // partial packet sample by sample, its lanes past the batch's end 0.
     float* x = a.tile_a;
     const int whole = count / kPacketSize;
     const float* first = a.in + c0 * a.in_stride;
+#if defined(__AVX512F__)
+    if (transposer)
+      for (int s = 0; s < whole; ++s) transposer->packet(first + s * kPacketSize * a.in_stride, x + s * kPacketSize);
+    else
+#endif
     for (int s = 0; s < whole; ++s)
       for (int i = 0; i < a.n_in; ++i)
         ei::pstore(x + i * kTile + s * kPacketSize,
