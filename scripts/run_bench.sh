@@ -2,6 +2,8 @@
 # Every benchmark of the project (make bench), each printing its figures and refreshing report/:
 #   sim_bench        simulator speed and route energy            report/sim_bench.{json,md}
 #   estimator_bench  load estimation accuracy (LS and MLP)       report/estimator.{json,md}
+#   mlp_bench        MLP inference speed per kernel, against the  report/mlp_bench.{json,md}
+#                    core's multiply-add bound measured in the same run
 #   planner_bench    planning cycle time over the mission        report/planner_bench.{json,md}
 #   energy_floor     the least energy and time of every section report/floor_<world>.{json,md} + paths figure
 #                    of the four worlds, with grid convergence,   (before the missions: their reports compare)
@@ -25,7 +27,7 @@ mkdir -p "$out"
 run() { echo; echo "== $*"; local t0; t0=$(date +%s); "$@"; echo "   ($(( $(date +%s) - t0 )) s wall)"; }
 run "$bin/sim_bench" --out-dir "$out"
 run "$bin/estimator_bench" --out-dir "$out"
-run "$bin/mlp_bench"   # prints only
+run "$bin/mlp_bench" --out-dir "$out"
 run "$bin/planner_bench" --out-dir "$out"
 # The lab's loops are the slow ones to refine (~2 min and ~1.3 GB each): its first attempt only.
 for spec in warehouse:all lab:attempt1 obstacle:all corridor:all; do

@@ -11,10 +11,10 @@
 // by MlpEvaluator so that each step's kRowBlock broadcasts are adjacent. Each sample stays in its
 // own SIMD lane: a NaN sample cannot spill into its neighbours.
 //
-// Where the time goes (mlp_bench, model 2: 2620 multiply-adds and 100 tanh per evaluation): the
-// multiply-adds run at the core's full rate; tanh is a rational function (tanhRational) whose 10
-// multiply-adds and one division per value run on the same vector units, so 100 tanh cost about as
-// much as 1 000-1 300 of the model's multiply-adds.
+// Where the time goes (mlp_bench, perf; model 2: 2620 multiply-adds and 100 tanh per evaluation):
+// the multiply-add loop runs near the core's full rate; tanh (tanhRational: 2 multiplies, 8
+// multiply-adds and a division per value) runs on the same FMA pipes, and its 100 cost about as
+// much as 1 200 of the model's multiply-adds, which caps the kernel at about 68 % of the bound.
 #include <algorithm>
 #include <cmath>
 #include <ctime>

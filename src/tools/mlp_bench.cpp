@@ -1,6 +1,7 @@
 // mlp_bench: single-thread throughput of batched MLP inference (MlpEvaluator), in evaluations
-// (samples) per second at batch sizes 1, 100, 1 000, 10 000 and 27 200 (one planning cycle of
-// 800 trajectories × 34 steps in one batch), for every MLP kernel this CPU runs (generic: the
+// (samples) per second at batch sizes 1, 100, 1 000, 3 200 (the energy critic's batch: 4 points
+// of each of 20 × 40 candidates), 10 000 and 27 200 (800 trajectories × 34 steps in one batch),
+// for every MLP kernel this CPU runs (generic: the
 // build's target; avx2, avx512: chosen at run time, the default is the widest), against the bound
 // the core's multiply-add rate puts on each, measured in the same run. Writes
 // report/mlp_bench.{json,md} with the machine (CPU model, flags, the kernel selected).
@@ -88,7 +89,7 @@ int run(int argc, char** argv) {
   std::string path = defaultModelPath("model2_extended.json");
   std::string out_dir = std::string(EDWA_SOURCE_DIR) + "/report";
   double seconds = 2.0;
-  std::vector<long> batches = {1, 100, 1000, 10000, 27200};
+  std::vector<long> batches = {1, 100, 1000, 3200, 10000, 27200};
   std::vector<MlpKernel> kernels;
   for (int i = 1; i < argc; ++i) {
     const std::string arg = argv[i];
@@ -96,7 +97,7 @@ int run(int argc, char** argv) {
       std::cout << "usage: mlp_bench [--model FILE] [--seconds S] [--batches LIST] [--kernels LIST] [--out-dir DIR]\n"
                    "  --model    model file (default: the package's models/model2_extended.json)\n"
                    "  --seconds  kernel CPU time per batch size, split in 7 rounds (default 2.0)\n"
-                   "  --batches  comma-separated batch sizes (default 1,100,1000,10000,27200)\n"
+                   "  --batches  comma-separated batch sizes (default 1,100,1000,3200,10000,27200)\n"
                    "  --kernels  comma-separated MLP kernels to measure (default: every one this CPU runs)\n"
                    "  --out-dir  where mlp_bench.{json,md} are written (default: the package's report/)\n";
       return 0;
@@ -178,9 +179,11 @@ int run(int argc, char** argv) {
       .key("kernels")
       .beginArray();
   std::ostringstream md;
+  char load_text[32];
+  std::snprintf(load_text, sizeof load_text, "%.2f", load[0]);
   md << "# mlp_bench\n\nBatched MLP inference (MlpEvaluator), one thread: " << model.name() << " (layers " << sizes
      << "; one evaluation = " << macs << " multiply-adds and " << tanhs << " tanh), float32.\n\n"
-     << "Machine: " << cpu_model << "; vector flags: " << vflags << "; load average " << load[0]
+     << "Machine: " << cpu_model << "; vector flags: " << vflags << "; load average " << load_text
      << " at start. Kernels this CPU runs: " << available << "; selected at run time: **" << toString(selected)
      << "**; the rest of the build is compiled for Eigen SIMD " << Eigen::SimdInstructionSetsInUse() << ".\n\n"
      << "Timing: evaluations per second of this thread's CPU time (the machine may be shared: wall time would count "
@@ -281,7 +284,8 @@ int run(int argc, char** argv) {
   js.endArray().endObject();
   md << "\nWhere the rest goes (the multiply-adds at the bound, plus the kernel's tanh pass timed alone):\n\n"
      << notes.str()
-     << "\nThe planner's energy critic evaluates one batch per cycle (planner_bench, report/planner_bench.md).\n";
+     << "\nThe planner's energy critic evaluates one batch of 3200 (4 points of each of 20 × 40 candidates) per cycle "
+        "(planner_bench, report/planner_bench.md).\n";
   writeTextFile(out_dir + "/mlp_bench.json", js.text() + "\n", "--out-dir");
   writeTextFile(out_dir + "/mlp_bench.md", md.str(), "--out-dir");
   std::printf("wrote %s/mlp_bench.{json,md}\n", out_dir.c_str());

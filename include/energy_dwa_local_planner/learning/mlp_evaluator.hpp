@@ -6,8 +6,9 @@
 // flagged invalid (0) and its outputs are set to 0, so the caller falls back for that sample
 // (e.g. to the analytic inverse dynamics of kinetic_model.hpp).
 //
-// The kernel (src/learning/mlp_kernel_impl.hpp) keeps a tile of samples in vector registers with
-// Eigen's packet primitives and its vectorised tanh. It is compiled for the build's target
+// The kernel (src/learning/mlp_kernel_impl.hpp) keeps a block of neurons × a tile of samples in
+// vector registers with Eigen's packet primitives, and evaluates tanh as a vectorised rational
+// function (absolute error 6e-8, 3.5e-7 in float32). It is compiled for the build's target
 // (`generic`: SSE2 on x86-64 unless EDWA_NATIVE_ARCH) and, on x86-64, also for AVX2 + FMA (`avx2`)
 // and AVX-512 (`avx512`); the widest one this CPU runs is chosen when the evaluator is built
 // (EDWA_MLP_KERNEL=generic|avx2|avx512 in the environment, or useKernel(), picks another). All
