@@ -6,8 +6,9 @@
 // flagged invalid (0) and its outputs are set to 0, so the caller falls back for that sample
 // (e.g. to the analytic inverse dynamics of kinetic_model.hpp).
 //
-// The kernel (src/learning/mlp_kernel_impl.hpp) keeps a tile of samples in vector registers with
-// Eigen's packet primitives and its vectorised tanh. It is compiled for the build's target
+// The kernel (src/learning/mlp_kernel_impl.hpp) keeps a block of neurons × a tile of samples in
+// vector registers with Eigen's packet primitives, and evaluates tanh as a vectorised rational
+// function (absolute error 6e-8, 3.5e-7 in float32). It is compiled for the build's target
 // (`generic`: SSE2 on x86-64 unless EDWA_NATIVE_ARCH) and, on x86-64, also for AVX2 + FMA (`avx2`)
 // and AVX-512 (`avx512`); the widest one this CPU runs is chosen when the evaluator is built
 // (EDWA_MLP_KERNEL=generic|avx2|avx512 in the environment, or useKernel(), picks another). All
@@ -39,9 +40,13 @@ std::vector<MlpKernel> availableMlpKernels();
 MlpKernel defaultMlpKernel();
 // Floats per vector of a kernel (generic: the build target's, e.g. 4 for SSE2).
 int mlpKernelWidth(MlpKernel k);
-// Floats this core multiply-adds per second with kernel k's vectors (12 independent chains over
-// `iterations` rounds): the bound the kernel's arithmetic puts on it (mlp_bench).
+// Floats this core multiply-adds per second of the calling thread's CPU time with kernel k's
+// vectors (16 or 12 independent chains over `iterations` rounds): the bound the kernel's arithmetic puts
+// on it (mlp_bench).
 double mlpKernelMultiplyAddRate(MlpKernel k, long iterations = 20000000);
+// tanh values per second of CPU time of kernel k's activation pass (mlp_bench: where the time
+// beyond the multiply-add bound goes).
+double mlpKernelTanhRate(MlpKernel k, long iterations = 20000);
 
 class MlpEvaluator {
  public:
@@ -73,9 +78,8 @@ class MlpEvaluator {
   int evaluate(Eigen::Index n);
 
  private:
-  using RowMajorXf = Eigen::Matrix<float, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>;
   struct Layer {
-    RowMajorXf weights;  // out × in, rows contiguous for the kernel's broadcasts
+    Eigen::VectorXf weights;  // out × in, packed by blocks of neurons (mlp_kernel.hpp, Args::weights)
     Eigen::VectorXf biases;
   };
   struct AlignedFree {
