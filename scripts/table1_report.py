@@ -321,11 +321,11 @@ def notes(doc: dict[str, Any]) -> list[str]:
         out.append(
             "What limits model 2 with the extended features: (1) the accelerations are estimated from noisy "
             "velocities; the controller changes torque in steps every 20 ms, so any smoothing derivative "
-            "blurs those steps (on clean data the same filter alone leaves ≈0.6 N·m, the exact interval "
-            "acceleration ≈0.4 N·m); (2) the yaw inertia is not an input: adding I_z gives "
+            "blurs those steps; (2) the yaw inertia is not an input: adding I_z gives "
             f"{fmt(iz['outputs']['tau_r']['rmse'])} / {fmt(iz['outputs']['tau_l']['rmse'])} N·m; (3) the "
-            "measured torques carry 5 % of their std as noise (≈0.2 N·m), a floor for the measured-target "
-            "score.")
+            "measured torques carry 5 % of their std as noise ("
+            f"{fmt(m2e['outputs']['tau_r'].get('measurement_noise_rmse'))} / {fmt(m2e['outputs']['tau_l'].get('measurement_noise_rmse'))} N·m "
+            "RMS in this split), a floor for the measured-target score.")
     l2e = find(t, "LSTM", 2, "extended", "1")
     l2p = find(t, "LSTM", 2, "paper", "1")
     if l2e and m2e and l2p:
