@@ -91,10 +91,16 @@ target_link_libraries(edwa_core PUBLIC Eigen3::Eigen yaml-cpp)
 target_compile_definitions(edwa_core PRIVATE EDWA_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 set_target_properties(edwa_core PROPERTIES POSITION_INDEPENDENT_CODE ON)
 
-# Simulator: ODE rigid bodies, OpenCV map loading, OctoMap lidar (still no ROS).
+# Maps and scans, below the simulator and the planner: map_server maps loaded with OpenCV.
+add_library(edwa_map src/map/occupancy_map.cpp)
+target_include_directories(edwa_map PUBLIC
+  $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}/include>)
+target_link_libraries(edwa_map PUBLIC edwa_core PRIVATE opencv_core opencv_imgcodecs)
+set_target_properties(edwa_map PROPERTIES POSITION_INDEPENDENT_CODE ON)
+
+# Simulator: ODE rigid bodies, OctoMap lidar (still no ROS).
 add_library(edwa_sim
   src/sim/lidar.cpp
-  src/sim/occupancy_map.cpp
   src/sim/pure_pursuit.cpp
   src/sim/scenario.cpp
   src/sim/sgv_simulator.cpp
@@ -104,8 +110,7 @@ add_library(edwa_sim
 target_include_directories(edwa_sim PUBLIC
   $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}/include>)
 target_include_directories(edwa_sim SYSTEM PRIVATE ${OCTOMAP_INCLUDE_DIRS})
-target_link_libraries(edwa_sim PUBLIC edwa_core PRIVATE PkgConfig::ODE ${OCTOMAP_LIBRARIES}
-  opencv_core opencv_imgcodecs)
+target_link_libraries(edwa_sim PUBLIC edwa_core edwa_map PRIVATE PkgConfig::ODE ${OCTOMAP_LIBRARIES})
 target_compile_definitions(edwa_sim PRIVATE EDWA_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 set_target_properties(edwa_sim PROPERTIES POSITION_INDEPENDENT_CODE ON)
 
@@ -144,7 +149,7 @@ add_library(edwa_planning
 target_include_directories(edwa_planning PUBLIC
   $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}/include>)
 target_include_directories(edwa_planning SYSTEM PUBLIC ${OpenCV_INCLUDE_DIRS})
-target_link_libraries(edwa_planning PUBLIC edwa_core edwa_sim opencv_core opencv_imgproc)
+target_link_libraries(edwa_planning PUBLIC edwa_core edwa_map opencv_core opencv_imgproc)
 target_compile_definitions(edwa_planning PRIVATE EDWA_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 set_target_properties(edwa_planning PROPERTIES POSITION_INDEPENDENT_CODE ON)
 
@@ -203,7 +208,7 @@ if(CATKIN_ENABLE_TESTING)
   target_link_libraries(test_lidar edwa_sim)
   target_link_libraries(test_energy_breakdown edwa_sim)
   target_link_libraries(test_least_squares_estimator edwa_estimation)
-  target_link_libraries(test_planner edwa_planning)
+  target_link_libraries(test_planner edwa_planning edwa_sim)  # the obstacle world, the lidar
   target_link_libraries(test_cycle_profile edwa_planning)
   target_link_libraries(test_dwa_parameters edwa_planning)
   target_link_libraries(test_mission_runner edwa_mission)

@@ -7,7 +7,7 @@
 #include "energy_dwa_local_planner/common/invalid_input.hpp"
 #include "energy_dwa_local_planner/common/yaml_reader.hpp"
 #include "energy_dwa_local_planner/dynamics/load_composition.hpp"
-#include "energy_dwa_local_planner/sim/occupancy_map.hpp"
+#include "energy_dwa_local_planner/map/occupancy_map.hpp"
 
 #ifndef EDWA_SOURCE_DIR
 #define EDWA_SOURCE_DIR "."

@@ -26,7 +26,7 @@
 #include "energy_dwa_local_planner/mission/load_worth.hpp"
 #include "energy_dwa_local_planner/mission/mission_report.hpp"
 #include "energy_dwa_local_planner/mission/mission_runner.hpp"
-#include "energy_dwa_local_planner/sim/occupancy_map.hpp"
+#include "energy_dwa_local_planner/map/occupancy_map.hpp"
 #include "energy_dwa_local_planner/sim/sim_params.hpp"
 
 namespace edwa {

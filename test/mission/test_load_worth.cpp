@@ -18,7 +18,7 @@
 #include "energy_dwa_local_planner/mission/mission_runner.hpp"
 #include "energy_dwa_local_planner/planning/dwa_planner.hpp"
 #include "energy_dwa_local_planner/sim/sim_params.hpp"
-#include "energy_dwa_local_planner/sim/occupancy_map.hpp"
+#include "energy_dwa_local_planner/map/occupancy_map.hpp"
 
 namespace edwa {
 namespace {

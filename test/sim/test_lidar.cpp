@@ -12,7 +12,7 @@
 #include "../support/allocation_counter.hpp"
 #include "../support/test_config.hpp"
 #include "energy_dwa_local_planner/sim/lidar.hpp"
-#include "energy_dwa_local_planner/sim/occupancy_map.hpp"
+#include "energy_dwa_local_planner/map/occupancy_map.hpp"
 #include "energy_dwa_local_planner/sim/scenario.hpp"
 #include "energy_dwa_local_planner/sim/sgv_simulator.hpp"
 #include "energy_dwa_local_planner/sim/sim_params.hpp"

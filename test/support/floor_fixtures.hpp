@@ -9,7 +9,7 @@
 
 #include "test_config.hpp"
 #include "energy_dwa_local_planner/planning/planner_params.hpp"
-#include "energy_dwa_local_planner/sim/occupancy_map.hpp"
+#include "energy_dwa_local_planner/map/occupancy_map.hpp"
 #include "energy_dwa_local_planner/sim/scenario.hpp"
 
 namespace edwa::test {

@@ -46,7 +46,7 @@
 #include "energy_dwa_local_planner/floor/speed_profile.hpp"
 #include "energy_dwa_local_planner/planning/planner_params.hpp"
 #include "energy_dwa_local_planner/sgv_config.hpp"
-#include "energy_dwa_local_planner/sim/occupancy_map.hpp"
+#include "energy_dwa_local_planner/map/occupancy_map.hpp"
 #include "energy_dwa_local_planner/sim/scenario.hpp"
 
 namespace edwa {

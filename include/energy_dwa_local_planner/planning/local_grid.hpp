@@ -9,8 +9,8 @@
 
 #include "energy_dwa_local_planner/common/pose2d.hpp"
 #include "energy_dwa_local_planner/planning/obstacle_field.hpp"
-#include "energy_dwa_local_planner/sim/lidar.hpp"
-#include "energy_dwa_local_planner/sim/occupancy_map.hpp"
+#include "energy_dwa_local_planner/map/laser_scan.hpp"
+#include "energy_dwa_local_planner/map/occupancy_map.hpp"
 
 namespace edwa {
 

@@ -15,7 +15,8 @@
 #include <vector>
 
 #include "energy_dwa_local_planner/common/pose2d.hpp"
-#include "energy_dwa_local_planner/sim/occupancy_map.hpp"
+#include "energy_dwa_local_planner/map/laser_scan.hpp"
+#include "energy_dwa_local_planner/map/occupancy_map.hpp"
 #include "energy_dwa_local_planner/sim/scenario.hpp"
 
 namespace octomath {
@@ -42,15 +43,6 @@ struct LidarParams {
   double noise_std_m = 0.01;
   void validate(const std::string& prefix = "lidar") const;
   double angleIncrement() const { return rays > 1 ? fov_rad / (rays - 1) : 0.0; }
-};
-
-struct LaserScanData {
-  double stamp_s = 0.0;
-  double angle_min_rad = 0.0;
-  double angle_increment_rad = 0.0;
-  double range_min_m = 0.0;
-  double range_max_m = 0.0;
-  std::vector<float> ranges;  // +inf where nothing is within range (REP-117)
 };
 
 class Lidar {

@@ -1,4 +1,4 @@
-#include "energy_dwa_local_planner/sim/occupancy_map.hpp"
+#include "energy_dwa_local_planner/map/occupancy_map.hpp"
 
 #include <cmath>
 
