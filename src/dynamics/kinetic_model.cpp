@@ -34,8 +34,8 @@ WheelPair KineticModel::wheelLossTorque(const BodyVelocity& u) const {
   const Resistance& res = resistance_;
   const WheelPair speed = wheelSpeeds(u, drive_);
   const auto loss = [&](double phi_dot, double rolling_nm) {
-    return (rolling_nm + res.coulomb_nm) * smoothSign(phi_dot, res.wheel_eps_rps) +
-           res.viscous_nm_s_per_rad * phi_dot;
+    return rolling_nm * smoothSign(phi_dot, res.wheel_eps_rps) +
+           drivetrainFrictionNm(phi_dot, res.coulomb_nm, res.viscous_nm_s_per_rad, res.wheel_eps_rps);
   };
   return {loss(speed.right, res.rolling_torque_nm.right), loss(speed.left, res.rolling_torque_nm.left)};
 }

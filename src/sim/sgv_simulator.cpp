@@ -665,7 +665,7 @@ void SgvSimulator::step() {
   for (int k = 0; k < 2; ++k) {
     const double rate = dJointGetHingeAngleRate(o.hinge[k]);
     (k == 0 ? phi.right : phi.left) = rate;
-    const double friction = res.coulomb_nm * smoothSign(rate, res.wheel_speed_smoothing_rps) + res.viscous_nm_s_per_rad * rate;
+    const double friction = drivetrainFrictionNm(rate, res.coulomb_nm, res.viscous_nm_s_per_rad, res.wheel_speed_smoothing_rps);
     dJointAddHingeTorque(o.hinge[k], (k == 0 ? applied_torque_.right : applied_torque_.left) - friction);
     if (itemise) (k == 0 ? breakdown_.drivetrain_j.right : breakdown_.drivetrain_j.left) += friction * rate * h;
   }

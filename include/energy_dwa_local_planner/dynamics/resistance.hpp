@@ -33,6 +33,12 @@ struct ResistanceParams {
 // Smooth sign used by every friction term: keeps the dynamics differentiable at rest.
 inline double smoothSign(double x, double eps) { return x / std::sqrt(x * x + eps * eps); }
 
+// The drivetrain's friction torque at a wheel turning at φ̇ (rad/s): Coulomb c_c·sgn_ε(φ̇) plus
+// viscous c_v·φ̇. The kinetic model's loss torque and the simulator's hinges both use it.
+inline double drivetrainFrictionNm(double phi_dot_rps, double coulomb_nm, double viscous_nm_s_per_rad, double eps_rps) {
+  return coulomb_nm * smoothSign(phi_dot_rps, eps_rps) + viscous_nm_s_per_rad * phi_dot_rps;
+}
+
 // Resistance for one load configuration: the static normal loads turned into forces, once.
 struct Resistance {
   struct CasterDrag {
