@@ -36,8 +36,7 @@ import yaml  # noqa: E402
 from PIL import Image  # noqa: E402
 
 ROOT = pathlib.Path(__file__).resolve().parent.parent
-COLOURS = {"E0": "tab:red", "E": "tab:blue", "E-nominal": "tab:orange", "E-oracle": "tab:green",
-           "E-mlp": "tab:purple", "E-mlp-nominal": "tab:brown", "E-mlp-oracle": "tab:olive", "dwa": "tab:gray"}
+from variant_colours import COLOURS  # noqa: E402  (scripts/ is on the path)
 
 # (time s, energy J) of one run of one section (or of a whole mission).
 Point = tuple[float, float]

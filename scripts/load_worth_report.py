@@ -33,8 +33,7 @@ matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
 
 VARIANTS = ["E-nominal", "E", "E-oracle"]  # replaced by the JSON's own list in main()
-COLOURS = {"E0": "tab:red", "E": "tab:blue", "E-nominal": "tab:orange", "E-oracle": "tab:green",
-           "E-norm": "tab:cyan", "E-oracle-norm": "tab:purple", "floor": "black"}
+from variant_colours import COLOURS  # noqa: E402  (scripts/ is on the path)
 
 
 def nominal_price(case: dict) -> float:

@@ -30,8 +30,7 @@ from PIL import Image  # noqa: E402
 import floor as energy_floor  # noqa: E402  (scripts/floor.py)
 
 ROOT = pathlib.Path(__file__).resolve().parent.parent
-COLOURS = {"E0": "tab:red", "E": "tab:blue", "E-nominal": "tab:orange", "E-oracle": "tab:green",
-           "E-mlp": "tab:purple", "E-mlp-nominal": "tab:brown", "E-mlp-oracle": "tab:olive"}
+from variant_colours import COLOURS  # noqa: E402  (scripts/ is on the path)
 
 
 def mean_std(values: list[float]) -> tuple[float, float]:

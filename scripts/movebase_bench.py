@@ -489,7 +489,6 @@ def paths_figure(worlds: dict[str, list[dict]], out: pathlib.Path) -> None:
     sys.path.insert(0, str(ROOT / "scripts"))
     import mission_report  # noqa: E402  (draw_map, read_trace)
 
-    colours = {"dwa": "tab:red", "dwa-default": "tab:orange", "E0": "tab:blue", "E": "tab:green", "E-mlp": "tab:purple"}
     fig, axes = plt.subplots(1, len(worlds), figsize=(8 * len(worlds), 6), squeeze=False)
     for ax, (world, recs) in zip(axes[0], worlds.items()):
         mission_report.draw_map(ax, ROOT / "worlds" / world / "scenario.yaml")
@@ -499,7 +498,7 @@ def paths_figure(worlds: dict[str, list[dict]], out: pathlib.Path) -> None:
                 continue
             t = mission_report.read_trace(pathlib.Path(r["trace"][: -len("_trace.csv")]))
             for v, cols in t.items():
-                mission_report.plot_sections(ax, cols, colours.get(v, "k"), v)
+                mission_report.plot_sections(ax, cols, mission_report.COLOURS.get(v, "k"), v)
         ax.set_title(f"{world}: real move_base, seed {first_seed}")
         ax.set_aspect("equal")
         ax.legend(loc="best", fontsize=7)
