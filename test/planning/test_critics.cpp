@@ -15,11 +15,7 @@
 namespace edwa {
 namespace {
 
-using test::cfg;
-using test::Floor;
-using test::params;
-using test::physics;
-using test::straightPlan;
+using namespace test;  // support/planner_fixtures.hpp: cfg, params, physics, Floor, straightPlan
 
 // The critic's 7-point integral of the two ramp phases and the hold equals a fine midpoint-rule
 // integral of the same power along the same velocity profile.

@@ -20,11 +20,7 @@
 namespace edwa {
 namespace {
 
-using test::cfg;
-using test::Floor;
-using test::params;
-using test::physics;
-using test::straightPlan;
+using namespace test;  // support/planner_fixtures.hpp: cfg, params, physics, Floor, straightPlan
 
 TEST(LocalGrid, AFaceSeenAtAGrazingAngleKeepsItsCells) {
   // An open 10 × 5 m map; the lidar at (1, 1) looking along +x sees a wall along y ≈ 2 from the

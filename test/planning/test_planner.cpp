@@ -27,11 +27,7 @@
 namespace edwa {
 namespace {
 
-using test::cfg;
-using test::Floor;
-using test::params;
-using test::physics;
-using test::straightPlan;
+using namespace test;  // support/planner_fixtures.hpp: cfg, params, physics, Floor, straightPlan
 
 // Drives the planner's own commands (ideal tracking, 20 Hz) until the goal or `cycles`; returns
 // the lateral offset from the plan's line where the SGV passes `pass_x`.

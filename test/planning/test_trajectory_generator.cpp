@@ -12,11 +12,7 @@
 namespace edwa {
 namespace {
 
-using test::cfg;
-using test::Floor;
-using test::params;
-using test::physics;
-using test::straightPlan;
+using namespace test;  // support/planner_fixtures.hpp: cfg, params, physics, Floor, straightPlan
 
 TEST(TrajectoryGenerator, SamplesTheDynamicWindowAndIntegratesArcsExactly) {
   PlannerParams p = params();
