@@ -191,6 +191,7 @@ edwa_core_gtest(test_occupancy_map test/sim/test_occupancy_map.cpp)
 edwa_core_gtest(test_simulator test/sim/test_simulator.cpp)
 edwa_core_gtest(test_lidar test/sim/test_lidar.cpp)
 edwa_core_gtest(test_energy_breakdown test/sim/test_energy_breakdown.cpp)
+edwa_core_gtest(test_worlds test/sim/test_worlds.cpp)
 edwa_core_gtest(test_least_squares_estimator test/estimation/test_least_squares_estimator.cpp)
 edwa_core_gtest(test_planner test/planning/test_planner.cpp)
 edwa_core_gtest(test_trajectory_generator test/planning/test_trajectory_generator.cpp)
@@ -210,6 +211,7 @@ if(CATKIN_ENABLE_TESTING)
   target_link_libraries(test_simulator edwa_sim)
   target_link_libraries(test_lidar edwa_sim)
   target_link_libraries(test_energy_breakdown edwa_sim)
+  target_link_libraries(test_worlds edwa_sim)
   target_link_libraries(test_least_squares_estimator edwa_estimation)
   target_link_libraries(test_planner edwa_planning edwa_sim)  # the obstacle world, the lidar
   target_link_libraries(test_trajectory_generator edwa_planning)
@@ -231,6 +233,10 @@ if(CATKIN_ENABLE_TESTING)
   # report from a recorded run); no navigation or ROS master needed. `make soak` runs the soak itself.
   catkin_run_tests_target(pyunit test_soak pyunit-test_soak.xml
     COMMAND "/usr/bin/python3 ${PROJECT_SOURCE_DIR}/test/scripts/test_soak.py --gtest_output=xml:${CATKIN_TEST_RESULTS_DIR}/${PROJECT_NAME}/pyunit-test_soak.xml")
+  # scripts/make_worlds.py (issue 14, item 6): it writes exactly the committed worlds/, refuses a
+  # world that breaks a check, and its YAML values read back (numpy, PIL, PyYAML; no ROS master).
+  catkin_run_tests_target(pyunit test_make_worlds pyunit-test_make_worlds.xml
+    COMMAND "/usr/bin/python3 ${PROJECT_SOURCE_DIR}/test/scripts/test_make_worlds.py --gtest_output=xml:${CATKIN_TEST_RESULTS_DIR}/${PROJECT_NAME}/pyunit-test_make_worlds.xml")
   # The benchmarks' -j (issue 15, item 4): mission_bench and load_worth give the same JSON with
   # -j 1 and -j 2 (the corridor and two small load cases), run_table1.py's job runner.
   catkin_run_tests_target(pyunit test_parallel_tools pyunit-test_parallel_tools.xml

@@ -14,7 +14,7 @@
 # Format: worlds/README.md (SI units, poses in the map frame, yaw = direction of arrival).
 
 name: lab
-description: "paper Sec. V-D and Table 3, a 14 m x 10 m lab: six attempts, each a loop station -> waypoint 1 -> waypoint 2 -> station past two unexpected obstacles"
+description: 'paper Sec. V-D and Table 3, a 14 m x 10 m lab: six attempts, each a loop station -> waypoint 1 -> waypoint 2 -> station past two unexpected obstacles'
 map: map.yaml
 vehicle: table4_sgv
 start: {x_m: 4.0, y_m: 1.4, yaw_rad: 0.0}
