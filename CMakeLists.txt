@@ -103,7 +103,9 @@ add_library(edwa_sim
   src/sim/lidar.cpp
   src/sim/pure_pursuit.cpp
   src/sim/scenario.cpp
+  src/sim/ode_contacts.cpp
   src/sim/sgv_simulator.cpp
+  src/sim/sgv_vehicle.cpp
   src/sim/sim_params.cpp
   src/sim/velocity_controller.cpp
 )
