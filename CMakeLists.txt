@@ -47,7 +47,7 @@ generate_dynamic_reconfigure_options(cfg/EnergyDWAPlanner.cfg)
 
 catkin_package(
   INCLUDE_DIRS include
-  LIBRARIES edwa_core edwa_sim edwa_estimation edwa_planning edwa_mission
+  LIBRARIES edwa_core edwa_map edwa_sim edwa_estimation edwa_planning edwa_mission
   CATKIN_DEPENDS ${EDWA_ROS_COMPONENTS} message_runtime
 )
 
@@ -91,18 +91,19 @@ target_link_libraries(edwa_core PUBLIC Eigen3::Eigen yaml-cpp)
 target_compile_definitions(edwa_core PRIVATE EDWA_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 set_target_properties(edwa_core PROPERTIES POSITION_INDEPENDENT_CODE ON)
 
-# Maps and scans, below the simulator and the planner: map_server maps loaded with OpenCV.
-add_library(edwa_map src/map/occupancy_map.cpp)
+# Maps, scans and scenarios, below the simulator and the planner: map_server maps loaded with OpenCV,
+# the worlds' scenario files (start, sections with their load sets, unexpected obstacles).
+add_library(edwa_map src/map/occupancy_map.cpp src/map/scenario.cpp)
 target_include_directories(edwa_map PUBLIC
   $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}/include>)
 target_link_libraries(edwa_map PUBLIC edwa_core PRIVATE opencv_core opencv_imgcodecs)
+target_compile_definitions(edwa_map PRIVATE EDWA_SOURCE_DIR="${PROJECT_SOURCE_DIR}")  # worlds/ (scenarioPath)
 set_target_properties(edwa_map PROPERTIES POSITION_INDEPENDENT_CODE ON)
 
 # Simulator: ODE rigid bodies, OctoMap lidar (still no ROS).
 add_library(edwa_sim
   src/sim/lidar.cpp
   src/sim/pure_pursuit.cpp
-  src/sim/scenario.cpp
   src/sim/ode_contacts.cpp
   src/sim/sgv_simulator.cpp
   src/sim/sgv_vehicle.cpp

@@ -1,5 +1,5 @@
 # The nav_core plugin energy_dwa_local_planner/EnergyDWAPlannerROS for move_base (DESIGN.md §2).
-# Included from CMakeLists.txt after ros_nodes.cmake (it links edwa_ros). nav_core and costmap_2d
+# Included from CMakeLists.txt after ros_nodes.cmake (it links edwa_ros, which has no simulator). nav_core and costmap_2d
 # are looked for on their own, so the main find_package(catkin ...) stays as it is: a ROS Noetic
 # install has them; Debian 12 packages neither, and then only the plugin is skipped.
 
@@ -23,7 +23,7 @@ if(nav_core_FOUND AND costmap_2d_FOUND)
   # real dwa_local_planner on the same launch. Needs move_base and dwa_local_planner at run time.
   if(CATKIN_ENABLE_TESTING)
     add_executable(test_move_base EXCLUDE_FROM_ALL test/ros/test_move_base.cpp)
-    target_link_libraries(test_move_base edwa_ros GTest::gtest)
+    target_link_libraries(test_move_base edwa_ros_sim GTest::gtest)
     add_dependencies(tests test_move_base energy_dwa_planner_ros)
     foreach(t move_base_energy_obstacle move_base_energy_corridor move_base_energy_turtlebot_style move_base_dwa_obstacle)
       add_rostest(test/ros/${t}.test DEPENDENCIES test_move_base energy_dwa_planner_ros sim_node estimator_node)

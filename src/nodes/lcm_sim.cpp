@@ -21,7 +21,7 @@
 #include "energy_dwa_local_planner/lcm/lcm_sim_bridge.hpp"
 #include "energy_dwa_local_planner/sgv_config.hpp"
 #include "energy_dwa_local_planner/map/occupancy_map.hpp"
-#include "energy_dwa_local_planner/sim/scenario.hpp"
+#include "energy_dwa_local_planner/map/scenario.hpp"
 #include "energy_dwa_local_planner/sim/sgv_simulator.hpp"
 #include "energy_dwa_local_planner/sim/sim_params.hpp"
 

@@ -17,7 +17,7 @@
 #include "energy_dwa_local_planner/ros/conversions.hpp"
 #include "energy_dwa_local_planner/ros/plan_transform.hpp"
 #include "energy_dwa_local_planner/ros/planner_debug.hpp"
-#include "energy_dwa_local_planner/sim/scenario.hpp"
+#include "energy_dwa_local_planner/map/scenario.hpp"
 
 PLUGINLIB_EXPORT_CLASS(edwa::EnergyDWAPlannerROS, nav_core::BaseLocalPlanner)
 

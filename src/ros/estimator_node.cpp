@@ -11,7 +11,7 @@
 #include "energy_dwa_local_planner/estimation/mlp_load_estimator.hpp"
 #include "energy_dwa_local_planner/ros/stamps.hpp"
 #include "energy_dwa_local_planner/sgv_config.hpp"
-#include "energy_dwa_local_planner/sim/scenario.hpp"
+#include "energy_dwa_local_planner/map/scenario.hpp"
 
 namespace edwa {
 

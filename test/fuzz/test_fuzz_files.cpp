@@ -25,7 +25,7 @@
 #include "energy_dwa_local_planner/planning/dwa_planner.hpp"
 #include "energy_dwa_local_planner/planning/torque_predictor_factory.hpp"
 #include "energy_dwa_local_planner/map/occupancy_map.hpp"
-#include "energy_dwa_local_planner/sim/scenario.hpp"
+#include "energy_dwa_local_planner/map/scenario.hpp"
 #include "energy_dwa_local_planner/sim/sgv_simulator.hpp"
 
 namespace edwa {

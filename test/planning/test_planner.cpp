@@ -21,7 +21,7 @@
 #include "energy_dwa_local_planner/planning/torque_predictor_factory.hpp"
 #include "energy_dwa_local_planner/planning/twirling_critic.hpp"
 #include "energy_dwa_local_planner/sim/sim_params.hpp"
-#include "energy_dwa_local_planner/sim/scenario.hpp"
+#include "energy_dwa_local_planner/map/scenario.hpp"
 #include "energy_dwa_local_planner/sim/lidar.hpp"
 
 namespace edwa {

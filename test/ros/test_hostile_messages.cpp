@@ -50,7 +50,7 @@
 #include "energy_dwa_local_planner/SetLoads.h"
 #include "energy_dwa_local_planner/SetSection.h"
 #include "energy_dwa_local_planner/ros/conversions.hpp"
-#include "energy_dwa_local_planner/sim/scenario.hpp"
+#include "energy_dwa_local_planner/map/scenario.hpp"
 
 namespace {
 

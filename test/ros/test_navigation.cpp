@@ -9,7 +9,7 @@
 #include "energy_dwa_local_planner/GetGroundTruth.h"
 #include "energy_dwa_local_planner/LoadEstimate.h"
 #include "energy_dwa_local_planner/ros/conversions.hpp"
-#include "energy_dwa_local_planner/sim/scenario.hpp"
+#include "energy_dwa_local_planner/map/scenario.hpp"
 
 namespace {
 

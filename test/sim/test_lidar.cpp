@@ -13,7 +13,7 @@
 #include "../support/test_config.hpp"
 #include "energy_dwa_local_planner/sim/lidar.hpp"
 #include "energy_dwa_local_planner/map/occupancy_map.hpp"
-#include "energy_dwa_local_planner/sim/scenario.hpp"
+#include "energy_dwa_local_planner/map/scenario.hpp"
 #include "energy_dwa_local_planner/sim/sgv_simulator.hpp"
 #include "energy_dwa_local_planner/sim/sim_params.hpp"
 

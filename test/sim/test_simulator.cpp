@@ -11,7 +11,7 @@
 #include "energy_dwa_local_planner/dynamics/support_loads.hpp"
 #include "energy_dwa_local_planner/map/occupancy_map.hpp"
 #include "energy_dwa_local_planner/sim/pure_pursuit.hpp"
-#include "energy_dwa_local_planner/sim/scenario.hpp"
+#include "energy_dwa_local_planner/map/scenario.hpp"
 #include "energy_dwa_local_planner/sim/sgv_simulator.hpp"
 
 namespace edwa {

@@ -12,7 +12,7 @@
 
 #include "../support/test_config.hpp"
 #include "energy_dwa_local_planner/dynamics/load_composition.hpp"
-#include "energy_dwa_local_planner/sim/scenario.hpp"
+#include "energy_dwa_local_planner/map/scenario.hpp"
 
 namespace edwa {
 namespace {

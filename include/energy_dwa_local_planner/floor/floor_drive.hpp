@@ -30,7 +30,7 @@
 #include "energy_dwa_local_planner/planning/planner_params.hpp"
 #include "energy_dwa_local_planner/sgv_config.hpp"
 #include "energy_dwa_local_planner/map/occupancy_map.hpp"
-#include "energy_dwa_local_planner/sim/scenario.hpp"
+#include "energy_dwa_local_planner/map/scenario.hpp"
 #include "energy_dwa_local_planner/sim/sim_params.hpp"
 
 namespace edwa {

@@ -11,7 +11,7 @@
 #include "energy_dwa_local_planner/planning/footprint.hpp"
 #include "energy_dwa_local_planner/planning/obstacle_field.hpp"
 #include "energy_dwa_local_planner/map/occupancy_map.hpp"
-#include "energy_dwa_local_planner/sim/scenario.hpp"
+#include "energy_dwa_local_planner/map/scenario.hpp"
 
 namespace edwa {
 

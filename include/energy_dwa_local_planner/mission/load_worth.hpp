@@ -17,7 +17,7 @@
 
 #include "energy_dwa_local_planner/dynamics/box_load.hpp"
 #include "energy_dwa_local_planner/sgv_config.hpp"
-#include "energy_dwa_local_planner/sim/scenario.hpp"
+#include "energy_dwa_local_planner/map/scenario.hpp"
 
 namespace edwa {
 

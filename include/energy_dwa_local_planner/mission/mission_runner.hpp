@@ -19,7 +19,7 @@
 #include "energy_dwa_local_planner/planning/local_grid.hpp"
 #include "energy_dwa_local_planner/planning/planner_params.hpp"
 #include "energy_dwa_local_planner/sgv_config.hpp"
-#include "energy_dwa_local_planner/sim/scenario.hpp"
+#include "energy_dwa_local_planner/map/scenario.hpp"
 #include "energy_dwa_local_planner/sim/sim_params.hpp"
 #include "energy_dwa_local_planner/sim/speed_peaks.hpp"
 

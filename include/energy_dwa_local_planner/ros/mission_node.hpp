@@ -34,7 +34,7 @@
 #include "energy_dwa_local_planner/LoadEstimate.h"
 #include "energy_dwa_local_planner/MissionSection.h"
 #include "energy_dwa_local_planner/SgvPower.h"
-#include "energy_dwa_local_planner/sim/scenario.hpp"
+#include "energy_dwa_local_planner/map/scenario.hpp"
 
 namespace edwa {
 

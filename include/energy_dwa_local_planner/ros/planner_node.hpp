@@ -50,7 +50,7 @@
 #include "energy_dwa_local_planner/planning/progress_monitor.hpp"
 #include "energy_dwa_local_planner/ros/load_estimate_input.hpp"
 #include "energy_dwa_local_planner/ros/odometry_velocity.hpp"
-#include "energy_dwa_local_planner/sim/scenario.hpp"
+#include "energy_dwa_local_planner/map/scenario.hpp"
 
 namespace edwa {
 

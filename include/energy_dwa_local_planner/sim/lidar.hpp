@@ -17,7 +17,7 @@
 #include "energy_dwa_local_planner/common/pose2d.hpp"
 #include "energy_dwa_local_planner/map/laser_scan.hpp"
 #include "energy_dwa_local_planner/map/occupancy_map.hpp"
-#include "energy_dwa_local_planner/sim/scenario.hpp"
+#include "energy_dwa_local_planner/map/scenario.hpp"
 
 namespace octomath {
 class Vector3;

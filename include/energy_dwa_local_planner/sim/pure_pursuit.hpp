@@ -6,7 +6,7 @@
 
 #include "energy_dwa_local_planner/common/pose2d.hpp"
 #include "energy_dwa_local_planner/dynamics/body_motion.hpp"
-#include "energy_dwa_local_planner/sim/scenario.hpp"
+#include "energy_dwa_local_planner/map/scenario.hpp"
 
 namespace edwa {
 

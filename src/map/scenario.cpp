@@ -1,4 +1,4 @@
-#include "energy_dwa_local_planner/sim/scenario.hpp"
+#include "energy_dwa_local_planner/map/scenario.hpp"
 
 #include <cmath>
 #include <cstdlib>
