@@ -17,6 +17,9 @@ void ObstacleField::resize(int width, int height, double resolution_m) {
   lethal_.create(height, width, CV_8U);
   lethal_.setTo(0);
   distance_.create(height, width, CV_32F);
+  distance_data_ = distance_.ptr<float>(0);
+  stride_ = distance_.step1();
+  width_f_ = static_cast<float>(width), height_f_ = static_cast<float>(height);
   column_sq_.assign(static_cast<std::size_t>(width) * height, 0.0f);
   run_.assign(static_cast<std::size_t>(width), 0.0f);
   apex_.assign(static_cast<std::size_t>(width), 0);
