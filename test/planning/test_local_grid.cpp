@@ -6,8 +6,10 @@
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
+#include <limits>
 #include <memory>
 #include <random>
+#include <utility>
 
 #include <gtest/gtest.h>
 #include <opencv2/imgproc.hpp>
@@ -117,6 +119,24 @@ TEST(ObstacleField, DistancesAreOpenCvsPreciseTransformAndRecomputingAllocatesNo
         }
     }
   std::printf("ObstacleField against cv::distanceTransform: %d cells, worst difference %.2e m\n", compared, worst);
+}
+
+// clearance(): the cell under a point inside the window, −1 outside it, at its edges, and for
+// coordinates that are not numbers (a NaN must not become an index).
+TEST(ObstacleField, ClearanceLooksUpTheCellUnderThePointAndIsMinusOneOutside) {
+  ObstacleField f;
+  f.resize(40, 20, 0.05);  // 2 m x 1 m
+  f.setOrigin(-1.0, 3.0);
+  f.lethal().at<std::uint8_t>(10, 0) = 255;  // cell (0, 10): x -1.00..-0.95, y 3.50..3.55
+  f.recompute();
+  EXPECT_FLOAT_EQ(f.clearance(-0.99f, 3.51f), 0.0f);
+  EXPECT_FLOAT_EQ(f.clearance(-0.99f + 0.05f * 3, 3.51f), 0.15f);       // three cells along x
+  EXPECT_NEAR(f.clearance(-0.99f + 0.05f * 3, 3.51f + 0.05f * 4), 0.25f, 1e-6f);  // (3, 4): 5 cells
+  const float nan = std::numeric_limits<float>::quiet_NaN(), inf = std::numeric_limits<float>::infinity();
+  for (const auto& xy : {std::pair<float, float>{-1.001f, 3.2f}, {0.999f + 0.002f, 3.2f}, {0.0f, 2.999f}, {0.0f, 4.0f},
+                         {nan, 3.2f}, {0.0f, nan}, {inf, 3.2f}, {-inf, 3.2f}, {0.0f, inf}})
+    EXPECT_EQ(f.clearance(xy.first, xy.second), -1.0f) << xy.first << ", " << xy.second;
+  EXPECT_GE(f.clearance(0.999f, 3.999f), 0.0f);  // the last cell is inside
 }
 
 // planner_node's grid refresh (static map, marks, the window, the distances) allocates nothing.
