@@ -11,6 +11,7 @@ add_library(edwa_ros
   src/ros/odometry_velocity.cpp
   src/ros/plan_transform.cpp
   src/ros/planner_debug.cpp
+  src/ros/planner_host.cpp
   src/ros/planner_node.cpp
   src/ros/planner_params_ros.cpp
 )

@@ -4,6 +4,8 @@
 #include <cmath>
 #include <cstdio>
 #include <exception>
+#include <optional>
+#include <string>
 
 #include <move_base_msgs/RecoveryStatus.h>
 #include <pluginlib/class_list_macros.hpp>
@@ -13,11 +15,12 @@
 #include <visualization_msgs/MarkerArray.h>
 
 #include "energy_dwa_local_planner/common/invalid_input.hpp"
+#include "energy_dwa_local_planner/map/scenario.hpp"
 #include "energy_dwa_local_planner/planning/torque_predictor_factory.hpp"
 #include "energy_dwa_local_planner/ros/conversions.hpp"
 #include "energy_dwa_local_planner/ros/plan_transform.hpp"
 #include "energy_dwa_local_planner/ros/planner_debug.hpp"
-#include "energy_dwa_local_planner/map/scenario.hpp"
+#include "energy_dwa_local_planner/ros/planner_host.hpp"
 
 PLUGINLIB_EXPORT_CLASS(edwa::EnergyDWAPlannerROS, nav_core::BaseLocalPlanner)
 
@@ -73,10 +76,9 @@ void EnergyDWAPlannerROS::initialize(std::string name, tf2_ros::Buffer* tf, cost
   std::string odom_topic, load_topic, vehicle_source;
   ros_conv::ParamReport report;
   try {
-    const std::string config_dir = pnh.param<std::string>("config_dir", "");
-    sgv_ = loadSgvConfig(config_dir.empty() ? defaultSgvConfigPath() : config_dir + "/sgv.yaml");
-    const PlannerParams base = loadPlannerParams(config_dir.empty() ? defaultPlannerConfigPath() : config_dir + "/planner.yaml");
-    params_ = ros_conv::plannerParams(pnh, base, ros_conv::pluginOptionNames(), &report);
+    ros_conv::HostConfig config = ros_conv::loadHostConfig(pnh);
+    sgv_ = std::move(config.sgv);
+    params_ = ros_conv::plannerParams(pnh, config.file, ros_conv::pluginOptionNames(), &report);
     // The control period is move_base's: it calls at its controller_frequency (default 20 Hz),
     // searched from its own namespace upwards (a different one in this planner's namespace is
     // named in the warning line).
@@ -90,17 +92,9 @@ void EnergyDWAPlannerROS::initialize(std::string name, tf2_ros::Buffer* tf, cost
     params_.validate(pnh.getNamespace() + "/");
     // The SGV: the `vehicle` parameter, else the preset the world's scenario drives, else the default.
     const std::string vehicle = pnh.param<std::string>("vehicle", ""), world = pnh.param<std::string>("world", "");
-    if (!vehicle.empty()) {
-      vehicle_ = sgv_.vehicle(vehicle);
-      vehicle_source = "from ~vehicle";
-    } else if (!world.empty()) {
-      const Scenario scenario = loadScenario(scenarioPath(world), sgv_);
-      vehicle_ = sgv_.vehicle(scenario.vehicle);
-      vehicle_source = "the preset of world " + scenario.name;
-    } else {
-      vehicle_ = sgv_.vehicle();
-      vehicle_source = "sgv.yaml's default_vehicle (neither ~vehicle nor ~world is set)";
-    }
+    std::optional<Scenario> scenario;  // only for its vehicle, and only when ~vehicle is not set
+    if (vehicle.empty() && !world.empty()) scenario = loadScenario(scenarioPath(world), sgv_);
+    vehicle_ = ros_conv::hostVehicle(sgv_, vehicle, scenario ? &*scenario : nullptr, &vehicle_source);
     odom_timeout_s_ = pnh.param<double>("odom_timeout_s", 0.5);
     requirePositive(odom_timeout_s_, pnh.resolveName("odom_timeout_s"));
     odom_topic = pnh.param<std::string>("odom_topic", "odom");
@@ -118,8 +112,6 @@ void EnergyDWAPlannerROS::initialize(std::string name, tf2_ros::Buffer* tf, cost
   monitor_.reconfigure(params_);
   configureTimer();
   view_ = std::make_unique<Costmap2DView>(costmap_ros_->getCostmap());
-  if (!report.renamedLine().empty()) ROS_WARN("EnergyDWAPlannerROS: %s", report.renamedLine().c_str());
-  if (!report.ignoredLine().empty()) ROS_WARN("EnergyDWAPlannerROS: %s", report.ignoredLine().c_str());
 
   // The planner checks collisions with the SGV's true body, not the costmap's footprint; a
   // costmap footprint of another size inflates differently from what the planner assumes.
@@ -140,14 +132,7 @@ void EnergyDWAPlannerROS::initialize(std::string name, tf2_ros::Buffer* tf, cost
                 params_.vx_samples, params_.vth_samples, params_.sim_time, params_.controller_frequency, params_.energy_scale,
                 toString(params_.energy_predictor), toString(params_.energy_normalization), vehicle_.name.c_str(),
                 vehicle_source.c_str(), global_frame_.c_str(), nh.resolveName(odom_topic).c_str());
-  ROS_INFO("EnergyDWAPlannerROS: %s", started);
-  // The same lines, latched, for tools and tests that come later than the log.
-  std_msgs::String startup;
-  startup.data = started;
-  for (const std::string& line : {report.renamedLine(), report.ignoredLine()})
-    if (!line.empty()) startup.data += "\n" + line;
-  report_pub_ = pnh.advertise<std_msgs::String>("parameter_report", 1, true);
-  report_pub_.publish(startup);
+  report_pub_ = ros_conv::publishStartup(pnh, "EnergyDWAPlannerROS", started, report);
   ROS_INFO("EnergyDWAPlannerROS: no load estimate yet on %s: the energy critic assumes the unloaded SGV (%.0f kg)",
            nh.resolveName(load_topic).c_str(), vehicle_.own.mass_kg);
 
@@ -395,24 +380,15 @@ void EnergyDWAPlannerROS::applyLoad() {
 void EnergyDWAPlannerROS::onReconfigure(energy_dwa_local_planner::EnergyDWAPlannerConfig& config, uint32_t) {
   if (!reconfigure_ready_) return;
   std::lock_guard<std::mutex> lock(mutex_);
-  try {
-    // restore_defaults (as dwa_local_planner's): back to the parameters the planner started with.
-    if (config.restore_defaults) config = ros_conv::toConfig(start_params_);
-    PlannerParams next = ros_conv::plannerParams(config, params_);
-    next.controller_frequency = params_.controller_frequency;  // move_base's, not live-tunable
-    // A new predictor kind is swapped into the same planner: plan, load and state are kept.
-    if (next.energy_predictor != params_.energy_predictor)
-      planner_->reconfigure(next, makeTorquePredictor(next, vehicle_, sgv_));
-    else
-      planner_->reconfigure(next);
-    params_ = next;
-    monitor_.reconfigure(params_);
+  std::string error;
+  const double rate = params_.controller_frequency;  // move_base's, not live-tunable
+  if (ros_conv::applyReconfigure(config, {*planner_, params_, start_params_, monitor_, vehicle_, sgv_},
+                                 [rate](PlannerParams& next) { next.controller_frequency = rate; }, &error)) {
     if (timer_.profile().names().size() != 4 + planner_->stageNames().size()) configureTimer();
     ROS_INFO("EnergyDWAPlannerROS: reconfigured (energy_scale %g, %s, %s)", params_.energy_scale,
              toString(params_.energy_predictor), toString(params_.energy_normalization));
-  } catch (const std::exception& err) {
-    ROS_ERROR("EnergyDWAPlannerROS: rejected reconfiguration, keeping the previous parameters: %s", err.what());
-    config = ros_conv::toConfig(params_);
+  } else {
+    ROS_ERROR("EnergyDWAPlannerROS: rejected reconfiguration, keeping the previous parameters: %s", error.c_str());
   }
 }
 

@@ -15,6 +15,7 @@
 #include "energy_dwa_local_planner/planning/torque_predictor_factory.hpp"
 #include "energy_dwa_local_planner/ros/conversions.hpp"
 #include "energy_dwa_local_planner/ros/planner_debug.hpp"
+#include "energy_dwa_local_planner/ros/planner_host.hpp"
 #include "energy_dwa_local_planner/ros/planner_params_ros.hpp"
 #include "energy_dwa_local_planner/ros/stamps.hpp"
 
@@ -52,18 +53,15 @@ OccupancyMap toMap(const nav_msgs::OccupancyGrid& g) {
 
 PlannerNode::PlannerNode(ros::NodeHandle& nh, ros::NodeHandle& pnh)
     : nh_(nh), pnh_(pnh), tf_listener_(tf_), action_(nh_, "move_base", false) {
-  const std::string config_dir = param<std::string>(pnh_, "config_dir", "");
-  sgv_ = loadSgvConfig(config_dir.empty() ? defaultSgvConfigPath() : config_dir + "/sgv.yaml");
-  const PlannerParams file = loadPlannerParams(config_dir.empty() ? defaultPlannerConfigPath() : config_dir + "/planner.yaml");
+  ros_conv::HostConfig config = ros_conv::loadHostConfig(pnh_);
+  sgv_ = std::move(config.sgv);
   ros_conv::ParamReport report;
-  params_ = ros_conv::plannerParams(pnh_, file, ros_conv::plannerNodeOptionNames(), &report);
-  if (!report.renamedLine().empty()) ROS_WARN("planner_node: %s", report.renamedLine().c_str());
-  if (!report.ignoredLine().empty()) ROS_WARN("planner_node: %s", report.ignoredLine().c_str());
+  params_ = ros_conv::plannerParams(pnh_, config.file, ros_conv::plannerNodeOptionNames(), &report);
   monitor_.reconfigure(params_);
   start_params_ = params_;
   const std::string world = param<std::string>(pnh_, "world", "");
   if (!world.empty()) scenario_ = loadScenario(scenarioPath(world), sgv_);
-  vehicle_ = sgv_.vehicle(param<std::string>(pnh_, "vehicle", scenario_ ? scenario_->vehicle : std::string()));
+  vehicle_ = ros_conv::hostVehicle(sgv_, param<std::string>(pnh_, "vehicle", ""), scenario_ ? &*scenario_ : nullptr);
   map_frame_ = param<std::string>(pnh_, "map_frame", "map");
   base_frame_ = param<std::string>(pnh_, "base_frame", "base_link");
   odom_timeout_s_ = param<double>(pnh_, "odom_timeout_s", 0.5);
@@ -116,33 +114,18 @@ PlannerNode::PlannerNode(ros::NodeHandle& nh, ros::NodeHandle& pnh)
                 params_.vx_samples, params_.vth_samples, params_.sim_time, params_.controller_frequency,
                 params_.energy_scale, toString(params_.energy_predictor), toString(params_.energy_normalization),
                 vehicle_.name.c_str(), scenario_ ? (", plans from world " + scenario_->name).c_str() : "");
-  ROS_INFO("planner_node: %s", started);
-  std_msgs::String startup;  // the same lines, latched
-  startup.data = started;
-  for (const std::string& line : {report.renamedLine(), report.ignoredLine()})
-    if (!line.empty()) startup.data += "\n" + line;
-  report_pub_ = pnh_.advertise<std_msgs::String>("parameter_report", 1, true);
-  report_pub_.publish(startup);
+  report_pub_ = ros_conv::publishStartup(pnh_, "planner_node", started, report);
   ROS_INFO("planner_node: no load estimate yet: the energy critic assumes the unloaded SGV (%.0f kg)", vehicle_.own.mass_kg);
 }
 
 void PlannerNode::onReconfigure(energy_dwa_local_planner::EnergyDWAPlannerConfig& config, uint32_t) {
   if (!reconfigure_ready_) return;
-  try {
-    // restore_defaults (as dwa_local_planner's): back to the parameters the node started with.
-    if (config.restore_defaults) config = ros_conv::toConfig(start_params_);
-    const PlannerParams next = ros_conv::plannerParams(config, params_);
-    if (next.energy_predictor != params_.energy_predictor)
-      planner_->reconfigure(next, makeTorquePredictor(next, vehicle_, sgv_));
-    else
-      planner_->reconfigure(next);
-    params_ = next;
-    monitor_.reconfigure(params_);
+  std::string error;
+  if (ros_conv::applyReconfigure(config, {*planner_, params_, start_params_, monitor_, vehicle_, sgv_}, nullptr, &error)) {
     timer_.setPeriod(ros::Duration(1.0 / params_.controller_frequency));
     ROS_INFO("planner_node: reconfigured (energy_scale %g)", params_.energy_scale);
-  } catch (const InvalidInput& err) {
-    ROS_ERROR("planner_node: rejected reconfiguration, keeping the previous parameters: %s", err.what());
-    config = ros_conv::toConfig(params_);
+  } else {
+    ROS_ERROR("planner_node: rejected reconfiguration, keeping the previous parameters: %s", error.c_str());
   }
 }
 
