@@ -21,6 +21,7 @@
 #include "energy_dwa_local_planner/ros/odometry_velocity.hpp"
 #include "energy_dwa_local_planner/ros/plan_transform.hpp"
 #include "energy_dwa_local_planner/ros/planner_debug.hpp"
+#include "energy_dwa_local_planner/ros/planner_host.hpp"
 
 namespace edwa::ros_conv {
 namespace {
@@ -397,6 +398,61 @@ TEST(PlannerDebug, FootprintIsThePaddedBodyAtThePlanningPose) {
   EXPECT_NEAR(poly.polygon.points[0].y, 2.0 + 0.5 * L, 1e-5);
   EXPECT_NEAR(poly.polygon.points[2].x, 5.0 + 0.5 * W, 1e-5);
   EXPECT_NEAR(poly.polygon.points[2].y, 2.0 - 0.5 * L, 1e-5);
+}
+
+// The SGV a host plans for: ~vehicle first, then ~world's preset, then sgv.yaml's default.
+TEST(PlannerHost, TheVehicleComesFromVehicleThenWorldThenTheDefault) {
+  const SgvConfig& sgv = test::shippedConfig();
+  const Scenario warehouse = loadScenario(test::sourcePath("worlds/warehouse/scenario.yaml"), sgv);
+  ASSERT_EQ(warehouse.vehicle, "table2_sgv");
+  std::string source;
+  EXPECT_EQ(hostVehicle(sgv, "fig4_open_loop", &warehouse, &source).name, "fig4_open_loop");
+  EXPECT_EQ(source, "from ~vehicle");
+  EXPECT_EQ(hostVehicle(sgv, "", &warehouse, &source).name, "table2_sgv");
+  EXPECT_EQ(source, "the preset of world warehouse");
+  EXPECT_EQ(hostVehicle(sgv, "", nullptr, &source).name, sgv.default_vehicle);
+  EXPECT_NE(source.find("default_vehicle"), std::string::npos) << source;
+  EXPECT_THROW(hostVehicle(sgv, "no_such_sgv", &warehouse), InvalidInput);
+}
+
+// A live reconfigure: a valid request applies (and `fix` has the last word), an invalid one is
+// refused naming the parameter, keeps what was in force and shows it, and restore_defaults goes
+// back to the start.
+TEST(PlannerHost, ReconfigureAppliesValidRequestsAndKeepsThePreviousOnInvalidOnes) {
+  const SgvConfig& sgv = test::shippedConfig();
+  const VehicleSpec& vehicle = sgv.vehicle();
+  const PlannerParams start = loadPlannerParams(test::sourcePath("config/planner.yaml"));
+  PlannerParams params = start;
+  DwaPlanner planner(params, vehicle, sgv, makeTorquePredictor(params, vehicle, sgv));
+  ProgressMonitor monitor(params);
+  const auto target = [&]() { return ReconfigureTarget{planner, params, start, monitor, vehicle, sgv}; };
+  std::string error;
+
+  energy_dwa_local_planner::EnergyDWAPlannerConfig config = toConfig(params);
+  config.energy_scale = 5.0;
+  config.max_vel_x = 0.9;
+  ASSERT_TRUE(applyReconfigure(config, target(), [](PlannerParams& next) { next.max_vel_x = 0.8; }, &error)) << error;
+  EXPECT_DOUBLE_EQ(params.energy_scale, 5.0);
+  EXPECT_DOUBLE_EQ(params.max_vel_x, 0.8);  // the fix's
+  EXPECT_DOUBLE_EQ(planner.params().energy_scale, 5.0);
+
+  config = toConfig(params);
+  config.max_vel_x = -1.0;
+  EXPECT_FALSE(applyReconfigure(config, target(), nullptr, &error));
+  EXPECT_NE(error.find("max_vel_x"), std::string::npos) << error;
+  EXPECT_DOUBLE_EQ(params.max_vel_x, 0.8);       // kept
+  EXPECT_DOUBLE_EQ(config.max_vel_x, 0.8);       // and shown
+  EXPECT_DOUBLE_EQ(planner.params().max_vel_x, 0.8);
+
+  config.energy_predictor = "mlp";  // a new predictor kind is swapped in
+  ASSERT_TRUE(applyReconfigure(config, target(), nullptr, &error)) << error;
+  EXPECT_EQ(params.energy_predictor, EnergyPredictor::kMlp);
+
+  config.restore_defaults = true;
+  ASSERT_TRUE(applyReconfigure(config, target(), nullptr, &error)) << error;
+  EXPECT_DOUBLE_EQ(params.energy_scale, start.energy_scale);
+  EXPECT_DOUBLE_EQ(params.max_vel_x, start.max_vel_x);
+  EXPECT_EQ(params.energy_predictor, start.energy_predictor);
 }
 
 }  // namespace
