@@ -1,17 +1,24 @@
 #!/usr/bin/python3
-"""Reproduce our Table 1: generate the `sim` datasets, train every model, install the defaults.
+"""Reproduce our Table 1 on both data sources: generate the datasets, train every model, install the defaults.
+
+Sources (--sources, default both): `model`, the paper's way (eq. 6 with resistance and the ASMC
+low-level controller, src/learning/model_source.cpp), and `sim`, the ODE simulator the planner
+drives. Each source gets the same seed (so the same split by episode), the same noise types and the
+same list of methods, models and feature sets.
 
 Steps (each skipped when its output exists, unless --force):
-  1. make_dataset --source sim --samples N --noise 1,2,3,stress  ->  OUT/data/sim_noise<T>.{bin,json}
-     (one set of clean episodes, one noise realisation per type)
+  1. per source S: make_dataset --source S --samples N --noise 1,2,3,stress
+     ->  OUT/data/S_noise<T>.{bin,json} (one set of clean episodes, one noise realisation per type)
   2. scripts/train.py for MLP and LSTM x model 1, 2 x paper, extended features x noise 1, 2, 3
      (MLP also at the stress level, and model 2 with extended features + i_z as an extra row)
-     ->  OUT/runs/<method>_model<k>_<features>_noise<T>.json (+ _model.json for MLPs)
-  3. --install: for each of the four default models (MLP, noise 1, models 1 and 2, paper and
-     extended features) train --install-seeds more initialisations (seeds 2, 3, ...) on the same
-     split as seed 1 (OUT/runs/seeds/), and copy the one with the lowest validation loss into
-     models/ (model{1,2}_{paper,extended}.json with its metrics) and its golden vectors into
-     test/data/. Table 1 itself reports seed 1 throughout.
+     ->  OUT/runs/S/<method>_model<k>_<features>_noise<T>.json (+ _model.json for MLPs).
+     The jobs are queued noise type 1 first (MLP, then LSTM, every source), then the other types.
+  3. --install (needs `sim` among the sources): for each of the four default models (MLP, noise 1,
+     `sim` source, models 1 and 2, paper and extended features) train --install-seeds more
+     initialisations (seeds 2, 3, ...) on the same split as seed 1 (OUT/runs/sim/seeds/), and copy the
+     one with the lowest validation loss into models/ (model{1,2}_{paper,extended}.json with its
+     metrics) and its golden vectors into test/data/. The defaults are trained on `sim`: the planner
+     and its estimator run against the simulator. Table 1 itself reports seed 1 throughout.
   4. scripts/table1_report.py  ->  report/table1.{json,md,png}
 
 Runs the training jobs of steps 2 and 3 in -j N processes at once (default: the core count), each
@@ -78,8 +85,11 @@ def main() -> int:
     p.add_argument("--seed", type=int, default=1)
     p.add_argument("--make-dataset", type=pathlib.Path,
                    default=ROOT / ".build/ws/devel/lib/energy_dwa_local_planner/make_dataset")
+    p.add_argument("--sources", default="model,sim", help="data sources, comma-separated (default %(default)s)")
     p.add_argument("--methods", default="mlp,lstm")
     p.add_argument("--noises", default="1,2,3,stress")
+    p.add_argument("--lstm-noises", default="1,2,3",
+                   help="noise types the LSTM is trained on (default %(default)s; the stress level is MLP only)")
     p.add_argument("--mlp-epochs", type=int, default=150)
     p.add_argument("--lstm-epochs", type=int, default=25)
     p.add_argument("--lstm-epoch-samples", type=int, default=50000)
@@ -99,44 +109,59 @@ def main() -> int:
     data.mkdir(parents=True, exist_ok=True)
     runs.mkdir(parents=True, exist_ok=True)
     noises = args.noises.split(",")
+    sources = args.sources.split(",")
+    bad = [s for s in sources if s not in ("model", "sim")]
+    if bad or not sources:
+        p.error(f"--sources {args.sources}: unknown source(s) {bad}; expected model and/or sim")
+    if args.install and "sim" not in sources:
+        p.error("--install trains the defaults on the sim source: add sim to --sources")
+    lstm_noises = [n for n in args.lstm_noises.split(",") if n in noises]
     t0 = time.time()
 
-    if args.force or not all((data / f"sim_noise{n}.json").exists() for n in noises):
-        run([str(args.make_dataset), "--source", "sim", "--samples", str(args.samples), "--noise", ",".join(noises),
-             "--seed", str(args.seed), "-j", str(args.jobs), "--out", str(data / "sim")], data / "make_dataset.log")
+    for source in sources:
+        if args.force or not all((data / f"{source}_noise{n}.json").exists() for n in noises):
+            run([str(args.make_dataset), "--source", source, "--samples", str(args.samples), "--noise",
+                 ",".join(noises), "--seed", str(args.seed), "-j", str(args.jobs), "--out", str(data / source)],
+                data / f"make_dataset_{source}.log")
 
     jobs = []
     for method in args.methods.split(","):
         for model in ("1", "2"):
             for features in ("paper", "extended"):
                 for noise in noises:
-                    if noise == "stress" and method == "lstm":
+                    if method == "lstm" and noise not in lstm_noises:
                         continue  # the stress level shows where the MLP breaks; LSTM time is spent on 1-3
                     jobs.append((method, model, features, noise, None))
         if method == "mlp":
             for noise in noises:
                 jobs.append((method, "2", "extended_iz", noise, "v,omega,v_dot,omega_dot,r_x,r_y,m,i_z"))
+    # Noise type 1 first (every method and source), so a run cut short still has the paper's main column.
+    jobs = [(source,) + j for j in jobs for source in sources]
+    jobs.sort(key=lambda j: (j[4] != "1", j[1] != "mlp"))
     todo = []
-    for method, model, features, noise, inputs in jobs:
+    for source, method, model, features, noise, inputs in jobs:
         stem = f"{method}_model{model}_{features}_noise{noise}"
-        metrics = runs / f"{stem}.json"
+        (runs / source).mkdir(exist_ok=True)
+        metrics = runs / source / f"{stem}.json"
         if metrics.exists() and not args.force:
             continue
-        cmd = [PY, str(ROOT / "scripts/train.py"), "--data", str(data / f"sim_noise{noise}.json"), "--model", model,
+        cmd = [PY, str(ROOT / "scripts/train.py"), "--data", str(data / f"{source}_noise{noise}.json"), "--model", model,
                "--features", "extended" if features.startswith("extended") else features, "--method", method,
                "--seed", str(args.seed), "--name", f"model{model}_{features}", "--out-metrics", str(metrics)]
         if inputs:
             cmd += ["--inputs", inputs]
         if method == "mlp":
-            cmd += ["--epochs", str(args.mlp_epochs), "--patience", "15", "--out-model", str(runs / f"{stem}_model.json")]
+            cmd += ["--epochs", str(args.mlp_epochs), "--patience", "15",
+                    "--out-model", str(runs / source / f"{stem}_model.json")]
             if noise == "1" and not inputs:
-                cmd += ["--golden", str(runs / f"{stem}_golden.json")]
+                cmd += ["--golden", str(runs / source / f"{stem}_golden.json")]
         else:
             cmd += ["--epochs", str(args.lstm_epochs), "--epoch-samples", str(args.lstm_epoch_samples)]
-        todo.append((stem, cmd, runs / f"{stem}.log"))
+        todo.append((f"{source}/{stem}", cmd, runs / source / f"{stem}.log"))
     run_parallel(todo, args.jobs, t0)
 
     if args.install:
+        runs = runs / "sim"  # the defaults: the sim source
         seeds_dir = runs / "seeds"
         seeds_dir.mkdir(exist_ok=True)
         candidates_of: dict[str, list[tuple[pathlib.Path, pathlib.Path, pathlib.Path]]] = {}
@@ -186,7 +211,7 @@ def main() -> int:
                 log(f"installed models/{name}.json, its metrics and test/data/golden_{name}.json")
 
     if not args.no_report:
-        run([PY, str(ROOT / "scripts/table1_report.py"), "--runs", str(runs), "--out", str(ROOT / "report")])
+        run([PY, str(ROOT / "scripts/table1_report.py"), "--runs", str(args.out / "runs"), "--out", str(ROOT / "report")])
     log(f"done in {(time.time() - t0) / 60:.1f} min")
     return 0
 

@@ -32,6 +32,9 @@ import numpy as np
 import torch
 from torch import nn
 
+sys.path.insert(0, str(pathlib.Path(__file__).resolve().parent))
+import excitation  # noqa: E402
+
 FEATURE_SETS: dict[tuple[str, str], list[str]] = {
     ("com", "paper"): ["v", "omega", "tau_r", "tau_l"],
     ("com", "extended"): ["v", "omega", "v_dot", "omega_dot", "tau_r", "tau_l", "m"],
@@ -39,6 +42,7 @@ FEATURE_SETS: dict[tuple[str, str], list[str]] = {
     ("torque", "extended"): ["v", "omega", "v_dot", "omega_dot", "r_x", "r_y", "m"],
 }
 OUTPUTS: dict[str, list[str]] = {"com": ["r_x", "r_y"], "torque": ["tau_r", "tau_l"]}
+ROOT = pathlib.Path(__file__).resolve().parent.parent
 MLP_HIDDEN = [20, 40, 40]   # paper Table 1
 LSTM_HIDDEN = [20, 30, 40]  # paper Table 1
 
@@ -201,6 +205,11 @@ def main() -> int:
     p.add_argument("--split-seed", type=int, default=None,
                    help="seed of the split by episode (default: --seed); fix it to compare seeds on one validation set")
     p.add_argument("--threads", type=int, default=1, help="torch threads (default 1: the machine is shared)")
+    p.add_argument("--excite-shift-m", type=float, default=excitation.DEFAULT_SHIFT_M,
+                   help="model 1's masked metrics: CoM change, m, whose torque effect decides if a sample is "
+                        "exciting (default %(default)s; scripts/excitation.py)")
+    p.add_argument("--excite-torque-nm", type=float, default=excitation.DEFAULT_TORQUE_NM,
+                   help="... and the wheel-torque change, N*m, it must reach (default %(default)s)")
     args = p.parse_args()
 
     torch.set_num_threads(args.threads)
@@ -335,6 +344,29 @@ def main() -> int:
             m["episode_mean_estimate_abs_error_cm"] = {"mean": 100 * float(np.mean(mean_err)),
                                                         "max": 100 * float(np.max(mean_err))}
         per_output[o] = m
+    excitation_info: dict[str, Any] | None = None
+    if task == "com":
+        # The CoM shows in one sample's torques only through eq. 6's turning (r_x) and acceleration
+        # (r_y) terms: score the model on the samples where those terms are large enough to see.
+        wheel_r, half_b, sgv_path = excitation.drive_geometry(meta, ROOT / "config" / "sgv.yaml")
+        masks_ex = excitation.exciting_masks({k: v[test_idx] for k, v in cols.items()}, wheel_r, half_b,
+                                             args.excite_shift_m, args.excite_torque_nm)
+        test_cols = {k: v[test_idx] for k, v in cols.items()}
+        graded = {t: excitation.exciting_masks(test_cols, wheel_r, half_b, args.excite_shift_m, t)
+                  for t in (args.excite_torque_nm * f for f in excitation.GRADES)}
+        for j, o in enumerate(outputs):
+            per_output[o]["excitation"] = excitation.masked_rmse(y_true[:, j], y_hat[:, j], float(y_mean[j]),
+                                                                 masks_ex[o])
+            # The same at stricter thresholds: does the model learn more where the CoM shows more?
+            per_output[o]["excitation_by_threshold"] = [
+                {"torque_nm": t, **excitation.masked_rmse(y_true[:, j], y_hat[:, j], float(y_mean[j]), mk[o])}
+                for t, mk in graded.items()]
+        excitation_info = {
+            "definition": excitation.definition(args.excite_shift_m, args.excite_torque_nm),
+            "shift_m": args.excite_shift_m, "torque_nm": args.excite_torque_nm, "wheel_radius_m": wheel_r,
+            "half_track_m": half_b, "sgv_config": sgv_path,
+            "share_exciting_neither": float(np.mean(~masks_ex["r_x"] & ~masks_ex["r_y"])),
+            "share_exciting_both": float(np.mean(masks_ex["r_x"] & masks_ex["r_y"]))}
 
     src = meta.get("source", {}).get("name", "?")
     noise = meta.get("noise", {}).get("type", "?")
@@ -358,6 +390,8 @@ def main() -> int:
         "test": per_output, "training": training, "history": history,
         "train_seconds": time.time() - t_start,
     }
+    if excitation_info:
+        metrics["excitation"] = excitation_info
     args.out_metrics.parent.mkdir(parents=True, exist_ok=True)
     args.out_metrics.write_text(json.dumps(metrics, indent=1) + "\n")
     summary = ", ".join(f"{o} RMSE {m['rmse']:.4g} SMAPE {m['smape_pct']:.3g} %" for o, m in per_output.items())
