@@ -10,7 +10,8 @@ Steps (each skipped when its output exists, unless --force):
   1. per source S: make_dataset --source S --samples N --noise 1,2,3,stress
      ->  OUT/data/S_noise<T>.{bin,json} (one set of clean episodes, one noise realisation per type)
   2. scripts/train.py for MLP and LSTM x model 1, 2 x paper, extended features x noise 1, 2, 3
-     (MLP also at the stress level, and model 2 with extended features + i_z as an extra row)
+     (MLP also at the stress level, model 2 with extended features + i_z as an extra row, and at
+     noise 1 the same with the clean accelerations, a diagnostic no robot can measure)
      ->  OUT/runs/S/<method>_model<k>_<features>_noise<T>.json (+ _model.json for MLPs).
      The jobs are queued noise type 1 first (MLP, then LSTM, every source), then the other types.
   3. --install (needs `sim` among the sources): for each of the four default models (MLP, noise 1,
@@ -135,6 +136,10 @@ def main() -> int:
         if method == "mlp":
             for noise in noises:
                 jobs.append((method, "2", "extended_iz", noise, "v,omega,v_dot,omega_dot,r_x,r_y,m,i_z"))
+            if "1" in noises:
+                # Diagnostic: the same with the clean accelerations (not measurable), noise type 1 only:
+                # how much of model 2's error is the accelerations' estimate.
+                jobs.append((method, "2", "clean_accel_iz", "1", "v,omega,v_dot_true,omega_dot_true,r_x,r_y,m,i_z"))
     # Noise type 1 first (every method and source), so a run cut short still has the paper's main column.
     jobs = [(source,) + j for j in jobs for source in sources]
     jobs.sort(key=lambda j: (j[4] != "1", j[1] != "mlp"))
@@ -146,7 +151,7 @@ def main() -> int:
         if metrics.exists() and not args.force:
             continue
         cmd = [PY, str(ROOT / "scripts/train.py"), "--data", str(data / f"{source}_noise{noise}.json"), "--model", model,
-               "--features", "extended" if features.startswith("extended") else features, "--method", method,
+               "--features", "extended" if features.startswith("extended") or inputs else features, "--method", method,
                "--seed", str(args.seed), "--name", f"model{model}_{features}", "--out-metrics", str(metrics)]
         if inputs:
             cmd += ["--inputs", inputs]

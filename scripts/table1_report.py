@@ -28,13 +28,14 @@ import matplotlib.ticker  # noqa: E402
 ROOT = pathlib.Path(__file__).resolve().parent.parent
 NOISES = ["1", "2", "3", "stress"]
 NOISE_LABEL = {"1": "type 1", "2": "type 2\n(+10 %)", "3": "type 3\n(+20 %)", "stress": "stress\n(x4)"}
-FEATURE_LABEL = {"paper": "paper", "extended": "extended (+v̇, ω̇, m)", "extended_iz": "extended + I_z"}
+FEATURE_LABEL = {"paper": "paper", "extended": "extended (+v̇, ω̇, m)", "extended_iz": "extended + I_z",
+                 "clean_accel_iz": "extended + I_z, clean v̇, ω̇ (diagnostic)"}
 PAPER_KEYS = {"r_x": "rx", "r_y": "ry", "tau_r": "tau_r", "tau_l": "tau_l"}
 SOURCES = ["model", "sim"]
 SOURCE_LABEL = {"model": "model (eq. 6 + controller)", "sim": "sim (ODE simulator)"}
 # A paper figure counts as reproduced when ours is at most this much above it.
 REPRODUCED_WITHIN = 1.10
-STEM = re.compile(r"^(mlp|lstm)_model([12])_(paper|extended_iz|extended)_noise(1|2|3|stress)$")
+STEM = re.compile(r"^(mlp|lstm)_model([12])_(paper|extended_iz|extended|clean_accel_iz)_noise(1|2|3|stress)$")
 
 
 def load_runs(runs: pathlib.Path) -> list[dict[str, Any]]:
@@ -62,7 +63,7 @@ def expected_stems() -> list[str]:
                 for noise in NOISES:
                     if not (method == "lstm" and noise == "stress"):
                         stems.append(f"{method}_model{model}_{features}_noise{noise}")
-    return stems + [f"mlp_model2_extended_iz_noise{n}" for n in NOISES]
+    return stems + [f"mlp_model2_extended_iz_noise{n}" for n in NOISES] + ["mlp_model2_clean_accel_iz_noise1"]
 
 
 def skill(rmse: float, baseline: float | None) -> float | None:
@@ -424,7 +425,7 @@ def figure(doc: dict[str, Any], path: pathlib.Path) -> None:
               (2, "tau_r", "model 2: τ_r", "RMSE (N·m)"), (2, "tau_l", "model 2: τ_l", "RMSE (N·m)")]
     style = {("MLP", "paper"): ("tab:blue", "-", "o"), ("MLP", "extended"): ("tab:blue", "--", "s"),
              ("LSTM", "paper"): ("tab:green", "-", "o"), ("LSTM", "extended"): ("tab:green", "--", "s"),
-             ("MLP", "extended_iz"): ("tab:purple", "-.", "^")}
+             ("MLP", "extended_iz"): ("tab:purple", "-.", "^"), ("MLP", "clean_accel_iz"): ("tab:red", "", "*")}
     x_of = {n: i for i, n in enumerate(NOISES)}
     letters = iter("abcdefghijklmnop")
     for row, source in zip(axes, sources):
@@ -484,7 +485,8 @@ def reproduced_list(table: list[dict], source: str) -> tuple[list[str], list[str
         for k, o in e["outputs"].items():
             if o.get("paper_rmse") is None:
                 continue
-            label = f"{e['method']} model {e['model']} {k} noise {e['noise']} ({fmt(o['rmse'])} vs {fmt(o['paper_rmse'])})"
+            label = f"{e['method']} model {e['model']} {k} noise {e['noise']} ({fmt(o['rmse'])} vs {fmt(o['paper_rmse'])}"
+            label += f", skill {fmt(o['skill_vs_train_mean'], 2)})" if e["model"] == 1 else ")"
             (yes if o["paper_rmse_reproduced"] else no).append(label)
     return yes, no
 
@@ -498,6 +500,15 @@ def notes(doc: dict[str, Any]) -> list[str]:
         out.append(f"`{s}` source: the paper's figures reproduced (ours within {REPRODUCED_WITHIN:.2f} × theirs): "
                    f"{len(yes)} of {len(yes) + len(no)}" + (f" — {'; '.join(yes)}" if yes else "") +
                    f". Not reproduced: {'; '.join(no) if no else 'none'}.")
+    weak = [e for e in t if e["model"] == 1 and e["features"] == "paper" and any(
+        o.get("paper_rmse_reproduced") and (o["skill_vs_train_mean"] or 0) < 0.2 for o in e["outputs"].values())]
+    if weak:
+        worst = max(max(o["skill_vs_train_mean"] for o in e["outputs"].values()) for e in weak)
+        out.append(f"Model 1's reproduced figures are numbers, not learning: in every such row (both sources) the "
+                   f"network beats predicting the training mean by at most {100 * worst:.0f} % of its RMSE (skill "
+                   f"≤ {fmt(worst, 2)}). Our RMSE is at or below the paper's because our CoM spread is narrow (the "
+                   "mean predictor alone scores about as well), so these ✓ do not show that the paper's accuracy "
+                   "is reached; the paper gives no baseline to compare its own figures with.")
     for s in sources:
         m1p, m1e = find(t, s, "MLP", 1, "paper", "1"), find(t, s, "MLP", 1, "extended", "1")
         if not m1p:
@@ -522,6 +533,28 @@ def notes(doc: dict[str, Any]) -> list[str]:
                      f"{fmt(oy['not_exciting']['rmse'])} ({fmt(oy['not_exciting']['rmse_predicting_train_mean'])}). ")
         out.append(text + "Where the torques carry no CoM information the model can only return its prior, "
                    "so the per-sample RMSE is bounded below by the CoM spread on those samples whatever the source.")
+    acc = [(s, doc["setup"]["sources"].get(s, {}).get("noise 1", {}).get("acceleration_noise")) for s in sources]
+    acc = [(s, a) for s, a in acc if a]
+    ex = next((e["excitation"] for e in t if e["model"] == 1 and "excitation" in e), None)
+    if acc and ex:
+        ex_skill = ""
+        row = next((find(t, s, "MLP", 1, "paper", "1") for s in reversed(sources) if find(t, s, "MLP", 1, "paper", "1")), None)
+        if row:
+            sk = {k: skill(row["outputs"][k]["excitation"]["exciting"]["rmse"],
+                           row["outputs"][k]["excitation"]["exciting"]["rmse_predicting_train_mean"]) for k in ("r_x", "r_y")}
+            ex_skill = (f" (MLP, paper features, noise 1, `{row['source']}`: skill {fmt(sk['r_x'], 2)} / "
+                        f"{fmt(sk['r_y'], 2)} on the exciting samples against "
+                        f"{fmt(row['outputs']['r_x']['skill_vs_train_mean'], 2)} / "
+                        f"{fmt(row['outputs']['r_y']['skill_vs_train_mean'], 2)} on all)")
+        out.append(
+            "Why model 1 learns so little even where the CoM shows: with the paper's features (v, ω, τ_r, τ_l) one "
+            "sample gives eq. 6's two equations but leaves the mass and both accelerations unknown besides r_x and "
+            "r_y, so the CoM terms cannot be told from m·v̇ and I·ω̇" + ex_skill + ". With v̇, ω̇ and m given (extended) the equations are solvable on the exciting samples "
+            "in principle, but the accelerations derived from the noisy velocities miss by "
+            + ", ".join(f"{fmt(a['inertial_torque_error_rms_nm'])} N·m (`{s}`)" for s, a in acc) +
+            f" of inertial wheel torque RMS, on top of the torque noise, against the ≥ {ex['torque_nm']:g} N·m that a "
+            f"{100 * ex['shift_m']:g} cm CoM change makes on the samples called exciting: per sample the CoM's "
+            "share of the torque is at or below the noise. The graded table shows how far stricter thresholds help.")
     out.append("Why model 1's RMSE sits near or below the paper's although it barely beats the mean: our loads "
                "(1-5 containers or 0-100 kg of boxes on the 82 kg vehicle, CoM_g within ±0.25 m) spread the CoM less "
                "than the paper's range, so predicting the mean already scores close to the paper's 0.08 / 0.06 m. "
@@ -551,6 +584,21 @@ def notes(doc: dict[str, Any]) -> list[str]:
                 f"{fmt(iz['outputs']['tau_l']['rmse'])} N·m); and the measured torques carry noise of "
                 f"{fmt(m2e['outputs']['tau_r'].get('measurement_noise_rmse'))} / "
                 f"{fmt(m2e['outputs']['tau_l'].get('measurement_noise_rmse'))} N·m RMS, a floor for the measured-target score.")
+    for s in sources:
+        cl, iz = find(t, s, "MLP", 2, "clean_accel_iz", "1"), find(t, s, "MLP", 2, "extended_iz", "1")
+        if cl and iz:
+            o = cl["outputs"]
+            out.append(
+                f"`{s}`, diagnostic: with the clean accelerations (the same derivative filter on the noise-free velocities) "
+                f"in place of the derived ones (and I_z) the MLP "
+                f"reaches {fmt(o['tau_r']['rmse'])} / {fmt(o['tau_l']['rmse'])} N·m against the measured torques "
+                f"({fmt(o['tau_r'].get('rmse_vs_clean'))} / {fmt(o['tau_l'].get('rmse_vs_clean'))} against the clean "
+                f"ones), against {fmt(iz['outputs']['tau_r']['rmse'])} / {fmt(iz['outputs']['tau_l']['rmse'])} with "
+                "the derived accelerations: " + (
+                    "the paper's 0.22 / 0.25 N·m is then within reach, so what keeps our model 2 above it is the "
+                    "acceleration estimate from noisy velocities." if max(o['tau_r']['rmse'], o['tau_l']['rmse']) <= 0.25
+                    else "even then the paper's 0.22 / 0.25 N·m is not reached on this source.") +
+                " The clean accelerations are not measurable on a robot; this row is not a Table 1 entry.")
     pairs = [(find(t, "model", "MLP", 2, "extended", "1"), find(t, "sim", "MLP", 2, "extended", "1"))]
     if all(pairs[0]):
         a, b = pairs[0]

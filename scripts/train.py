@@ -140,7 +140,9 @@ def output_metrics(y: np.ndarray, y_hat: np.ndarray) -> dict[str, float]:
 # Model file (edwa_mlp v1)
 # ------------------------------------------------------------------------------------------------
 UNITS = {"v": "m/s", "omega": "rad/s", "v_dot": "m/s^2", "omega_dot": "rad/s^2", "tau_r": "N*m", "tau_l": "N*m",
-         "r_x": "m", "r_y": "m", "m": "kg", "i_z": "kg*m^2"}
+         "r_x": "m", "r_y": "m", "m": "kg", "i_z": "kg*m^2",
+         # The clean signals, for diagnostic rows only (no robot measures them): --inputs v_dot_true,...
+         "v_true": "m/s", "omega_true": "rad/s", "v_dot_true": "m/s^2", "omega_dot_true": "rad/s^2"}
 
 
 def f32(values: np.ndarray) -> list:
