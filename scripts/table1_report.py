@@ -104,8 +104,9 @@ def build(rows: list[dict], paper: dict) -> dict[str, Any]:
             if "abs_error_cm" in v:
                 out["abs_error_cm"] = v["abs_error_cm"]
                 out["episode_mean_estimate_abs_error_cm"] = v["episode_mean_estimate_abs_error_cm"]
-            if "excitation" in v:
-                out["excitation"] = v["excitation"]
+            for k in ("excitation", "excitation_by_threshold"):
+                if k in v:
+                    out[k] = v[k]
             out["skill_vs_train_mean"] = skill(v["rmse"], v["rmse_predicting_train_mean"])
             if out["paper_rmse"] is not None:
                 out["paper_rmse_reproduced"] = v["rmse"] <= REPRODUCED_WITHIN * out["paper_rmse"]
@@ -597,7 +598,10 @@ def notes(doc: dict[str, Any]) -> list[str]:
                 "the derived accelerations: " + (
                     "the paper's 0.22 / 0.25 N·m is then within reach, so what keeps our model 2 above it is the "
                     "acceleration estimate from noisy velocities." if max(o['tau_r']['rmse'], o['tau_l']['rmse']) <= 0.25
-                    else "even then the paper's 0.22 / 0.25 N·m is not reached on this source.") +
+                    else "even then the paper's 0.22 / 0.25 N·m is not reached on this source, so the noise is "
+                         "not what keeps model 2 above it. Not measured here, the likely rest: the derivative filter "
+                         "itself, whose 6 velocities span 5 of the controller's 20 ms torque holds, so v̇ at sample k "
+                         "mixes the neighbouring torques even without noise.") +
                 " The clean accelerations are not measurable on a robot; this row is not a Table 1 entry.")
     pairs = [(find(t, "model", "MLP", 2, "extended", "1"), find(t, "sim", "MLP", 2, "extended", "1"))]
     if all(pairs[0]):
