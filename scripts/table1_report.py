@@ -609,10 +609,11 @@ def notes(doc: dict[str, Any]) -> list[str]:
         out.append(
             f"Source against source (MLP, model 2, extended, noise 1): `model` {fmt(a['outputs']['tau_r']['rmse'])} / "
             f"{fmt(a['outputs']['tau_l']['rmse'])} N·m, `sim` {fmt(b['outputs']['tau_r']['rmse'])} / "
-            f"{fmt(b['outputs']['tau_l']['rmse'])} N·m. On the `model` source the torques are eq. 6 itself (with "
-            "resistance) driven by the controller, so a network with the right inputs can learn them exactly up to "
-            "the derivative and measurement noise; the simulator adds wheel-ground contact, caster dynamics and "
-            "the ODE solver, which eq. 6 does not describe.")
+            f"{fmt(b['outputs']['tau_l']['rmse'])} N·m: "
+            f"{100 * (b['outputs']['tau_r']['rmse'] / a['outputs']['tau_r']['rmse'] - 1):+.0f} % from `model` to `sim`. The "
+            "simulator's wheel-ground contact, casters and solver, which eq. 6 does not describe, are not what keeps "
+            "model 2 from the paper's figure: the paper's own kind of data (eq. 6 with the controller) gives about "
+            "the same error.")
     for s in sources:
         l2p, m2p = find(t, s, "LSTM", 2, "paper", "1"), find(t, s, "MLP", 2, "paper", "1")
         if l2p and m2p:
@@ -622,8 +623,13 @@ def notes(doc: dict[str, Any]) -> list[str]:
                 f"scores {fmt(l2p['outputs']['tau_r']['rmse'])} / {fmt(l2p['outputs']['tau_l']['rmse'])} N·m against "
                 f"the MLP's {fmt(m2p['outputs']['tau_r']['rmse'])} / {fmt(m2p['outputs']['tau_l']['rmse'])}. The "
                 "planner uses the MLP (one sample, no history, as in the paper).")
-    out.append("Noise types 1-3 differ by only 10 % and 20 % in σ, so the error grows little from type 1 to 3 "
-               "(as in the paper); the stress level (σ × 4) shows how the MLP degrades.")
+    ran = sorted({e["noise"] for e in t}, key=NOISES.index)
+    if len(ran) > 1:
+        out.append("Noise types 1-3 differ by only 10 % and 20 % in σ, so the error grows little from type 1 to 3 "
+                   "(as in the paper); the stress level (σ × 4) shows how the MLP degrades.")
+    else:
+        out.append(f"Only noise type {ran[0]} was run for this report, so it says nothing about the paper's growth "
+                   "of the error from type 1 to 3 (σ × 1.1, × 1.2) or about the stress level.")
     return out
 
 
