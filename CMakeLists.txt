@@ -154,7 +154,8 @@ target_compile_definitions(edwa_planning PRIVATE EDWA_SOURCE_DIR="${PROJECT_SOUR
 set_target_properties(edwa_planning PROPERTIES POSITION_INDEPENDENT_CODE ON)
 
 # Mission: the warehouse and lab missions on the simulator with the planner and estimator.
-add_library(edwa_mission src/mission/mission_report.cpp src/mission/mission_runner.cpp)
+add_library(edwa_mission src/mission/mission_report.cpp src/mission/mission_runner.cpp
+  src/mission/ranking_agreement.cpp src/mission/trajectory_replay.cpp)
 target_include_directories(edwa_mission PUBLIC
   $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}/include>)
 target_link_libraries(edwa_mission PUBLIC edwa_planning edwa_estimation edwa_sim)
@@ -175,6 +176,9 @@ add_executable(planner_bench src/tools/planner_bench.cpp)
 target_link_libraries(planner_bench edwa_mission)
 target_compile_definitions(planner_bench PRIVATE EDWA_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
   EDWA_NATIVE_ARCH_BUILD=$<BOOL:${EDWA_NATIVE_ARCH}>)
+add_executable(trajectory_energy_bench src/tools/trajectory_energy_bench.cpp)
+target_link_libraries(trajectory_energy_bench edwa_mission)
+target_compile_definitions(trajectory_energy_bench PRIVATE EDWA_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 add_executable(sim_bench src/tools/sim_bench.cpp)
 target_link_libraries(sim_bench edwa_sim)
 target_compile_definitions(sim_bench PRIVATE EDWA_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
@@ -201,6 +205,7 @@ edwa_core_gtest(test_dwa_parameters test/planning/test_dwa_parameters.cpp)
 edwa_core_gtest(test_mission_runner test/mission/test_mission_runner.cpp)
 edwa_core_gtest(test_mission_failures test/mission/test_mission_failures.cpp)
 edwa_core_gtest(test_speed_limits test/mission/test_speed_limits.cpp)
+edwa_core_gtest(test_trajectory_replay test/mission/test_trajectory_replay.cpp)
 edwa_core_gtest(test_fuzz_files test/fuzz/test_fuzz_files.cpp)
 edwa_core_gtest(test_job_runner test/common/test_job_runner.cpp)
 if(CATKIN_ENABLE_TESTING)
@@ -220,6 +225,7 @@ if(CATKIN_ENABLE_TESTING)
   target_link_libraries(test_mission_runner edwa_mission)
   target_link_libraries(test_mission_failures edwa_mission)
   target_link_libraries(test_speed_limits edwa_mission)
+  target_link_libraries(test_trajectory_replay edwa_mission)
   target_link_libraries(test_fuzz_files edwa_planning edwa_sim)
   # scripts/sweep.py (issue 12, item 4): a Python unittest on /usr/bin/python3, its JUnit XML
   # written by rosunit beside the gtests'; it runs the real mission_bench on the corridor.

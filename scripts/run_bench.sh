@@ -6,6 +6,9 @@
 #   mlp_bench        MLP inference speed per kernel, against the  report/mlp_bench.{json,md}
 #                    core's multiply-add bound measured in the same run
 #   planner_bench    planning cycle time over the mission        report/planner_bench.{json,md}
+#   trajectory_energy_bench  the energy critic's predictors (physics, report/trajectory_energy.{json,md}
+#                    mlp) against the simulator on whole candidate trajectories
+#                    of the warehouse missions: energy error and ranking per cycle
 #   energy_floor     the least energy and time of every section report/floor_<world>.{json,md} + paths figure
 #                    of the four worlds, with grid convergence,   (before the missions: their reports compare)
 #   mission_bench    the warehouse mission, all variants         report/mission.{json,md} + figures
@@ -30,6 +33,7 @@ run "$bin/sim_bench" --out-dir "$out"
 run "$bin/estimator_bench" --out-dir "$out"
 run "$bin/mlp_bench" --out-dir "$out"
 run "$bin/planner_bench" --out-dir "$out"
+run "$bin/trajectory_energy_bench" -j "${BENCH_JOBS:-$(nproc)}" --out-dir "$out" 2>"$out/trajectory_energy_progress.log"
 # The lab's loops are the slow ones to refine (~2 min and ~1.3 GB each): its first attempt only.
 for spec in warehouse:all lab:attempt1 obstacle:all corridor:all; do
   world=${spec%%:*}
