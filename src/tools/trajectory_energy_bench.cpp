@@ -50,7 +50,7 @@ struct LoadCase {
 struct Record {
   int cycle = 0;  // within its load case
   std::string section, kind;
-  double t_s = 0, v0 = 0, w0 = 0, v_sample = 0, w_sample = 0, duration_s = 0;
+  double t_s = 0, v0 = 0, w0 = 0, v_sample = 0, w_sample = 0, ramp_v_s = 0, ramp_w_s = 0, duration_s = 0;
   double mass_kg = 0, com_x_m = 0, com_y_m = 0;
   double measured_j = 0, predicted_j[kPredictors] = {0, 0};
   double v_rms = 0, w_rms = 0, start_v = 0, start_w = 0;
@@ -61,7 +61,7 @@ std::string serialise(const std::vector<Record>& records) {
   out.precision(17);
   for (const Record& r : records)
     out << r.cycle << ' ' << r.section << ' ' << r.kind << ' ' << r.t_s << ' ' << r.v0 << ' ' << r.w0 << ' ' << r.v_sample
-        << ' ' << r.w_sample << ' ' << r.duration_s << ' ' << r.mass_kg << ' ' << r.com_x_m << ' ' << r.com_y_m << ' '
+        << ' ' << r.w_sample << ' ' << r.ramp_v_s << ' ' << r.ramp_w_s << ' ' << r.duration_s << ' ' << r.mass_kg << ' ' << r.com_x_m << ' ' << r.com_y_m << ' '
         << r.measured_j << ' ' << r.predicted_j[0] << ' ' << r.predicted_j[1] << ' ' << r.v_rms << ' ' << r.w_rms << ' '
         << r.start_v << ' ' << r.start_w << '\n';
   return out.str();
@@ -70,7 +70,7 @@ std::string serialise(const std::vector<Record>& records) {
 std::vector<Record> deserialise(const std::string& text) {
   std::vector<Record> out;
   std::istringstream in(text);
-  for (Record r; in >> r.cycle >> r.section >> r.kind >> r.t_s >> r.v0 >> r.w0 >> r.v_sample >> r.w_sample >> r.duration_s >>
+  for (Record r; in >> r.cycle >> r.section >> r.kind >> r.t_s >> r.v0 >> r.w0 >> r.v_sample >> r.w_sample >> r.ramp_v_s >> r.ramp_w_s >> r.duration_s >>
                  r.mass_kg >> r.com_x_m >> r.com_y_m >> r.measured_j >> r.predicted_j[0] >> r.predicted_j[1] >> r.v_rms >>
                  r.w_rms >> r.start_v >> r.start_w;)
     out.push_back(r);
@@ -120,11 +120,13 @@ struct Metrics {
   double abs_median_j = 0, abs_p95_j = 0, bias_mean_j = 0;
   double spearman_median = 0, spearman_mean = 0;  // per cycle
   PairOrder pairs_all, pairs_gap;                 // pooled over cycles; gap: |ΔM| > 2 % of the cycle's median M
+  PairOrder pairs_close;                          // the close calls: 2 % < |ΔM| <= 10 % of the cycle's median M
+  double perfect_share = 0;                       // cycles ranked exactly (ρ = 1)
   double diff_abs_median_j = 0, diff_abs_p95_j = 0;  // |(Pi − Pj) − (Mi − Mj)| over the pairs
   double diff_rel_median = 0;                         // that over |Mi − Mj|, pairs beyond the gap
   double measured_diff_median_j = 0;                  // |Mi − Mj|: the scale of the differences
 };
-constexpr double kGapShare = 0.02;
+constexpr double kGapShare = 0.02, kCloseShare = 0.10;
 
 Metrics metricsOf(const std::vector<const Record*>& rs, int predictor) {
   Metrics m;
@@ -148,6 +150,9 @@ Metrics metricsOf(const std::vector<const Record*>& rs, int predictor) {
     const PairOrder all = pairOrderAgreement(p, meas, 0.0), big = pairOrderAgreement(p, meas, gap);
     m.pairs_all.pairs += all.pairs, m.pairs_all.right += all.right;
     m.pairs_gap.pairs += big.pairs, m.pairs_gap.right += big.right;
+    const PairOrder wide = pairOrderAgreement(p, meas, kCloseShare * quantile(meas, 0.5));
+    m.pairs_close.pairs += big.pairs - wide.pairs, m.pairs_close.right += big.right - wide.right;
+    m.perfect_share += s >= 1.0 - 1e-12;
     for (std::size_t i = 0; i < c.size(); ++i)
       for (std::size_t j = i + 1; j < c.size(); ++j) {
         const double dm = meas[i] - meas[j], d = (p[i] - p[j]) - dm;
@@ -160,6 +165,7 @@ Metrics metricsOf(const std::vector<const Record*>& rs, int predictor) {
   m.rel_bias_mean = mean(rel), m.rel_bias_median = quantile(rel, 0.5);
   m.abs_median_j = quantile(abs_err, 0.5), m.abs_p95_j = quantile(abs_err, 0.95), m.bias_mean_j = mean(signed_err);
   m.spearman_median = quantile(rho, 0.5), m.spearman_mean = mean(rho);
+  if (m.cycles > 0) m.perfect_share /= m.cycles;
   m.diff_abs_median_j = quantile(diff_err, 0.5), m.diff_abs_p95_j = quantile(diff_err, 0.95);
   m.diff_rel_median = quantile(diff_rel, 0.5);
   m.measured_diff_median_j = quantile(mdiff, 0.5);
@@ -183,6 +189,9 @@ void writeMetrics(JsonWriter& js, const Metrics& m) {
       .field("pair_order_share", m.pairs_all.share())
       .field("pairs_beyond_gap", m.pairs_gap.pairs)
       .field("pair_order_share_beyond_gap", m.pairs_gap.share())
+      .field("close_pairs", m.pairs_close.pairs)
+      .field("pair_order_share_close", m.pairs_close.share())
+      .field("cycles_ranked_exactly_share", m.perfect_share)
       .field("diff_error_median_j", m.diff_abs_median_j)
       .field("diff_error_p95_j", m.diff_abs_p95_j)
       .field("diff_rel_error_median_beyond_gap", m.diff_rel_median)
@@ -331,7 +340,7 @@ int run(int argc, char** argv) {
         Record r;
         r.cycle = static_cast<int>(c), r.section = cy.section, r.kind = kind, r.t_s = cy.t_s;
         r.v0 = cy.rollouts.v0, r.w0 = cy.rollouts.w0, r.v_sample = cy.rollouts.v_sample[b], r.w_sample = cy.rollouts.w_sample[b];
-        r.duration_s = res.duration_s;
+        r.ramp_v_s = profile.ramp_v_s, r.ramp_w_s = profile.ramp_w_s, r.duration_s = res.duration_s;
         r.mass_kg = cy.inertial.mass_kg, r.com_x_m = cy.inertial.com_x_m, r.com_y_m = cy.inertial.com_y_m;
         r.measured_j = res.energy_j;
         for (int p = 0; p < kPredictors; ++p) r.predicted_j[p] = predicted[p][b];
@@ -432,17 +441,17 @@ int run(int argc, char** argv) {
   // Every replayed candidate, one row per line (the columns named once).
   js.endObject().key("record_columns").beginArray();
   for (const char* c : {"load_case", "cycle", "section", "kind", "t_s", "v0_mps", "w0_rps", "v_sample_mps", "w_sample_rps",
-                        "duration_s", "mass_kg", "com_x_m", "com_y_m", "measured_j", "physics_j", "mlp_j",
+                        "ramp_v_s", "ramp_w_s", "duration_s", "mass_kg", "com_x_m", "com_y_m", "measured_j", "physics_j", "mlp_j",
                         "v_rms_error_mps", "w_rms_error_rps", "start_v_mps", "start_w_rps"})
     js.value(c);
   js.endArray().key("records").beginArray();
   for (std::size_t k = 0; k < cases.size(); ++k)
     for (const Record& r : per_case[k]) {
       std::snprintf(buf, sizeof buf,
-                    "[%s, %d, %s, \"%s\", %.2f, %.4g, %.4g, %.4g, %.4g, %.3f, %.4g, %.4g, %.4g, %.6g, %.6g, %.6g, "
+                    "[%s, %d, %s, \"%s\", %.2f, %.4g, %.4g, %.4g, %.4g, %.4g, %.4g, %.3f, %.4g, %.4g, %.4g, %.6g, %.6g, %.6g, "
                     "%.3g, %.3g, %.4g, %.4g]",
                     jsonEscape(cases[k].name).c_str(), r.cycle, jsonEscape(r.section).c_str(), r.kind.c_str(), r.t_s, r.v0,
-                    r.w0, r.v_sample, r.w_sample, r.duration_s, r.mass_kg, r.com_x_m, r.com_y_m, r.measured_j,
+                    r.w0, r.v_sample, r.w_sample, r.ramp_v_s, r.ramp_w_s, r.duration_s, r.mass_kg, r.com_x_m, r.com_y_m, r.measured_j,
                     r.predicted_j[0], r.predicted_j[1], r.v_rms, r.w_rms, r.start_v, r.start_w);
       js.raw(buf);
     }
@@ -488,24 +497,54 @@ int run(int argc, char** argv) {
       md << buf;
     }
   md << "\n## Ranking within a cycle\n\nPer sampled cycle, over its replayed candidates: Spearman's ρ of predicted against "
-        "measured energy (median over the cycles); the share of candidate pairs the predictor orders as the simulator does "
-        "(pooled over the cycles: all pairs, and those whose measured energies differ by more than "
-     << 100 * kGapShare
-     << " % of the cycle's median); and the error of the energy difference between two candidates, |(Pi − Pj) − (Mi − Mj)| "
-        "(median, p95, and its median relative to |Mi − Mj| for the pairs beyond the gap; beside it the median measured "
-        "|Mi − Mj| for scale).\n\n"
-     << "| load case | predictor | cycles | Spearman ρ (median) | pairs right | pairs right, beyond gap | ΔE error median [J] | "
-        "ΔE error p95 [J] | ΔE rel. error (median) | measured ΔE median [J] |\n"
-     << "|---|---|---:|---:|---:|---:|---:|---:|---:|---:|\n";
+        "measured energy (median and mean over the cycles, and the share of cycles ranked exactly, ρ = 1); the share of "
+        "candidate pairs the predictor orders as the simulator does, pooled over the cycles: all pairs, those whose "
+        "measured energies differ by more than "
+     << 100 * kGapShare << " % of the cycle's median, and the close calls among them, at most " << 100 * kCloseShare
+     << " % apart (pairs counted in brackets).\n\n"
+     << "| load case | predictor | cycles | ρ median | ρ mean | ranked exactly | pairs right | beyond " << 100 * kGapShare
+     << " % | close calls (" << 100 * kGapShare << "–" << 100 * kCloseShare << " %) |\n"
+     << "|---|---|---:|---:|---:|---:|---:|---:|---:|\n";
   for (std::size_t g = 0; g < groups.size(); ++g)
     for (int p = 0; p < kPredictors; ++p) {
       const Metrics& m = table[g][p];
-      std::snprintf(buf, sizeof buf, "| %s | %s | %d | %.3f | %.1f %% (%d) | %.1f %% (%d) | %.2f | %.2f | %.0f %% | %.2f |\n",
-                    groups[g].first.c_str(), kPredictorNames[p], m.cycles, m.spearman_median, 100 * m.pairs_all.share(),
-                    m.pairs_all.pairs, 100 * m.pairs_gap.share(), m.pairs_gap.pairs, m.diff_abs_median_j, m.diff_abs_p95_j,
-                    100 * m.diff_rel_median, m.measured_diff_median_j);
+      std::snprintf(buf, sizeof buf, "| %s | %s | %d | %.3f | %.3f | %.0f %% | %.1f %% (%d) | %.1f %% (%d) | %.1f %% (%d) |\n",
+                    groups[g].first.c_str(), kPredictorNames[p], m.cycles, m.spearman_median, m.spearman_mean,
+                    100 * m.perfect_share, 100 * m.pairs_all.share(), m.pairs_all.pairs, 100 * m.pairs_gap.share(),
+                    m.pairs_gap.pairs, 100 * m.pairs_close.share(), m.pairs_close.pairs);
       md << buf;
     }
+  md << "\n## Energy differences between candidates\n\nWhat δ weighs against the other critics is the difference "
+        "between two candidates' energies: the error |(Pi − Pj) − (Mi − Mj)| over every pair of a cycle (median, p95), "
+        "its median relative to |Mi − Mj| for the pairs beyond the "
+     << 100 * kGapShare << " % gap, and the median measured |Mi − Mj| for scale.\n\n"
+     << "| load case | predictor | ΔE error median [J] | ΔE error p95 [J] | ΔE rel. error (median) | measured ΔE median [J] |\n"
+     << "|---|---|---:|---:|---:|---:|\n";
+  for (std::size_t g = 0; g < groups.size(); ++g)
+    for (int p = 0; p < kPredictors; ++p) {
+      const Metrics& m = table[g][p];
+      std::snprintf(buf, sizeof buf, "| %s | %s | %.2f | %.2f | %.0f %% | %.2f |\n", groups[g].first.c_str(),
+                    kPredictorNames[p], m.diff_abs_median_j, m.diff_abs_p95_j, 100 * m.diff_rel_median,
+                    m.measured_diff_median_j);
+      md << buf;
+    }
+  // Where the errors are: by the kind of candidate, over every load case.
+  md << "\n## Energy error by kind of candidate (all load cases)\n\nThe replay's tracking error is the RMS of the ground "
+        "truth against the profile over the window (the controller lags a sharp change of ω).\n\n"
+     << "| kind | candidates | physics rel. median | physics rel. p95 | physics bias | mlp rel. median | mlp rel. p95 | mlp bias | "
+        "tracking v RMS [m/s] | tracking ω RMS [rad/s] |\n|---|---:|---:|---:|---:|---:|---:|---:|---:|---:|\n";
+  for (const char* kind : {"chosen", "fastest", "slowest", "left", "right", "random"}) {
+    std::vector<const Record*> g;
+    std::vector<double> tv, tw;
+    for (const Record& r : pooled)
+      if (r.kind == kind) g.push_back(&r), tv.push_back(r.v_rms), tw.push_back(r.w_rms);
+    if (g.empty()) continue;
+    const Metrics a = metricsOf(g, 0), b = metricsOf(g, 1);
+    std::snprintf(buf, sizeof buf, "| %s | %zu | %.1f %% | %.1f %% | %+.1f %% | %.1f %% | %.1f %% | %+.1f %% | %.3f | %.3f |\n", kind,
+                  g.size(), 100 * a.rel_median, 100 * a.rel_p95, 100 * a.rel_bias_mean, 100 * b.rel_median, 100 * b.rel_p95,
+                  100 * b.rel_bias_mean, quantile(tv, 0.5), quantile(tw, 0.5));
+    md << buf;
+  }
   md << "\nEvery replayed candidate (start velocity, sample, window, load, measured and predicted energies, the replay's "
         "tracking error) is in trajectory_energy.json under `records`.\n";
   writeTextFile(out_dir + "/trajectory_energy.json", js.text(), "--out-dir");
@@ -513,9 +552,11 @@ int run(int argc, char** argv) {
   for (std::size_t g = 0; g < groups.size(); ++g)
     for (int p = 0; p < kPredictors; ++p) {
       const Metrics& m = table[g][p];
-      std::printf("%-13s %-8s %4d cand: rel err median %5.1f %% p95 %5.1f %% bias %+5.1f %%; Spearman %.3f; pairs right %.1f %% (beyond gap %.1f %%)\n",
+      std::printf("%-13s %-8s %4d cand: rel err median %5.1f %% p95 %5.1f %% bias %+5.1f %%; Spearman median %.3f mean %.3f; "
+                  "pairs right %.1f %% (beyond gap %.1f %%, close calls %.1f %%)\n",
                   groups[g].first.c_str(), kPredictorNames[p], m.candidates, 100 * m.rel_median, 100 * m.rel_p95,
-                  100 * m.rel_bias_mean, m.spearman_median, 100 * m.pairs_all.share(), 100 * m.pairs_gap.share());
+                  100 * m.rel_bias_mean, m.spearman_median, m.spearman_mean, 100 * m.pairs_all.share(),
+                  100 * m.pairs_gap.share(), 100 * m.pairs_close.share());
     }
   std::printf("wrote %s/trajectory_energy.{json,md} (%.0f s wall)\n", out_dir.c_str(), wall);
   return failed > 0 ? 1 : 0;

@@ -80,7 +80,7 @@ TEST(TrajectoryReplay, StraightCruisePredictedAndMeasuredAgree) {
     std::cout << "  straight: measured " << r.energy_j << " J, predicted " << predicted << " J over " << r.duration_s
               << " s; start " << r.start_velocity.v_mps << " m/s; rms tracking " << r.v_rms_error_mps << " m/s "
               << r.w_rms_error_rps << " rad/s\n";
-    EXPECT_NEAR(r.duration_s, f.rollouts.steps * f.rollouts.dt, 1e-9);
+    EXPECT_NEAR(r.duration_s, f.rollouts.steps * f.rollouts.dt, 0.5e-3);  // whole 1 ms steps
     EXPECT_NEAR(r.start_velocity.v_mps, 0.5, 0.02);
     EXPECT_LT(r.v_rms_error_mps, 0.02);
     EXPECT_LT(r.w_rms_error_rps, 0.02);
