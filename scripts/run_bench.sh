@@ -8,7 +8,8 @@
 #   planner_bench    planning cycle time over the mission        report/planner_bench.{json,md}
 #   trajectory_energy_bench  the energy critic's predictors (physics, report/trajectory_energy.{json,md}
 #                    mlp) against the simulator on whole candidate trajectories
-#                    of the warehouse missions: energy error and ranking per cycle
+#                    of the warehouse missions: energy error and ranking per cycle;
+#                    trajectory_energy_model.py: a trajectory-level model tried  report/trajectory_energy_model.md
 #   energy_floor     the least energy and time of every section report/floor_<world>.{json,md} + paths figure
 #                    of the four worlds, with grid convergence,   (before the missions: their reports compare)
 #   mission_bench    the warehouse mission, all variants         report/mission.{json,md} + figures
@@ -34,6 +35,7 @@ run "$bin/estimator_bench" --out-dir "$out"
 run "$bin/mlp_bench" --out-dir "$out"
 run "$bin/planner_bench" --out-dir "$out"
 run "$bin/trajectory_energy_bench" -j "${BENCH_JOBS:-$(nproc)}" --out-dir "$out" 2>"$out/trajectory_energy_progress.log"
+run "$PYTHON" "$EDWA_ROOT/scripts/trajectory_energy_model.py" --report "$out/trajectory_energy.json" --md "$out/trajectory_energy_model.md"
 # The lab's loops are the slow ones to refine (~2 min and ~1.3 GB each): its first attempt only.
 for spec in warehouse:all lab:attempt1 obstacle:all corridor:all; do
   world=${spec%%:*}

@@ -464,8 +464,8 @@ int run(int argc, char** argv) {
      << commit << "`, " << machine << ", " << static_cast<int>(std::round(wall)) << " s wall (-j " << jobs << ").\n\n"
      << "What the planner needs from its energy model is the energy of whole candidate trajectories, and above all "
         "their order within a planning cycle. Here the " << sc.name << " mission runs headless (variant "
-     << variant.name << ", δ = " << delta << ", noise seed " << seed << ", " << toString(options.noise)
-     << " sensor noise) once per load case; every " << every
+     << variant.name << ", δ = " << delta << ", sensor noise type " << toString(options.noise) << ", seed " << seed
+     << ") once per load case; every " << every
      << "-th planning cycle that followed a trajectory is sampled, and up to " << count
      << " of its admissible candidates (the chosen one, the fastest, the slowest, the leftmost and rightmost turn, random "
         "others) are replayed in the simulator. The replay: a fresh simulator with the same vehicle, load set, controller ("
