@@ -67,6 +67,12 @@ def spearman(a: np.ndarray, b: np.ndarray) -> float:
     return float((ra * rb).sum() / d) if d > 0 else float("nan")
 
 
+def p95(x: np.ndarray) -> float:
+    """The 95th percentile as trajectory_energy_bench takes it: the sorted value at index ⌊0.95 n⌋."""
+    xs = np.sort(x)
+    return float(xs[min(len(xs) - 1, int(0.95 * len(xs)))])
+
+
 def score(pred: np.ndarray, meas: np.ndarray, cycles: np.ndarray, gap: float) -> Dict[str, float]:
     rel = (pred - meas) / meas
     rho, right, pairs, right_gap, pairs_gap = [], 0, 0, 0, 0
@@ -90,7 +96,7 @@ def score(pred: np.ndarray, meas: np.ndarray, cycles: np.ndarray, gap: float) ->
                 if abs(dm) > g:
                     pairs_gap += 1
                     right_gap += ok
-    return {"rel_median": float(np.median(np.abs(rel))), "rel_p95": float(np.quantile(np.abs(rel), 0.95, method="lower")),
+    return {"rel_median": float(np.median(np.abs(rel))), "rel_p95": p95(np.abs(rel)),
             "bias_mean": float(rel.mean()), "spearman_median": float(np.median(rho)), "spearman_mean": float(np.mean(rho)),
             "pairs_right": right / pairs, "pairs_right_beyond_gap": right_gap / pairs_gap}
 
