@@ -129,6 +129,7 @@ set_target_properties(edwa_estimation PROPERTIES POSITION_INDEPENDENT_CODE ON)
 
 # Planning: the energy-aware DWA core (rollouts, critics, costmap views).
 add_library(edwa_planning
+  src/planning/critic_registry.cpp
   src/planning/cycle_profile.cpp
   src/planning/dwa_planner.cpp
   src/planning/energy_critic.cpp

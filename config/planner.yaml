@@ -34,8 +34,15 @@ goal_distance_bias: 24.0
 occdist_scale: 0.01
 twirling_scale: 0.0          # weight of the sample's |turn rate| (dwa's twirling cost)
 forward_point_distance: 0.325
+alignment_bias_share: 0.5    # the alignment pair weighs this share of path_ and goal_distance_bias (dwa_local_planner: 1)
 forward_velocity_scale: 0.0  # γ of eq. 9
 energy_scale: 2.0            # δ of eq. 9 (cost per J); 0 is the general DWA (E0). Chosen by scripts/sweep.py (report/sweep.md)
+# The critics that score the rollouts, in scoring order, each with its weight above (obstacle:
+# occdist_scale; path_/goal_distance: the biases; path_/goal_align: alignment_bias_share of each bias; velocity:
+# forward_velocity_scale; twirling: twirling_scale; energy: energy_scale; oscillation: none). One of
+# weight 0 is not run; obstacle and oscillation reject whatever their weight. Each at most once,
+# obstacle among them; a critic left out is not run at all.
+critics: [oscillation, obstacle, path_distance, goal_distance, path_align, goal_align, velocity, twirling, energy]
 
 # --- obstacles
 footprint_padding: 0.02      # m around the SGV's 1.65 × 0.76 m body

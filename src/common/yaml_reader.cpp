@@ -82,6 +82,8 @@ std::string YamlReader::where(const std::string& key) const {
 
 bool YamlReader::has(const std::string& key) const { return node_.IsMap() && node_[key]; }
 
+bool YamlReader::isList(const std::string& key) const { return has(key) && node_[key].IsSequence(); }
+
 YamlReader YamlReader::child(const std::string& key) const {
   if (!has(key)) throw InvalidInput(where(key), "missing", "a mapping");
   YAML::Node sub = node_[key];

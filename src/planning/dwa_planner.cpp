@@ -5,10 +5,7 @@
 #include <limits>
 
 #include "energy_dwa_local_planner/common/invalid_input.hpp"
-#include "energy_dwa_local_planner/planning/grid_distance_critic.hpp"
-#include "energy_dwa_local_planner/planning/oscillation_critic.hpp"
-#include "energy_dwa_local_planner/planning/twirling_critic.hpp"
-#include "energy_dwa_local_planner/planning/velocity_critic.hpp"
+#include "energy_dwa_local_planner/planning/critic_registry.hpp"
 
 namespace edwa {
 
@@ -49,32 +46,22 @@ DwaPlanner::DwaPlanner(const PlannerParams& params, const VehicleSpec& vehicle, 
   if (!predictor_) throw InvalidInput("energy_predictor", "null", "a torque predictor");
   footprint_ = Footprint::fromVehicle(vehicle_, params_.footprint_padding);
   rollouts_.resize(params_.batchSize(), params_.steps());
+  cost_.setZero(params_.batchSize());
   load_ = vehicle_.own;
   buildCritics();
 }
 
 void DwaPlanner::buildCritics() {
-  critics_.clear();  // (reconfigure took the predictor back from the old energy critic)
-  critics_.push_back(std::make_unique<OscillationCritic>(params_));
-  critics_.push_back(std::make_unique<ObstacleCritic>(params_, footprint_));
-  critics_.push_back(std::make_unique<GridDistanceCritic>(GridDistanceCritic::Target::kPlan, params_.path_distance_bias, 0.0));
-  critics_.push_back(std::make_unique<GridDistanceCritic>(GridDistanceCritic::Target::kGoal, params_.goal_distance_bias, 0.0));
-  // The alignment pair at half of each bias; dwa_local_planner uses the whole (its reconfigure sets
-  // alignment_costs_ and goal_front_costs_ to path_distance_bias and goal_distance_bias). Headless
-  // with the whole (2026-12-19, commit 4a21df9 otherwise): warehouse E 8792 / 8791 J against 8874 /
-  // 8798 (seeds 1, 2), E0 9616 / 9658 against 9634 / 9570, lab seed 1 E 28478 against 28525, E0
-  // 30847 against 30898: within the seeds' spread, so the choice is not settled by energy; kept at
-  // half until the real move_base has measured both (issue 14).
-  critics_.push_back(std::make_unique<GridDistanceCritic>(GridDistanceCritic::Target::kPlan, 0.5 * params_.path_distance_bias,
-                                                                params_.forward_point_distance));
-  critics_.push_back(std::make_unique<GridDistanceCritic>(GridDistanceCritic::Target::kGoal, 0.5 * params_.goal_distance_bias,
-                                                                params_.forward_point_distance));
-  critics_.push_back(std::make_unique<VelocityCritic>(params_.forward_velocity_scale, params_.max_vel_x));
-  critics_.push_back(std::make_unique<TwirlingCritic>(params_.twirling_scale));
-  auto energy = std::make_unique<EnergyCritic>(params_, PowerModel(sgv_.power_model, sgv_.motor), vehicle_.drive,
-                                               std::move(predictor_), load_);
-  energy_ = energy.get();
-  critics_.push_back(std::move(energy));
+  // The old critics go (reconfigure took the predictor back from the old energy critic); the new
+  // ones are the `critics` list's, in its order, each with its weight (critic_registry.hpp).
+  critics_.clear();
+  energy_ = nullptr;
+  const CriticInputs inputs{params_, footprint_, vehicle_, sgv_, predictor_, load_};
+  for (const std::string& name : params_.critics) {
+    critics_.push_back(makeCritic(name, inputs));
+    if (auto* energy = dynamic_cast<EnergyCritic*>(critics_.back().get())) energy_ = energy;
+  }
+  // (without an energy critic, predictor_ stays here for the next reconfigure)
   stage_names_ = {"local plan", "goal approach", "trajectories"};
   for (const auto& c : critics_) stage_names_.push_back(std::string("critic ") + c->name());
   stage_names_.push_back("selection");
@@ -86,7 +73,7 @@ void DwaPlanner::buildCritics() {
 
 void DwaPlanner::reconfigure(const PlannerParams& params) {
   params.validate();  // throws before the predictor (and its load) is taken back from the energy critic
-  reconfigure(params, energy_->releasePredictor());
+  reconfigure(params, energy_ ? energy_->releasePredictor() : std::move(predictor_));
 }
 
 void DwaPlanner::reconfigure(const PlannerParams& params, std::unique_ptr<TorquePredictor> predictor) {
@@ -97,6 +84,7 @@ void DwaPlanner::reconfigure(const PlannerParams& params, std::unique_ptr<Torque
   generator_.reconfigure(params_);
   footprint_ = Footprint::fromVehicle(vehicle_, params_.footprint_padding);
   rollouts_.resize(params_.batchSize(), params_.steps());
+  cost_.setZero(params_.batchSize());
   buildCritics();  // the old energy critic goes (with a replaced predictor); the new one gets load_
 }
 
@@ -104,6 +92,15 @@ const Critic* DwaPlanner::critic(const std::string& name) const {
   for (const auto& c : critics_)
     if (name == c->name()) return c.get();
   return nullptr;
+}
+
+bool DwaPlanner::setCriticEnabled(const std::string& name, bool enabled) {
+  for (const auto& c : critics_)
+    if (name == c->name()) {
+      c->setEnabled(enabled);
+      return true;
+    }
+  return false;
 }
 
 bool DwaPlanner::setPlan(const std::vector<Pose2D>& plan, std::string* error) {
@@ -114,7 +111,7 @@ bool DwaPlanner::setPlan(const std::vector<Pose2D>& plan, std::string* error) {
   latched_ = false;
   braking_ = false;
   goal_reached_ = false;
-  for (const auto& c : critics_) c->reset();
+  for (const auto& c : critics_) c->reset();  // (every critic, running or not: a re-enabled one starts afresh)
   if (plan.empty()) {
     if (error) *error = "the plan is empty";
     return false;
@@ -184,7 +181,7 @@ void DwaPlanner::setLoad(const InertialParams& load, bool estimated) {
   load_estimated_ = estimated;
   if (load == load_) return;  // a latched estimate again: nothing to relearn
   load_ = load;
-  energy_->setLoad(load_);  // straight to the one critic that uses it, not through every cycle's context
+  if (energy_) energy_->setLoad(load_);  // straight to the one critic that uses it, not through every cycle's context
 }
 
 void DwaPlanner::useNominalLoad() { setLoad(vehicle_.own, false); }
@@ -249,7 +246,7 @@ bool DwaPlanner::updateLocalPlan(const Pose2D& robot, const ObstacleField& field
 double DwaPlanner::stopDeceleration() const {
   // The energy-aware planner stops the way its energy model says is cheapest; the general DWA at
   // the acceleration limit.
-  return params_.energy_scale > 0.0 && energy_ ? energy_->stopDeceleration() : params_.acc_lim_x;
+  return energy_ && energy_->runs() ? energy_->stopDeceleration() : params_.acc_lim_x;
 }
 
 bool DwaPlanner::footprintFree(const Pose2D& p, const ObstacleField& field) const {
@@ -388,10 +385,10 @@ PlanningResult DwaPlanner::computeVelocity(const Pose2D& robot, const BodyVeloci
     velocity.v_mps = std::clamp(last_command_.v_mps, measured.v_mps - lead_v, measured.v_mps + lead_v);
     velocity.omega_rps = std::clamp(last_command_.omega_rps, measured.omega_rps - lead_w, measured.omega_rps + lead_w);
   }
-  const PlanningResult out = plan(robot, velocity, measured, view);
-  last_command_ = out.ok() ? out.command : BodyVelocity{};
+  last_result_ = plan(robot, velocity, measured, view);
+  last_command_ = last_result_.ok() ? last_result_.command : BodyVelocity{};
   have_command_ = true;
-  return out;
+  return last_result_;
 }
 
 PlanningResult DwaPlanner::plan(const Pose2D& robot, const BodyVelocity& velocity, const BodyVelocity& measured,
@@ -436,10 +433,15 @@ PlanningResult DwaPlanner::plan(const Pose2D& robot, const BodyVelocity& velocit
   context_.velocity = velocity;
   context_.field = &field;
   generator_.generate(robot, velocity, rollouts_);
+  generator_.startingCost(rollouts_, cost_);
   clock_.mark(stages_, kStageTrajectories);
+  // A critic that does not run (weight 0, disabled) is skipped entirely: no prepare, score or
+  // debrief, and its stage time stays unset.
   const int n_critics = static_cast<int>(critics_.size());
   for (int i = 0; i < n_critics; ++i) {
-    critics_[static_cast<std::size_t>(i)]->prepare(context_);
+    Critic& c = *critics_[static_cast<std::size_t>(i)];
+    if (!c.runs()) continue;
+    c.prepare(context_);
     clock_.mark(stages_, kStageCritics + i);
   }
   // Trajectories that reach their braking point for the plan's goal end there (the SGV brakes to
@@ -453,24 +455,29 @@ PlanningResult DwaPlanner::plan(const Pose2D& robot, const BodyVelocity& velocit
                         static_cast<float>(kGoalAim * params_.xy_goal_tolerance), static_cast<float>(a_stop));
   clock_.accumulate(stages_, kStageTrajectories);
   out.n_critics = std::min(n_critics, PlanningResult::kMaxCritics);
-  int rejected = static_cast<int>(rollouts_.cost.isInf().count());  // (none before the critics)
+  // (the minimum velocities may have excluded some before the critics: counted by none of them)
+  int rejected = static_cast<int>(cost_.isInf().count());
   for (int i = 0; i < n_critics; ++i) {
-    critics_[static_cast<std::size_t>(i)]->score(rollouts_, rollouts_.cost);
-    const int now = static_cast<int>(rollouts_.cost.isInf().count());
-    if (i < PlanningResult::kMaxCritics) out.critics[i] = critics_[static_cast<std::size_t>(i)]->name(), out.rejected_by[i] = now - rejected;
+    Critic& c = *critics_[static_cast<std::size_t>(i)];
+    if (i < PlanningResult::kMaxCritics) out.critics[i] = c.name(), out.rejected_by[i] = 0;
+    if (!c.runs()) continue;
+    c.score(rollouts_, cost_);
+    const int now = static_cast<int>(cost_.isInf().count());
+    if (i < PlanningResult::kMaxCritics) out.rejected_by[i] = now - rejected;
     rejected = now;
     clock_.accumulate(stages_, kStageCritics + i);
   }
   int best = -1;
   float best_cost = std::numeric_limits<float>::infinity();
   for (int b = 0; b < rollouts_.batch; ++b) {
-    const float c = rollouts_.cost[b];
+    const float c = cost_[b];
     if (std::isfinite(c)) {
       ++out.admissible;
       if (c < best_cost) best_cost = c, best = b;
     }
   }
-  for (const auto& c : critics_) c->debrief(best, rollouts_);
+  for (const auto& c : critics_)
+    if (c->runs()) c->debrief(best, rollouts_);
   clock_.mark(stages_, kStageCritics + n_critics);  // selection
   if (best < 0) {
     out.status = PlannerStatus::kNoValidTrajectory;

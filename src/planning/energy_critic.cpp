@@ -19,8 +19,8 @@ constexpr int kPer = 7;
 }  // namespace
 
 EnergyCritic::EnergyCritic(const PlannerParams& params, const PowerModel& power, const DriveGeometry& drive,
-                           std::unique_ptr<TorquePredictor> predictor, const InertialParams& load)
-    : params_(params), power_(power), drive_(drive), predictor_(std::move(predictor)) {
+                           std::unique_ptr<TorquePredictor> predictor, const InertialParams& load, double weight)
+    : Critic(weight), params_(params), power_(power), drive_(drive), predictor_(std::move(predictor)) {
   setLoad(load);
 }
 
@@ -117,9 +117,9 @@ void EnergyCritic::prepare(const PlanningContext& context) {
 }
 
 void EnergyCritic::score(const Rollouts& r, Eigen::Ref<Eigen::ArrayXf> cost) {
-  // Weight 0 (the general DWA, E0): no work, as dwa_local_planner skips a critic of scale 0.
-  scored_ = params_.energy_scale > 0.0;
-  if (!scored_) return;
+  // Weight 0 (the general DWA, E0): the planner does not run it; called anyway, it adds nothing.
+  if (weight() == 0.0) return;
+  scored_ = true;
   const int n = r.batch * kPer;
   if (energy_.size() != r.batch) energy_.resize(r.batch), term_.resize(r.batch);
   if (pv_.size() != n)
@@ -188,7 +188,7 @@ void EnergyCritic::score(const Rollouts& r, Eigen::Ref<Eigen::ArrayXf> cost) {
       }
     }
     term_[b] = static_cast<float>(term);
-    cost[b] += static_cast<float>(params_.energy_scale * term);
+    cost[b] += static_cast<float>(weight() * term);
   }
 }
 

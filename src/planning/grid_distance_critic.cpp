@@ -20,7 +20,7 @@ void GridDistanceCritic::prepare(const PlanningContext& c) {
 
 void GridDistanceCritic::score(const Rollouts& r, Eigen::Ref<Eigen::ArrayXf> cost) {
   if (term_.size() != r.batch) term_.resize(r.batch);
-  if (!active_ || !grid_ || scale_ == 0.0) {  // weight 0: skipped, as dwa_local_planner does
+  if (!active_ || !grid_ || weight() == 0.0) {  // (the planner skips it at weight 0)
     term_.setZero();
     return;
   }
@@ -31,7 +31,7 @@ void GridDistanceCritic::score(const Rollouts& r, Eigen::Ref<Eigen::ArrayXf> cos
     const int k = r.end_step[b];
     term_[b] = grid_->at(r.end_x[b] + f * r.cos_yaw(b, k), r.end_y[b] + f * r.sin_yaw(b, k));
   }
-  cost += static_cast<float>(scale_) * term_;
+  cost += static_cast<float>(weight()) * term_;
 }
 
 }  // namespace edwa

@@ -6,8 +6,8 @@
 
 namespace edwa {
 
-ObstacleCritic::ObstacleCritic(const PlannerParams& params, const Footprint& footprint)
-    : params_(params), footprint_(footprint) {}
+ObstacleCritic::ObstacleCritic(const PlannerParams& params, const Footprint& footprint, double weight)
+    : Critic(weight), params_(params), footprint_(footprint) {}
 
 void ObstacleCritic::score(const Rollouts& r, Eigen::Ref<Eigen::ArrayXf> cost) {
   if (clearance_.size() != r.batch) clearance_.resize(r.batch);  // once
@@ -75,9 +75,9 @@ void ObstacleCritic::score(const Rollouts& r, Eigen::Ref<Eigen::ArrayXf> cost) {
     if (collides(worst) || !can_stop) {
       cost[b] = inf;
     } else if (params_.sum_scores) {
-      cost[b] += static_cast<float>(params_.occdist_scale * 252.0) * summed;  // dwa's sum_scores: every pose's cost
+      cost[b] += static_cast<float>(weight() * 252.0) * summed;  // dwa's sum_scores: every pose's cost
     } else if (worst < params_.inflation_radius) {
-      cost[b] += static_cast<float>(params_.occdist_scale * 252.0 * std::exp(-params_.cost_scaling_factor * worst));
+      cost[b] += static_cast<float>(weight() * 252.0 * std::exp(-params_.cost_scaling_factor * worst));
     }
   }
 }

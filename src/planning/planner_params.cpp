@@ -2,10 +2,12 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cctype>
 #include <cstdlib>
 
 #include "energy_dwa_local_planner/common/invalid_input.hpp"
 #include "energy_dwa_local_planner/common/yaml_reader.hpp"
+#include "energy_dwa_local_planner/planning/critic_registry.hpp"
 
 #ifndef EDWA_SOURCE_DIR
 #define EDWA_SOURCE_DIR "."
@@ -56,6 +58,7 @@ void PlannerParams::validate(const std::string& p) const {
   requireNonNegative(occdist_scale, p + "occdist_scale");
   requireNonNegative(twirling_scale, p + "twirling_scale");
   requireInRange(forward_point_distance, 0.0, 10.0, p + "forward_point_distance");
+  requireInRange(alignment_bias_share, 0.0, 10.0, p + "alignment_bias_share");
   requireNonNegative(forward_velocity_scale, p + "forward_velocity_scale");
   requireNonNegative(energy_scale, p + "energy_scale");
   requireInRange(footprint_padding, 0.0, 1.0, p + "footprint_padding");
@@ -71,6 +74,19 @@ void PlannerParams::validate(const std::string& p) const {
   requireUpTo(yaw_goal_tolerance, 10.0, p + "yaw_goal_tolerance");
   requireUpTo(no_valid_patience_s, 3600.0, p + "no_valid_patience_s");
   requireUpTo(standstill_patience_s, 3600.0, p + "standstill_patience_s");
+  // The critics: registered names, each once, the obstacle critic among them (without it nothing
+  // keeps the SGV off obstacles).
+  std::string known;
+  for (const std::string& n : criticNames()) known += (known.empty() ? "" : ", ") + n;
+  for (std::size_t i = 0; i < critics.size(); ++i) {
+    if (std::find(criticNames().begin(), criticNames().end(), critics[i]) == criticNames().end())
+      throw InvalidInput(p + "critics", "'" + critics[i] + "' (entry " + std::to_string(i) + ")", "a critic name: one of " + known);
+    if (std::find(critics.begin(), critics.begin() + static_cast<std::ptrdiff_t>(i), critics[i]) != critics.begin() + static_cast<std::ptrdiff_t>(i))
+      throw InvalidInput(p + "critics", "'" + critics[i] + "' listed twice (entry " + std::to_string(i) + ")", "each critic at most once");
+  }
+  if (std::find(critics.begin(), critics.end(), "obstacle") == critics.end())
+    throw InvalidInput(p + "critics", "[" + criticListText(critics) + "]",
+                       "a list that includes obstacle (it rejects the candidates that collide)");
   if (steps() > 1000) throw InvalidInput(p + "sim_time", formatNumber(sim_time), "at most 1000 rollout steps of sim_dt");
   // The rollouts are arrays of batch x steps poses, allocated at configuration: bounded.
   const long long poses = static_cast<long long>(batchSize()) * steps();
@@ -103,6 +119,25 @@ EnergyNormalization parseEnergyNormalization(const std::string& text, const std:
   throw InvalidInput(field, "'" + text + "'", "to_goal, per_horizon or per_metre");
 }
 
+std::vector<std::string> parseCriticList(const std::string& text) {
+  std::vector<std::string> out;
+  std::string name;
+  for (const char c : text + " ") {
+    if (c == ',' || std::isspace(static_cast<unsigned char>(c))) {
+      if (!name.empty()) out.push_back(name), name.clear();
+    } else {
+      name += c;
+    }
+  }
+  return out;
+}
+
+std::string criticListText(const std::vector<std::string>& critics) {
+  std::string text;
+  for (const std::string& n : critics) text += (text.empty() ? "" : " ") + n;
+  return text;
+}
+
 const char* toString(EnergyPredictor p) { return p == EnergyPredictor::kMlp ? "mlp" : "physics"; }
 const char* toString(EnergyNormalization n) {
   switch (n) {
@@ -127,7 +162,7 @@ const std::vector<std::string>& plannerParamNames() {
 #define EDWA_NAME(name) n.push_back(#name);
     EDWA_PLANNER_PARAMS(EDWA_NAME)
 #undef EDWA_NAME
-    for (const char* s : {"controller_frequency", "energy_predictor", "energy_normalization", "energy_model_path"}) n.push_back(s);
+    for (const char* s : {"controller_frequency", "energy_predictor", "energy_normalization", "energy_model_path", "critics"}) n.push_back(s);
     return n;
   }();
   return names;
@@ -153,6 +188,13 @@ PlannerParams readPlannerParams(const YamlReader& y, PlannerParams p, const std:
   p.energy_normalization = parseEnergyNormalization(y.text("energy_normalization", toString(p.energy_normalization)),
                                                     y.where("energy_normalization"));
   p.energy_model_path = y.text("energy_model_path", p.energy_model_path);
+  if (y.has("critics")) {  // a list of names, or one text of them (a --param value)
+    p.critics.clear();
+    if (y.isList("critics"))
+      for (const YamlReader& item : y.sequence("critics")) p.critics.push_back(item.scalarText());
+    else
+      p.critics = parseCriticList(y.text("critics"));
+  }
   p.validate(origin + ": ");
   return p;
 }

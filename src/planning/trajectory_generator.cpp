@@ -104,13 +104,17 @@ void TrajectoryGenerator::generate(const Pose2D& pose, const BodyVelocity& u0, R
   out.end_x = out.x.col(ns);
   out.end_y = out.y.col(ns);
   out.arrived = 0;
+}
+
+void TrajectoryGenerator::startingCost(const Rollouts& out, Eigen::Ref<Eigen::ArrayXf> cost) const {
+  const PlannerParams& p = params_;
   // dwa_local_planner's minimum velocities (base_local_planner's SimpleTrajectoryGenerator): a
   // sample slower than min_vel_trans that also turns slower than min_vel_theta is not a
   // candidate. With both minima 0 (the defaults) nothing is excluded.
   constexpr float kEps = 1e-4f;
   const float min_v = static_cast<float>(p.min_vel_trans), min_w = static_cast<float>(p.min_vel_theta);
-  out.cost = ((out.v_sample.abs() + kEps < min_v) && (out.w_sample.abs() + kEps < min_w))
-                 .select(std::numeric_limits<float>::infinity(), Eigen::ArrayXf::Zero(nb));
+  cost = ((out.v_sample.abs() + kEps < min_v) && (out.w_sample.abs() + kEps < min_w))
+             .select(std::numeric_limits<float>::infinity(), Eigen::ArrayXf::Zero(out.batch));
 }
 
 }  // namespace edwa

@@ -340,7 +340,7 @@ void EnergyDWAPlannerROS::publish(const Pose2D& robot, const PlanningResult& res
   const ros::Time now = ros::Time::now();
   const bool searched = result.status == PlannerStatus::kFollowing || result.status == PlannerStatus::kNoValidTrajectory;
   // dwa_local_planner's clouds, on request, after every search.
-  if (searched && publish_traj_pc_) traj_cloud_pub_.publish(ros_conv::trajectoryCloud(planner_->rollouts(), cloud_frame_, now));
+  if (searched && publish_traj_pc_) traj_cloud_pub_.publish(ros_conv::trajectoryCloud(*planner_, cloud_frame_, now));
   if (searched && publish_cost_grid_pc_) cost_cloud_pub_.publish(ros_conv::costGridCloud(*planner_, view_->field(), cloud_frame_, now));
   // Empty when nothing was chosen (at the goal, blocked, failing), so RViz clears the old one.
   if (local_plan_pub_.getNumSubscribers() > 0)

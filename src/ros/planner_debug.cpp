@@ -67,14 +67,16 @@ constexpr double kLegendBehindM = 2.1;    // legend centre behind base_link, alo
 visualization_msgs::MarkerArray candidateMarkers(const DwaPlanner& planner, const std::string& frame,
                                                  const ros::Time& stamp) {
   const Rollouts& r = planner.rollouts();
+  const Eigen::ArrayXf& cost = planner.costs();
   visualization_msgs::MarkerArray array;
-  if (r.batch == 0) return array;
+  if (r.batch == 0 || cost.size() != r.batch) return array;
   const auto* energy = dynamic_cast<const EnergyCritic*>(planner.critic("energy"));
   const EnergyNormalization norm = planner.params().energy_normalization;
   int rejected = 0;
-  for (int b = 0; b < r.batch; ++b) rejected += std::isfinite(r.cost[b]) ? 0 : 1;
+  for (int b = 0; b < r.batch; ++b) rejected += std::isfinite(cost[b]) ? 0 : 1;
+  const std::string by = rejectionText(planner.lastResult());
   for (int which = 0; which < 2; ++which) {
-    const Eigen::ArrayXf* values = which == 0 ? &r.cost : (energy ? &energy->lastNormalizedTerm() : nullptr);
+    const Eigen::ArrayXf* values = which == 0 ? &cost : (energy ? &energy->lastNormalizedTerm() : nullptr);
     if (!values || values->size() != r.batch) continue;
     visualization_msgs::Marker m;
     m.header.frame_id = frame;
@@ -89,7 +91,7 @@ visualization_msgs::MarkerArray candidateMarkers(const DwaPlanner& planner, cons
     std::vector<float> sorted;
     sorted.reserve(r.batch);
     for (int b = 0; b < r.batch; ++b)
-      if (std::isfinite(r.cost[b])) sorted.push_back((*values)[b]);
+      if (std::isfinite(cost[b])) sorted.push_back((*values)[b]);
     std::sort(sorted.begin(), sorted.end());
     const auto rank = [&](float v) {
       const auto at = std::lower_bound(sorted.begin(), sorted.end(), v) - sorted.begin();
@@ -102,7 +104,7 @@ visualization_msgs::MarkerArray candidateMarkers(const DwaPlanner& planner, cons
     // Rejected candidates first, so the admissible ones are drawn over them.
     for (const bool admissible : {false, true})
       for (int b = 0; b < r.batch; b += kEveryNth) {
-        if (std::isfinite(r.cost[b]) != admissible) continue;
+        if (std::isfinite(cost[b]) != admissible) continue;
         std_msgs::ColorRGBA c;
         if (!admissible) {
           c.r = c.g = c.b = kRejectedGrey;
@@ -145,6 +147,7 @@ visualization_msgs::MarkerArray candidateMarkers(const DwaPlanner& planner, cons
     else
       std::snprintf(line, sizeof line, "%s\nall %d candidates rejected (grey)", what, r.batch);
     text.text = line;
+    if (rejected > 0 && !by.empty()) text.text += "\n" + by;
     array.markers.push_back(text);
   }
   return array;
@@ -166,7 +169,17 @@ geometry_msgs::PolygonStamped footprintPolygon(const Footprint& footprint, const
   return poly;
 }
 
-sensor_msgs::PointCloud2 trajectoryCloud(const Rollouts& r, const std::string& frame, const ros::Time& stamp) {
+std::string rejectionText(const PlanningResult& result) {
+  std::string text;
+  for (int i = 0; i < result.n_critics; ++i)
+    if (result.rejected_by[i] > 0)
+      text += (text.empty() ? "by " : ", ") + std::string(result.critics[i]) + " " + std::to_string(result.rejected_by[i]);
+  return text;
+}
+
+sensor_msgs::PointCloud2 trajectoryCloud(const DwaPlanner& planner, const std::string& frame, const ros::Time& stamp) {
+  const Rollouts& r = planner.rollouts();
+  const Eigen::ArrayXf& cost = planner.costs();
   sensor_msgs::PointCloud2 cloud;
   cloud.header.frame_id = frame;
   cloud.header.stamp = stamp;
@@ -175,13 +188,13 @@ sensor_msgs::PointCloud2 trajectoryCloud(const Rollouts& r, const std::string& f
                                 sensor_msgs::PointField::FLOAT32, "theta", 1, sensor_msgs::PointField::FLOAT32, "cost", 1,
                                 sensor_msgs::PointField::FLOAT32);
   int admissible = 0;
-  for (int b = 0; b < r.batch; ++b) admissible += std::isfinite(r.cost[b]) ? 1 : 0;
+  for (int b = 0; b < r.batch && cost.size() == r.batch; ++b) admissible += std::isfinite(cost[b]) ? 1 : 0;
   modifier.resize(static_cast<std::size_t>(admissible) * (r.steps + 1));
   sensor_msgs::PointCloud2Iterator<float> it(cloud, "x");
-  for (int b = 0; b < r.batch; ++b) {
-    if (!std::isfinite(r.cost[b])) continue;
+  for (int b = 0; b < r.batch && admissible > 0; ++b) {
+    if (!std::isfinite(cost[b])) continue;
     for (int k = 0; k <= r.steps; ++k, ++it) {
-      it[0] = r.x(b, k), it[1] = r.y(b, k), it[2] = 0.0f, it[3] = r.yaw(b, k), it[4] = r.cost[b];
+      it[0] = r.x(b, k), it[1] = r.y(b, k), it[2] = 0.0f, it[3] = r.yaw(b, k), it[4] = cost[b];
     }
   }
   return cloud;

@@ -539,7 +539,7 @@ void PlannerNode::publishDebug(const Pose2D&, const PlanningResult& result, bool
     global_plan_pub_.publish(ros_conv::toPath(planner_->localPlan(), map_frame_, now));
   if (!searched) return;
   if (markers_pub_.getNumSubscribers() > 0) markers_pub_.publish(ros_conv::candidateMarkers(*planner_, map_frame_, now));
-  if (publish_traj_pc_) traj_cloud_pub_.publish(ros_conv::trajectoryCloud(planner_->rollouts(), cloud_frame_, now));
+  if (publish_traj_pc_) traj_cloud_pub_.publish(ros_conv::trajectoryCloud(*planner_, cloud_frame_, now));
   if (publish_cost_grid_pc_) cost_cloud_pub_.publish(ros_conv::costGridCloud(*planner_, grid_->field(), cloud_frame_, now));
 }
 

@@ -84,6 +84,21 @@ bool assignByName(PlannerParams& p, const std::string& name, const XmlRpcValue& 
     p.energy_normalization = parseEnergyNormalization(text, field);
     return true;
   }
+  if (name == "critics") {  // a list of names (as DWB's), or one text of them (dynamic_reconfigure's)
+    if (v.getType() == XmlRpcValue::TypeString) {
+      p.critics = parseCriticList(static_cast<std::string>(v));
+      return true;
+    }
+    if (v.getType() != XmlRpcValue::TypeArray) throw InvalidInput(field, valueText(v), "a list of critic names");
+    std::vector<std::string> names;
+    for (int i = 0; i < v.size(); ++i) {
+      if (v[i].getType() != XmlRpcValue::TypeString)
+        throw InvalidInput(field + "[" + std::to_string(i) + "]", valueText(v[i]), "a critic name (a string)");
+      names.push_back(static_cast<std::string>(v[i]));
+    }
+    p.critics = names;
+    return true;
+  }
   return false;
 }
 
@@ -217,6 +232,7 @@ PlannerParams plannerParams(const energy_dwa_local_planner::EnergyDWAPlannerConf
 #undef EDWA_FROM
   p.energy_predictor = parseEnergyPredictor(c.energy_predictor, "energy_predictor");
   p.energy_normalization = parseEnergyNormalization(c.energy_normalization, "energy_normalization");
+  p.critics = parseCriticList(c.critics);
   p.validate();
   return p;
 }
@@ -228,6 +244,7 @@ energy_dwa_local_planner::EnergyDWAPlannerConfig toConfig(const PlannerParams& p
 #undef EDWA_TO
   c.energy_predictor = toString(p.energy_predictor);
   c.energy_normalization = toString(p.energy_normalization);
+  c.critics = criticListText(p.critics);
   return c;
 }
 

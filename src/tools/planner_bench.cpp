@@ -145,7 +145,8 @@ int run(int argc, char** argv) {
   md << "\nWhere the time goes, per stage (median / p99 ms over the cycles in which the stage ran; `local grid` is "
         "the LocalGrid's update before computeVelocity, not in the cycle above; `goal approach` runs instead of "
         "the trajectories and critics while stopping and turning at a goal; each critic's figure is its prepare and "
-        "score):\n\n| stage |";
+        "score; `–`: the stage never ran, as a critic of weight 0 does not: E0's energy critic, and the velocity and "
+        "twirling critics at their shipped weight 0):\n\n| stage |";
   for (const auto& row : stage_rows) md << " " << row.first << " |";
   md << "\n|---|";
   for (std::size_t i = 0; i < stage_rows.size(); ++i) md << "---:|";

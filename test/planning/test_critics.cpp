@@ -1,13 +1,17 @@
-// The critics one by one: obstacles, energy, oscillation.
+// The critics one by one: obstacles, energy, oscillation; the registry that makes them by name,
+// with their weights, and the critics list as configuration reads it.
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
 
 #include <gtest/gtest.h>
 
+#include "../support/candidates.hpp"
 #include "../support/planner_fixtures.hpp"
 #include "energy_dwa_local_planner/dynamics/kinematics.hpp"
+#include "energy_dwa_local_planner/common/invalid_input.hpp"
 #include "energy_dwa_local_planner/dynamics/load_composition.hpp"
+#include "energy_dwa_local_planner/planning/critic_registry.hpp"
 #include "energy_dwa_local_planner/planning/oscillation_critic.hpp"
 #include "energy_dwa_local_planner/planning/obstacle_critic.hpp"
 #include "energy_dwa_local_planner/planning/energy_critic.hpp"
@@ -25,11 +29,10 @@ TEST(EnergyCritic, IntegratesBothRampPhasesAndTheHold) {
   p.energy_normalization = EnergyNormalization::kPerHorizon;
   const PowerModel power(cfg().power_model, cfg().motor);
   const InertialParams load = composeLoads(cfg().vehicle("table2_sgv"), {BoxLoad{68, 0.4, 0.3, 0.25, 0.1, 0.2, 0.125}}).inertial;
-  EnergyCritic critic(p, power, cfg().vehicle().drive, physics(), load);
+  EnergyCritic critic(p, power, cfg().vehicle().drive, physics(), load, p.energy_scale);
   PlanningContext ctx;
   critic.prepare(ctx);
-  Rollouts r;
-  TrajectoryGenerator(p).generate({0, 0, 0}, {0.3, -0.4}, r);
+  Candidates r = generateCandidates(p, {0, 0, 0}, {0.3, -0.4});
   critic.score(r, r.cost);
   auto reference = physics();
   reference->setLoad(load);
@@ -65,10 +68,8 @@ TEST(ObstacleCritic, RejectsCollidingRolloutsAndKeepsFreeOnes) {
   p.acc_lim_theta = 20.0;  // a wide window of turn rates, so some candidates can get round
   const Footprint fp = Footprint::fromVehicle(cfg().vehicle(), p.footprint_padding);
   EXPECT_LE(fp.overshoot_m, 0.1f);
-  ObstacleCritic critic(p, fp);
-  TrajectoryGenerator gen(p);
-  Rollouts r;
-  gen.generate({1.0, 3.0, 0.0}, {0.6, 0.0}, r);
+  ObstacleCritic critic(p, fp, p.occdist_scale);
+  Candidates r = generateCandidates(p, {1.0, 3.0, 0.0}, {0.6, 0.0});
   PlanningContext ctx;
   ctx.field = &floor.field();
   critic.prepare(ctx);
@@ -100,12 +101,10 @@ TEST(EnergyCritic, PrefersWhatThePhysicsSaysIsCheaper) {
   PlannerParams p = params();
   p.use_dwa = true;
   EnergyCritic critic(p, PowerModel(cfg().power_model, cfg().motor), cfg().vehicle().drive, physics(),
-                      composeLoads(cfg().vehicle("table2_sgv"), {BoxLoad{68, 0.4, 0.3, 0.25, 0.0, 0.2, 0.125}}).inertial);
+                      composeLoads(cfg().vehicle("table2_sgv"), {BoxLoad{68, 0.4, 0.3, 0.25, 0.0, 0.2, 0.125}}).inertial, p.energy_scale);
   PlanningContext ctx;
   critic.prepare(ctx);
-  TrajectoryGenerator gen(p);
-  Rollouts r;
-  gen.generate({0, 0, 0}, {0.5, 0.0}, r);
+  Candidates r = generateCandidates(p, {0, 0, 0}, {0.5, 0.0});
   critic.score(r, r.cost);
   const Eigen::ArrayXf& e = critic.lastTerm();
   // Among equal speeds, a left turn (toward the loaded side) costs less than the mirror right turn.
@@ -129,12 +128,10 @@ TEST(EnergyCritic, PrefersWhatThePhysicsSaysIsCheaper) {
 
 TEST(EnergyCritic, NormalizedTermIsWhatTheCostAddsPerUnitEnergyScale) {
   PlannerParams p = params();
-  EnergyCritic critic(p, PowerModel(cfg().power_model, cfg().motor), cfg().vehicle().drive, physics(), cfg().vehicle().own);
+  EnergyCritic critic(p, PowerModel(cfg().power_model, cfg().motor), cfg().vehicle().drive, physics(), cfg().vehicle().own, p.energy_scale);
   PlanningContext ctx;
   critic.prepare(ctx);
-  TrajectoryGenerator gen(p);
-  Rollouts r;
-  gen.generate({0, 0, 0}, {0.4, 0.0}, r);
+  Candidates r = generateCandidates(p, {0, 0, 0}, {0.4, 0.0});
   r.cost.setZero();
   critic.score(r, r.cost);
   const Eigen::ArrayXf& term = critic.lastNormalizedTerm();
@@ -145,13 +142,13 @@ TEST(EnergyCritic, NormalizedTermIsWhatTheCostAddsPerUnitEnergyScale) {
   }
   // per_horizon: the term is the rollout's energy itself.
   p.energy_normalization = EnergyNormalization::kPerHorizon;
-  EnergyCritic horizon(p, PowerModel(cfg().power_model, cfg().motor), cfg().vehicle().drive, physics(), cfg().vehicle().own);
+  EnergyCritic horizon(p, PowerModel(cfg().power_model, cfg().motor), cfg().vehicle().drive, physics(), cfg().vehicle().own, p.energy_scale);
   horizon.prepare(ctx);
   horizon.score(r, r.cost);
   for (int b = 0; b < r.batch; ++b) EXPECT_FLOAT_EQ(horizon.lastNormalizedTerm()[b], horizon.lastTerm()[b]) << b;
   // energy_scale 0 (E0): skipped, the costs untouched and no term to show.
   p.energy_scale = 0.0;
-  EnergyCritic off(p, PowerModel(cfg().power_model, cfg().motor), cfg().vehicle().drive, physics(), cfg().vehicle().own);
+  EnergyCritic off(p, PowerModel(cfg().power_model, cfg().motor), cfg().vehicle().drive, physics(), cfg().vehicle().own, p.energy_scale);
   off.prepare(ctx);
   r.cost.setConstant(2.5f);
   off.score(r, r.cost);
@@ -165,8 +162,7 @@ TEST(EnergyCritic, NormalizedTermIsWhatTheCostAddsPerUnitEnergyScale) {
 TEST(OscillationCritic, ALatchedDirectionIsForbiddenUntilReset) {
   PlannerParams p = params();
   OscillationCritic critic(p);
-  Rollouts r;
-  TrajectoryGenerator(p).generate({0, 0, 0}, {0.0, 0.0}, r);
+  Candidates r = generateCandidates(p, {0, 0, 0}, {0.0, 0.0});
   int left = -1, right = -1;
   for (int b = 0; b < r.batch; ++b) {
     if (r.v_sample[b] != 0.0f) continue;
@@ -187,6 +183,75 @@ TEST(OscillationCritic, ALatchedDirectionIsForbiddenUntilReset) {
   EXPECT_TRUE(std::isinf(rightCost()));
   critic.reset();
   EXPECT_EQ(rightCost(), 0.0f);
+}
+
+// Every registered name makes that critic, with the weight its parameter gives; the guards
+// (obstacle, oscillation) run at weight 0, the others do not, and a disabled one never runs.
+TEST(CriticRegistry, MakesEachCriticByNameWithItsWeight) {
+  PlannerParams p = params();
+  p.forward_velocity_scale = 0.7, p.twirling_scale = 0.3, p.occdist_scale = 0.02;
+  const Footprint fp = Footprint::fromVehicle(cfg().vehicle("table2_sgv"), p.footprint_padding);
+  std::unique_ptr<TorquePredictor> predictor = physics();
+  const CriticInputs in{p, fp, cfg().vehicle("table2_sgv"), cfg(), predictor, cfg().vehicle("table2_sgv").own};
+  const std::vector<std::pair<std::string, double>> weights = {
+      {"oscillation", 1.0},
+      {"obstacle", p.occdist_scale},
+      {"path_distance", p.path_distance_bias},
+      {"goal_distance", p.goal_distance_bias},
+      {"path_align", p.alignment_bias_share * p.path_distance_bias},
+      {"goal_align", p.alignment_bias_share * p.goal_distance_bias},
+      {"velocity", p.forward_velocity_scale},
+      {"twirling", p.twirling_scale},
+      {"energy", p.energy_scale}};
+  ASSERT_EQ(criticNames().size(), weights.size());
+  for (std::size_t i = 0; i < weights.size(); ++i) {
+    const auto& [name, weight] = weights[i];
+    EXPECT_EQ(criticNames()[i], name);
+    std::unique_ptr<Critic> c = makeCritic(name, in);
+    ASSERT_TRUE(c);
+    EXPECT_EQ(c->name(), name);
+    EXPECT_DOUBLE_EQ(c->weight(), weight) << name;
+    EXPECT_TRUE(c->enabled() && c->runs()) << name;
+    const bool guard = name == "obstacle" || name == "oscillation";
+    EXPECT_EQ(c->guard(), guard) << name;
+    c->setWeight(0.0);
+    EXPECT_EQ(c->runs(), guard) << name << " at weight 0";
+    c->setWeight(1.0);
+    c->setEnabled(false);
+    EXPECT_FALSE(c->runs()) << name << " disabled";
+  }
+  EXPECT_EQ(predictor, nullptr) << "the energy critic took the predictor";
+  try {
+    makeCritic("energie", in);
+    ADD_FAILURE() << "an unknown critic was made";
+  } catch (const InvalidInput& err) {
+    EXPECT_NE(std::string(err.what()).find("critics = 'energie': expected a critic name: one of oscillation, obstacle"),
+              std::string::npos)
+        << err.what();
+  }
+}
+
+// config/planner.yaml and --param give the list as YAML's list or as one text of names; either way
+// it is validated (unknown, repeated, no obstacle: an error naming the origin and the field).
+TEST(CriticRegistry, TheCriticsListIsReadAsAListOrAsText) {
+  const PlannerParams base = params();
+  EXPECT_EQ(base.critics, criticNames());  // config/planner.yaml lists the default
+  EXPECT_EQ(parseCriticList(" obstacle,path_distance  energy,"), (std::vector<std::string>{"obstacle", "path_distance", "energy"}));
+  EXPECT_EQ(criticListText({"obstacle", "energy"}), "obstacle energy");
+  const PlannerParams p = overridePlannerParams(base, {"critics=obstacle,goal_distance energy"}, "--param");
+  EXPECT_EQ(p.critics, (std::vector<std::string>{"obstacle", "goal_distance", "energy"}));
+  const auto error = [&](const std::string& assignment) {
+    try {
+      overridePlannerParams(base, {assignment}, "--param");
+    } catch (const InvalidInput& err) {
+      return std::string(err.what());
+    }
+    return std::string("accepted");
+  };
+  EXPECT_EQ(error("critics=obstacle,nope").rfind("--param: critics = 'nope' (entry 1): expected a critic name: one of ", 0), 0u)
+      << error("critics=obstacle,nope");
+  EXPECT_NE(error("critics=obstacle obstacle").find("critics = 'obstacle' listed twice (entry 1)"), std::string::npos);
+  EXPECT_NE(error("critics=energy").find("critics = [energy]: expected a list that includes obstacle"), std::string::npos);
 }
 
 }  // namespace

@@ -6,6 +6,7 @@
 
 #include <gtest/gtest.h>
 
+#include "../support/candidates.hpp"
 #include "../support/open_floor.hpp"
 #include "../support/test_config.hpp"
 #include "energy_dwa_local_planner/common/invalid_input.hpp"
@@ -23,17 +24,16 @@ PlannerParams params() { return loadPlannerParams(test::sourcePath("config/plann
 
 using Floor = test::OpenFloor;
 
-Rollouts generate(const PlannerParams& p, const Pose2D& pose, const BodyVelocity& u) {
-  Rollouts r;
-  r.resize(p.batchSize(), p.steps());
-  TrajectoryGenerator(p).generate(pose, u, r);
-  return r;
+using test::Candidates;
+
+Candidates generate(const PlannerParams& p, const Pose2D& pose, const BodyVelocity& u) {
+  return test::generateCandidates(p, pose, u);
 }
 
 // The rollouts scored by the obstacle critic alone (cost: +inf rejected).
-Rollouts scoreObstacles(const PlannerParams& p, const ObstacleField& field, const Pose2D& pose, const BodyVelocity& u) {
-  Rollouts r = generate(p, pose, u);
-  ObstacleCritic critic(p, Footprint::fromVehicle(test::shippedConfig().vehicle("table2_sgv"), p.footprint_padding));
+Candidates scoreObstacles(const PlannerParams& p, const ObstacleField& field, const Pose2D& pose, const BodyVelocity& u) {
+  Candidates r = generate(p, pose, u);
+  ObstacleCritic critic(p, Footprint::fromVehicle(test::shippedConfig().vehicle("table2_sgv"), p.footprint_padding), p.occdist_scale);
   PlanningContext c;
   c.field = &field;
   critic.prepare(c);
@@ -45,7 +45,7 @@ TEST(DwaParameters, SlowerThanMinVelTransAndTurningSlowerThanMinVelThetaIsNotACa
   PlannerParams p = params();
   p.min_vel_trans = 0.2;
   p.min_vel_theta = 0.4;
-  const Rollouts r = generate(p, {0, 0, 0}, {0.3, 0.0});
+  const Candidates r = generate(p, {0, 0, 0}, {0.3, 0.0});
   int dropped = 0;
   for (int b = 0; b < r.batch; ++b) {
     const bool slow = std::abs(r.v_sample[b]) + 1e-4f < 0.2f && std::abs(r.w_sample[b]) + 1e-4f < 0.4f;
@@ -67,19 +67,19 @@ TEST(DwaParameters, TheShippedMinimaDropNothingAndTurnsAreSampledAsTheyCome) {
   const PlannerParams p = params();
   ASSERT_EQ(p.min_vel_trans, 0.0);
   ASSERT_EQ(p.min_vel_theta, 0.0);
-  const Rollouts r = generate(p, {0, 0, 0}, {0.3, 0.1});
+  const Candidates r = generate(p, {0, 0, 0}, {0.3, 0.1});
   EXPECT_TRUE((r.cost == 0.0f).all());
   // Sample turn rates are the window's grid (no longer raised to min_vel_theta).
   PlannerParams q = p;
   q.min_vel_theta = 0.5;
-  const Rollouts s = generate(q, {0, 0, 0}, {0.3, 0.1});
+  const Candidates s = generate(q, {0, 0, 0}, {0.3, 0.1});
   EXPECT_TRUE((s.w_sample == r.w_sample).all());
 }
 
 TEST(DwaParameters, MaxVelTransCapsTheSampledSpeed) {
   PlannerParams p = params();
   p.max_vel_trans = 0.5;
-  const Rollouts r = generate(p, {0, 0, 0}, {0.45, 0.0});
+  const Candidates r = generate(p, {0, 0, 0}, {0.45, 0.0});
   EXPECT_LE(r.v_sample.maxCoeff(), 0.5f + 1e-6f);
   EXPECT_NEAR(r.v_sample.maxCoeff(), 0.5f, 1e-6f);
   EXPECT_LE((r.v.abs()).maxCoeff(), 0.5f + 1e-5f);
@@ -90,7 +90,7 @@ TEST(DwaParameters, AngularSimGranularityBoundsTheTurnBetweenCheckedPoses) {
   EXPECT_DOUBLE_EQ(p.stepDt(), 0.05);  // the shipped 0.1 rad at 1 rad/s allows 0.1 s: sim_dt rules
   p.angular_sim_granularity = 0.02;
   EXPECT_LE(p.stepDt() * p.max_vel_theta, 0.02 + 1e-12);
-  const Rollouts r = generate(p, {0, 0, 0}, {0.0, 1.0});
+  const Candidates r = generate(p, {0, 0, 0}, {0.0, 1.0});
   for (int k = 0; k < r.steps; ++k) EXPECT_LE(std::abs(r.yaw(r.batch - 1, k + 1) - r.yaw(r.batch - 1, k)), 0.02f + 1e-5f);
 }
 
@@ -100,7 +100,7 @@ struct AlongAWall {
   Pose2D pose{3.0, 3.0, 0.0};
   AlongAWall(double side_clearance_m) { floor.box(0, 3.0 + 0.38 + 0.02 + side_clearance_m, 20, 6); }
   // The fastest admissible sample driving straight.
-  static float fastestStraight(const Rollouts& r) {
+  static float fastestStraight(const Candidates& r) {
     float best = -1.0f;
     for (int b = 0; b < r.batch; ++b)
       if (r.w_sample[b] == 0.0f && std::isfinite(r.cost[b])) best = std::max(best, r.v_sample[b]);
@@ -121,9 +121,9 @@ TEST(DwaParameters, StopTimeBufferKeepsFastRolloutsFromPassingWhereTheyCouldNotS
   // Far from every obstacle the buffer changes nothing.
   Floor open(20, 6);
   PlannerParams q = params();
-  const Rollouts a = scoreObstacles(q, open.f, {3, 3, 0}, u);
+  const Candidates a = scoreObstacles(q, open.f, {3, 3, 0}, u);
   q.stop_time_buffer = 0.5;
-  const Rollouts b = scoreObstacles(q, open.f, {3, 3, 0}, u);
+  const Candidates b = scoreObstacles(q, open.f, {3, 3, 0}, u);
   EXPECT_TRUE((a.cost == b.cost).all());
 }
 
@@ -150,10 +150,10 @@ TEST(DwaParameters, FootprintScalingWithSpeedRejectsAFastPassThatTheTrueBodyWoul
   AlongAWall wall(0.2);
   PlannerParams p = params();
   const BodyVelocity u{0.3, 0.0};
-  const Rollouts off = scoreObstacles(p, wall.floor.f, wall.pose, u);
+  const Candidates off = scoreObstacles(p, wall.floor.f, wall.pose, u);
   p.scaling_speed = 0.1;
   p.max_scaling_factor = 1.0;  // 1.43 times the body at 0.4 m/s: its side reaches 0.2 m into the wall
-  const Rollouts on = scoreObstacles(p, wall.floor.f, wall.pose, u);
+  const Candidates on = scoreObstacles(p, wall.floor.f, wall.pose, u);
   bool fast_off = false, fast_on = false, slow_on = false;
   for (int b = 0; b < off.batch; ++b) {
     if (off.w_sample[b] != 0.0f) continue;
@@ -171,9 +171,9 @@ TEST(DwaParameters, SumScoresAddsTheCostOfEveryPoseNearAnObstacle) {
   PlannerParams p = params();
   p.occdist_scale = 1.0;
   const BodyVelocity u{0.3, 0.0};
-  const Rollouts worst = scoreObstacles(p, wall.floor.f, wall.pose, u);
+  const Candidates worst = scoreObstacles(p, wall.floor.f, wall.pose, u);
   p.sum_scores = true;
-  const Rollouts summed = scoreObstacles(p, wall.floor.f, wall.pose, u);
+  const Candidates summed = scoreObstacles(p, wall.floor.f, wall.pose, u);
   int larger = 0;
   for (int b = 0; b < worst.batch; ++b) {
     EXPECT_EQ(std::isfinite(worst.cost[b]), std::isfinite(summed.cost[b]));
@@ -186,7 +186,7 @@ TEST(DwaParameters, SumScoresAddsTheCostOfEveryPoseNearAnObstacle) {
 
 TEST(DwaParameters, TwirlingScaleCostsTheSamplesTurnRate) {
   PlannerParams p = params();
-  Rollouts r = generate(p, {0, 0, 0}, {0.3, 0.0});
+  Candidates r = generate(p, {0, 0, 0}, {0.3, 0.0});
   TwirlingCritic(0.0).score(r, r.cost);
   EXPECT_TRUE((r.cost == 0.0f).all());
   TwirlingCritic(2.0).score(r, r.cost);

@@ -15,6 +15,8 @@
 #include "energy_dwa_local_planner/common/invalid_input.hpp"
 #include "energy_dwa_local_planner/dynamics/kinematics.hpp"
 #include "energy_dwa_local_planner/dynamics/load_composition.hpp"
+#include "energy_dwa_local_planner/planning/critic_registry.hpp"
+#include "energy_dwa_local_planner/planning/energy_critic.hpp"
 #include "energy_dwa_local_planner/planning/grid_distance.hpp"
 #include "energy_dwa_local_planner/planning/local_grid.hpp"
 #include "energy_dwa_local_planner/planning/progress_monitor.hpp"
@@ -90,6 +92,125 @@ TEST(DwaPlanner, CountsTheCandidatesEachCriticRejected) {
   ProgressMonitor monitor(params());
   const ProgressVerdict& v = monitor.update(0.0, {2.0, 3.0, 0.0}, 10.0, r, batch);
   EXPECT_NE(v.reason.find("(rejected by obstacle " + std::to_string(batch) + ")"), std::string::npos) << v.reason;
+}
+
+// The time of critic `name`'s stage in the planner's last cycle (negative: it did not run).
+float criticStageMs(const DwaPlanner& planner, const std::string& name) {
+  const std::vector<std::string>& names = planner.stageNames();
+  const auto it = std::find(names.begin(), names.end(), "critic " + name);
+  if (it == names.end()) ADD_FAILURE() << "no stage for critic " << name;
+  return it == names.end() ? 0.0f : planner.lastStages().ms[static_cast<std::size_t>(it - names.begin())];
+}
+
+// Each critic owns its weight (its parameter's) and an enabled flag. One that does not run
+// (weight 0, or disabled) is skipped entirely: its stage has no time (neither prepare nor score
+// ran), it adds nothing and rejects nothing. A guard (obstacle, oscillation) runs at weight 0.
+TEST(DwaPlanner, ZeroWeightAndDisabledCriticsAreNotRun) {
+  Floor floor(12, 6);
+  floor.box(2.5, 3.9, 6.0, 4.5);  // beside the plan (not blocking it): sharp left turns collide
+  PlannerParams p = params();
+  p.energy_scale = 0.0;  // E0
+  p.occdist_scale = 0.0;
+  DwaPlanner planner(p, cfg().vehicle("table2_sgv"), cfg(), physics());
+  EXPECT_EQ(planner.critic("path_distance")->weight(), p.path_distance_bias);
+  EXPECT_EQ(planner.critic("goal_distance")->weight(), p.goal_distance_bias);
+  EXPECT_EQ(planner.critic("path_align")->weight(), p.alignment_bias_share * p.path_distance_bias);
+  EXPECT_EQ(planner.critic("goal_align")->weight(), p.alignment_bias_share * p.goal_distance_bias);
+  EXPECT_EQ(planner.critic("velocity")->weight(), p.forward_velocity_scale);
+  for (const char* off : {"energy", "velocity", "twirling"}) EXPECT_FALSE(planner.critic(off)->runs()) << off;
+  for (const char* on : {"oscillation", "obstacle", "path_distance", "goal_distance", "path_align", "goal_align"})
+    EXPECT_TRUE(planner.critic(on)->runs()) << on;
+  EXPECT_EQ(planner.stopDeceleration(), p.acc_lim_x);  // the energy model's stop only with the term on
+  ASSERT_TRUE(planner.setPlan(straightPlan(0.5, 11.0, 3.0), nullptr));
+  const PlanningResult res = planner.computeVelocity({2.0, 3.0, 0.0}, {0.6, 0.0}, floor);
+  ASSERT_EQ(res.status, PlannerStatus::kFollowing);
+  for (const char* off : {"energy", "velocity", "twirling"}) EXPECT_LT(criticStageMs(planner, off), 0.0f) << off;
+  for (const char* on : {"oscillation", "obstacle", "path_distance", "goal_align"}) EXPECT_GE(criticStageMs(planner, on), 0.0f) << on;
+  EXPECT_EQ(planner.critic("energy")->lastTerm().size(), 0);
+  // The obstacle critic at weight 0 still rejects (and adds no cost).
+  int obstacle_rejected = -1;
+  for (int i = 0; i < res.n_critics; ++i)
+    if (std::string(res.critics[i]) == "obstacle") obstacle_rejected = res.rejected_by[i];
+  EXPECT_GT(obstacle_rejected, 0);
+  for (int i = 0; i < res.n_critics; ++i)
+    if (!planner.critic(res.critics[i])->runs()) EXPECT_EQ(res.rejected_by[i], 0) << res.critics[i];
+
+  // Disabled: the same cycle on a twin planner without path_distance costs each candidate its
+  // weighted term less.
+  DwaPlanner twin(p, cfg().vehicle("table2_sgv"), cfg(), physics());
+  ASSERT_TRUE(twin.setCriticEnabled("path_distance", false));
+  EXPECT_FALSE(twin.setCriticEnabled("no_such_critic", false));
+  EXPECT_FALSE(twin.critic("path_distance")->runs());
+  ASSERT_TRUE(twin.setPlan(straightPlan(0.5, 11.0, 3.0), nullptr));
+  twin.computeVelocity({2.0, 3.0, 0.0}, {0.6, 0.0}, floor);
+  EXPECT_LT(criticStageMs(twin, "path_distance"), 0.0f);
+  const Eigen::ArrayXf& term = planner.critic("path_distance")->lastTerm();
+  ASSERT_EQ(term.size(), planner.costs().size());
+  int compared = 0, differs = 0;
+  for (int b = 0; b < term.size(); ++b) {
+    const float with = planner.costs()[b], without = twin.costs()[b];
+    ASSERT_EQ(std::isfinite(with), std::isfinite(without)) << b;
+    if (!std::isfinite(with)) continue;
+    const float expected = with - static_cast<float>(p.path_distance_bias) * term[b];
+    EXPECT_NEAR(without, expected, 1e-4f * std::max(1.0f, std::abs(with))) << b;
+    ++compared, differs += term[b] > 0.0f;
+  }
+  EXPECT_GT(compared, 0);
+  EXPECT_GT(differs, 0);
+}
+
+// The `critics` parameter makes the critics, in its order; a critic it leaves out is not made
+// (without the energy critic the predictor waits in the planner for a later list that has one). An
+// unknown or repeated name, or a list without obstacle, is an InvalidInput naming the field, the
+// value and what was expected, and the planner keeps the critics it had.
+TEST(DwaPlanner, TheCriticsParameterChoosesTheCriticsAndTheirOrder) {
+  EXPECT_EQ(PlannerParams{}.critics, criticNames());  // the default: all, in the registry's order
+  Floor floor(12, 6);
+  PlannerParams p = params();
+  p.critics = {"obstacle", "goal_distance", "oscillation"};
+  DwaPlanner planner(p, cfg().vehicle("table2_sgv"), cfg(), physics());
+  ASSERT_EQ(planner.critics().size(), 3u);
+  for (std::size_t i = 0; i < 3; ++i) {
+    EXPECT_EQ(planner.critics()[i]->name(), p.critics[i]);
+    EXPECT_EQ(planner.stageNames()[3 + i], "critic " + p.critics[i]);
+  }
+  EXPECT_EQ(planner.critic("energy"), nullptr);
+  EXPECT_EQ(planner.stopDeceleration(), p.acc_lim_x);
+  planner.setLoad(composeLoads(cfg().vehicle("table2_sgv"), {BoxLoad{68, 0.4, 0.3, 0.25, 0.1, 0.2, 0.125}}).inertial, true);
+  ASSERT_TRUE(planner.setPlan(straightPlan(0.5, 11.0, 3.0), nullptr));
+  PlanningResult res = planner.computeVelocity({2.0, 3.0, 0.0}, {0.5, 0.0}, floor);
+  ASSERT_EQ(res.status, PlannerStatus::kFollowing);
+  ASSERT_EQ(res.n_critics, 3);
+  EXPECT_STREQ(res.critics[0], "obstacle");
+  EXPECT_STREQ(res.critics[2], "oscillation");
+  // Back to every critic: the energy critic returns with the kept predictor and the load.
+  planner.reconfigure(params());
+  ASSERT_EQ(planner.critics().size(), criticNames().size());
+  const auto* energy = dynamic_cast<const EnergyCritic*>(planner.critic("energy"));
+  ASSERT_NE(energy, nullptr);
+  EXPECT_EQ(energy->load(), planner.load());
+  res = planner.computeVelocity({2.0, 3.0, 0.0}, {0.5, 0.0}, floor);
+  ASSERT_EQ(res.status, PlannerStatus::kFollowing);
+  EXPECT_EQ(energy->lastTerm().size(), planner.rollouts().batch);
+
+  const auto rejects = [&](const std::vector<std::string>& list, const std::string& text) {
+    PlannerParams bad = params();
+    bad.critics = list;
+    try {
+      planner.reconfigure(bad);
+      ADD_FAILURE() << "accepted: " << text;
+    } catch (const InvalidInput& err) {
+      EXPECT_NE(std::string(err.what()).find(text), std::string::npos) << err.what();
+    }
+    EXPECT_EQ(planner.critics().size(), criticNames().size()) << "kept its critics";
+    EXPECT_EQ(planner.params().critics, criticNames());
+  };
+  rejects({"obstacle", "energie"}, "critics = 'energie' (entry 1): expected a critic name: one of oscillation, obstacle, "
+                                   "path_distance, goal_distance, path_align, goal_align, velocity, twirling, energy");
+  rejects({"obstacle", "energy", "obstacle"}, "critics = 'obstacle' listed twice (entry 2): expected each critic at most once");
+  rejects({"energy", "path_distance"}, "critics = [energy path_distance]: expected a list that includes obstacle");
+  rejects({}, "critics = []: expected a list that includes obstacle");
+  EXPECT_EQ(planner.computeVelocity({2.0, 3.0, 0.0}, {0.5, 0.0}, floor).status, PlannerStatus::kFollowing);
 }
 
 // A load the vehicle cannot carry (its CoM outside the wheels and casters, as a bad estimate put
@@ -302,6 +423,10 @@ TEST(DwaPlanner, TimesEveryStageOfACycleAndTheStagesAddUpToIt) {
   for (int i = 0; i < t.count; ++i) {
     if (i == 1) {
       EXPECT_LT(t.ms[1], 0.0f) << "the goal approach did not run";
+      continue;
+    }
+    if (i >= 3 && i < t.count - 1 && !planner.critics()[static_cast<std::size_t>(i - 3)]->runs()) {
+      EXPECT_LT(t.ms[static_cast<std::size_t>(i)], 0.0f) << names[static_cast<std::size_t>(i)] << " (weight 0) did not run";
       continue;
     }
     EXPECT_GE(t.ms[static_cast<std::size_t>(i)], 0.0f) << names[static_cast<std::size_t>(i)];

@@ -8,6 +8,7 @@
 #include <cstdio>
 #include <memory>
 #include <string>
+#include <vector>
 
 #include <gtest/gtest.h>
 #include <xmlrpcpp/XmlRpcValue.h>
@@ -296,6 +297,36 @@ TEST(DwaParams, WrongTypesAndInvalidValuesNameTheParameterAndTheValueTyped) {
   EXPECT_NE(one("energy_predictor", std::string("gpu")).find("energy_predictor = 'gpu': expected mlp or physics"),
             std::string::npos);
   EXPECT_EQ(one("vx_samples", 20.0), "accepted");  // rosparam writes 20.0 for a YAML float
+}
+
+// The critics list as a ROS parameter: a list of names (as DWB's `critics`), or one text of names
+// (what dynamic_reconfigure holds); a bad entry names the parameter, the entry and what was expected.
+TEST(DwaParams, TheCriticsListIsReadAsAListOrAsTextAndBadEntriesAreNamed) {
+  XmlRpcValue ns;
+  ns["critics"][0] = std::string("obstacle");
+  ns["critics"][1] = std::string("goal_distance");
+  ns["critics"][2] = std::string("energy");
+  ParamReport report;
+  EXPECT_EQ(mapped(ns, report).critics, (std::vector<std::string>{"obstacle", "goal_distance", "energy"}));
+  EXPECT_EQ(report.ignoredLine(), "");
+  XmlRpcValue text;
+  text["critics"] = std::string("oscillation, obstacle path_distance");
+  EXPECT_EQ(mapped(text, report).critics, (std::vector<std::string>{"oscillation", "obstacle", "path_distance"}));
+  XmlRpcValue unknown;
+  unknown["critics"][0] = std::string("obstacle");
+  unknown["critics"][1] = std::string("BaseObstacle");
+  std::string e = errorOf(unknown);
+  EXPECT_NE(e.find("/move_base/EnergyDWAPlannerROS/critics = 'BaseObstacle' (entry 1): expected a critic name: one of oscillation, "
+                   "obstacle"), std::string::npos) << e;
+  XmlRpcValue typed;
+  typed["critics"][0] = std::string("obstacle");
+  typed["critics"][1] = 3;
+  e = errorOf(typed);
+  EXPECT_NE(e.find("/move_base/EnergyDWAPlannerROS/critics[1] = 3: expected a critic name (a string)"), std::string::npos) << e;
+  XmlRpcValue number;
+  number["critics"] = 2.0;
+  e = errorOf(number);
+  EXPECT_NE(e.find("/move_base/EnergyDWAPlannerROS/critics = 2: expected a list of critic names"), std::string::npos) << e;
 }
 
 }  // namespace

@@ -41,9 +41,11 @@ bool isPlannerParam(const std::string& name) {
   return std::find(plannerParamNames().begin(), plannerParamNames().end(), name) != plannerParamNames().end();
 }
 
-// A parameter's value in config/planner.yaml as text a person would write ("0.8", "true", "physics", "").
+// A parameter's value in config/planner.yaml as text a person would write ("0.8", "true", "physics",
+// "", a list's items separated by spaces: "oscillation obstacle ...").
 std::string yamlText(const std::string& name) {
   const YAML::Node n = YAML::LoadFile(test::sourcePath("config/planner.yaml"))[name];
+  if (n && n.IsSequence()) return criticListText(n.as<std::vector<std::string>>());
   return n ? n.Scalar() : "<missing>";
 }
 
@@ -69,6 +71,7 @@ TEST(ParameterDefaults, PlannerParamsInitialisersAreConfigPlannerYaml) {
   EXPECT_EQ(d.energy_predictor, f.energy_predictor);
   EXPECT_EQ(d.energy_normalization, f.energy_normalization);
   EXPECT_EQ(d.energy_model_path, f.energy_model_path);
+  EXPECT_EQ(d.critics, f.critics);
   // planner.yaml lists every parameter (no silent fallback to the initialisers).
   for (const std::string& name : plannerParamNames()) EXPECT_NE(yamlText(name), "<missing>") << name;
 }
@@ -81,6 +84,8 @@ TEST(ParameterDefaults, TheCfgDefaultsAreConfigPlannerYamlAndItHasNoOtherParamet
 #undef EDWA_SAME
   EXPECT_EQ(c.energy_predictor, toString(f.energy_predictor));
   EXPECT_EQ(c.energy_normalization, toString(f.energy_normalization));
+  EXPECT_EQ(c.critics, criticListText(f.critics));
+  EXPECT_EQ(ros_conv::plannerParams(c, f).critics, f.critics);  // and read back from the cfg's text
   for (const auto& d : Config::__getParamDescriptions__())
     EXPECT_TRUE(isPlannerParam(d->name) || d->name == "restore_defaults") << d->name << " is not a planner parameter";
 }

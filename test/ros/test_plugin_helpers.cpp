@@ -291,7 +291,18 @@ TEST(PlannerDebug, LocalPlanAndCandidatesColouredByCostAndEnergy) {
   ASSERT_EQ(m.markers.size(), 4u);  // per namespace: the lines (id 0) and their legend (id 1)
   const auto* energy = dynamic_cast<const EnergyCritic*>(planner.critic("energy"));
   ASSERT_NE(energy, nullptr);
-  const Eigen::ArrayXf* terms[2] = {&rollouts.cost, &energy->lastNormalizedTerm()};
+  const Eigen::ArrayXf& cost = planner.costs();
+  ASSERT_EQ(cost.size(), rollouts.batch);
+  const Eigen::ArrayXf* terms[2] = {&cost, &energy->lastNormalizedTerm()};
+  // Which critics rejected how many, from the planning result: here the obstacle critic (the wall).
+  int obstacle = 0;
+  for (int i = 0; i < r.n_critics; ++i)
+    if (std::string(r.critics[i]) == "obstacle") obstacle = r.rejected_by[i];
+  ASSERT_GT(obstacle, 0);
+  const std::string by = rejectionText(r);
+  EXPECT_NE(by.find("obstacle " + std::to_string(obstacle)), std::string::npos) << by;
+  EXPECT_EQ(by.rfind("by ", 0), 0u) << by;
+  EXPECT_EQ(by.find("energy"), std::string::npos) << "critics that rejected none are left out: " << by;
   for (int which = 0; which < 2; ++which) {
     const auto& lines = m.markers[2 * which];
     const auto& legend = m.markers[2 * which + 1];
@@ -312,7 +323,7 @@ TEST(PlannerDebug, LocalPlanAndCandidatesColouredByCostAndEnergy) {
     std::vector<float> sorted;  // the admissible candidates' values
     int rejected = 0;
     for (int b = 0; b < rollouts.batch; ++b) {
-      if (std::isfinite(rollouts.cost[b])) sorted.push_back(v[b]);
+      if (std::isfinite(cost[b])) sorted.push_back(v[b]);
       else ++rejected;
     }
     std::sort(sorted.begin(), sorted.end());
@@ -324,7 +335,7 @@ TEST(PlannerDebug, LocalPlanAndCandidatesColouredByCostAndEnergy) {
     std::vector<int> order;
     for (const bool admissible : {false, true})
       for (int b = 0; b < rollouts.batch; b += 4)
-        if (std::isfinite(rollouts.cost[b]) == admissible) order.push_back(b);
+        if (std::isfinite(cost[b]) == admissible) order.push_back(b);
     int drawn_grey = 0;
     for (int i = 0; i < shown; ++i) {
       const int b = order[i];
@@ -333,7 +344,7 @@ TEST(PlannerDebug, LocalPlanAndCandidatesColouredByCostAndEnergy) {
       EXPECT_FLOAT_EQ(lines.points[2 * i * segments].x, rollouts.x(b, 0));
       EXPECT_FLOAT_EQ(lines.points[2 * (i + 1) * segments - 1].x, rollouts.x(b, rollouts.steps));
       EXPECT_FLOAT_EQ(lines.points[2 * (i + 1) * segments - 1].y, rollouts.y(b, rollouts.steps));
-      if (!std::isfinite(rollouts.cost[b])) {
+      if (!std::isfinite(cost[b])) {
         EXPECT_FLOAT_EQ(c.r, kRejectedGrey);
         EXPECT_FLOAT_EQ(c.g, kRejectedGrey);
         ++drawn_grey;
@@ -353,12 +364,25 @@ TEST(PlannerDebug, LocalPlanAndCandidatesColouredByCostAndEnergy) {
     std::snprintf(range, sizeof range, "\n%.1f (green) %.1f (yellow) %.1f (red)\nrejected: %d of %d (grey)",
                   sorted.front(), sorted[(sorted.size() - 1) / 2], sorted.back(), rejected, rollouts.batch);
     EXPECT_NE(legend.text.find(range), std::string::npos) << legend.text;
+    // Then which critics rejected them.
+    EXPECT_NE(legend.text.find(std::string(range) + "\n" + by), std::string::npos) << legend.text;
     // Behind the SGV (heading +x), clear of its 1.65 m body.
     EXPECT_LT(legend.pose.position.x, 2.0 - 1.5);
     EXPECT_GT(legend.pose.position.x, 2.0 - 3.0);
   }
   EXPECT_EQ(m.markers[3].text.rfind("energy, to_goal (J)\n", 0), 0u) << m.markers[3].text;
   EXPECT_EQ(m.markers[1].text.rfind("total cost\n", 0), 0u) << m.markers[1].text;
+}
+
+TEST(PlannerDebug, RejectionTextNamesTheCriticsThatRejectedInScoringOrder) {
+  PlanningResult r;
+  EXPECT_EQ(rejectionText(r), "");
+  r.n_critics = 3;
+  r.critics = {"oscillation", "obstacle", "energy"};
+  r.rejected_by = {3, 409, 0};
+  EXPECT_EQ(rejectionText(r), "by oscillation 3, obstacle 409");
+  r.rejected_by = {0, 0, 0};
+  EXPECT_EQ(rejectionText(r), "");
 }
 
 TEST(PlannerDebug, CandidateColoursRunGreenThroughYellowToRed) {

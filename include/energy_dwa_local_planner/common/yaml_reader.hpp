@@ -28,6 +28,7 @@ class YamlReader {
   std::string where(const std::string& key = "") const;
 
   bool has(const std::string& key) const;
+  bool isList(const std::string& key) const;  // present and a sequence
   YamlReader child(const std::string& key) const;  // required mapping
   std::vector<YamlReader> sequence(const std::string& key) const;  // required sequence
   std::vector<std::string> keys() const;            // keys of this mapping

@@ -1,7 +1,11 @@
 // Critic: one term of the DWA cost G (eq. 9), with the life cycle of DWB's critics — prepare once
 // per cycle with what all candidates share, score the whole batch at once, debrief with the
-// chosen one. A critic adds its weighted cost to Rollouts::cost and rejects a candidate by
-// setting it to +inf. score() never throws and never allocates.
+// chosen one. A critic reads the rollouts and adds its weighted cost to the planner's cost buffer
+// (one entry per rollout, separate from the rollouts), and rejects a candidate by setting its
+// entry to +inf. Each critic owns its weight and an enabled flag: the planner runs a critic only
+// while runs() (enabled, and with a weight, or a guard), and skips the rest entirely (no prepare,
+// score or debrief), as dwa_local_planner skips a critic of scale 0. score() never throws and
+// never allocates.
 #pragma once
 
 #include <vector>
@@ -45,8 +49,21 @@ struct PlanningContext {
 
 class Critic {
  public:
+  explicit Critic(double weight = 1.0) : weight_(weight) {}
   virtual ~Critic() = default;
   virtual const char* name() const = 0;
+  // The weight of this critic's term in the cost (what its score() multiplies its term by).
+  double weight() const { return weight_; }
+  void setWeight(double weight) { weight_ = weight; }
+  bool enabled() const { return enabled_; }
+  void setEnabled(bool enabled) { enabled_ = enabled; }
+  // A guard rejects candidates whatever its weight (the obstacle critic's collisions and V_a, the
+  // oscillation guard): its weight scales only the cost it adds, so weight 0 does not switch it off.
+  // (dwa_local_planner skips even its obstacle critic at occdist_scale 0, and then drives through
+  // obstacles; here only `enabled` or leaving it out of the critics list does that.)
+  virtual bool guard() const { return false; }
+  // Whether the planner runs this critic: enabled, and a weight other than 0 or a guard.
+  bool runs() const { return enabled_ && (weight_ != 0.0 || guard()); }
   virtual void prepare(const PlanningContext& context) { (void)context; }
   virtual void score(const Rollouts& rollouts, Eigen::Ref<Eigen::ArrayXf> cost) = 0;
   virtual void debrief(int chosen, const Rollouts& rollouts) { (void)chosen, (void)rollouts; }
@@ -57,6 +74,8 @@ class Critic {
   virtual const Eigen::ArrayXf& lastTerm() const { return empty_; }
 
  private:
+  double weight_;
+  bool enabled_ = true;
   Eigen::ArrayXf empty_;
 };
 

@@ -1,7 +1,7 @@
 // DwaPlanner: the energy-aware DWA core (paper §V, DESIGN.md §8). No ROS: the nav_core plugin and
 // planner_node feed it poses, velocities, a plan, a costmap view and the load, and send its
 // command. One cycle: generate the rollouts (eq. 7), let every critic score the batch (eq. 9),
-// pick the cheapest admissible one; near the goal, stop and turn to the goal's yaw.
+// pick the cheapest admissible one (the critics and their order: the `critics` parameter); near the goal, stop and turn to the goal's yaw.
 // computeVelocity() never throws and allocates nothing after the first cycle.
 #pragma once
 
@@ -39,7 +39,9 @@ struct PlanningResult {
   float cost = 0.0f;
   int admissible = 0;  // candidates not rejected
   // Which critic rejected how many candidates (the first that gave each +inf), in scoring order:
-  // critics[i] names the i-th critic (a static string), rejected_by[i] its count; n_critics of them.
+  // critics[i] names the i-th critic (a static string), rejected_by[i] its count (0 for a critic
+  // that did not run); n_critics of them. Filled in the cycles that score candidates (status
+  // kFollowing or kNoValidTrajectory after scoring), else n_critics is 0.
   static constexpr int kMaxCritics = 16;
   std::array<const char*, kMaxCritics> critics{};
   std::array<int, kMaxCritics> rejected_by{};
@@ -86,9 +88,18 @@ class DwaPlanner {
   void reconfigure(const PlannerParams& params, std::unique_ptr<TorquePredictor> predictor);
   const PlannerParams& params() const { return params_; }
   const Rollouts& rollouts() const { return rollouts_; }
+  // The last cycle's cost of each rollout (+inf: rejected), the buffer the critics add to: 0, or
+  // +inf for a sample below the minimum velocities, then each running critic's weighted term.
+  const Eigen::ArrayXf& costs() const { return cost_; }
+  // What the last computeVelocity() returned.
+  const PlanningResult& lastResult() const { return last_result_; }
   const std::vector<Pose2D>& localPlan() const { return local_plan_; }
   const std::vector<std::unique_ptr<Critic>>& critics() const { return critics_; }
+  // The critic called `name` among those the `critics` parameter made; nullptr if none.
   const Critic* critic(const std::string& name) const;
+  // Switches a critic on or off until the next reconfigure (which makes the critics afresh, all
+  // enabled); false if there is none of that name. A disabled critic is not run at all.
+  bool setCriticEnabled(const std::string& name, bool enabled);
   const Footprint& footprint() const { return footprint_; }
   const GridDistance& pathGrid() const { return path_grid_; }
   const GridDistance& goalGrid() const { return goal_grid_; }
@@ -116,12 +127,14 @@ class DwaPlanner {
   SgvConfig sgv_;
   Footprint footprint_;
   TrajectoryGenerator generator_;
-  std::unique_ptr<TorquePredictor> predictor_;  // handed to the energy critic when built
-  EnergyCritic* energy_ = nullptr;
+  std::unique_ptr<TorquePredictor> predictor_;  // handed to the energy critic when built (kept if there is none)
+  EnergyCritic* energy_ = nullptr;  // the energy critic, if the critics list has one
   InertialParams load_;  // what the energy critic assumes (setLoad)
   bool load_estimated_ = false;
   std::vector<std::unique_ptr<Critic>> critics_;
   Rollouts rollouts_;
+  Eigen::ArrayXf cost_;  // per rollout: what the critics add to (costs())
+  PlanningResult last_result_;
   PlanningContext context_;
   std::vector<Pose2D> plan_, local_plan_, goal_cell_;
   GridDistance path_grid_, goal_grid_;

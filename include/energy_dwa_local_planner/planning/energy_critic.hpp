@@ -26,7 +26,7 @@
 //    can make progress within the horizon (an obstacle ahead, a turn first) standing still has
 //    the lowest J/m and the robot stalls.
 //  - per_horizon: E alone, which favours slow motion.
-// δ = 0 is the general DWA.
+// The weight is δ (energy_scale); δ = 0 is the general DWA (the planner then skips the critic).
 #pragma once
 
 #include <memory>
@@ -42,7 +42,7 @@ class EnergyCritic final : public Critic {
  public:
   // `load`: the loaded SGV it starts with (setLoad changes it).
   EnergyCritic(const PlannerParams& params, const PowerModel& power, const DriveGeometry& drive,
-               std::unique_ptr<TorquePredictor> predictor, const InertialParams& load);
+               std::unique_ptr<TorquePredictor> predictor, const InertialParams& load, double weight);
   const char* name() const override { return "energy"; }
   // A new load (at a station; DwaPlanner::setLoad checked it): the predictor's and the critic's
   // per-load tables. May allocate; not called from the control cycle.
@@ -50,11 +50,11 @@ class EnergyCritic final : public Critic {
   const InertialParams& load() const { return load_; }
   void prepare(const PlanningContext& context) override;
   void score(const Rollouts& r, Eigen::Ref<Eigen::ArrayXf> cost) override;
-  // J (before normalisation); empty while energy_scale is 0 (the critic is skipped then).
-  const Eigen::ArrayXf& lastTerm() const override { return scored_ ? energy_ : none_; }
+  // J (before normalisation); empty while the critic does not run (weight 0 or disabled).
+  const Eigen::ArrayXf& lastTerm() const override { return scored_ && runs() ? energy_ : none_; }
   // What each candidate's cost got per unit of energy_scale: the term of energy_normalization
   // (to_goal, per_horizon: J; per_metre: J/m). RViz colours the candidates by it.
-  const Eigen::ArrayXf& lastNormalizedTerm() const { return scored_ ? term_ : none_; }
+  const Eigen::ArrayXf& lastNormalizedTerm() const { return scored_ && runs() ? term_ : none_; }
   const TorquePredictor& predictor() const { return *predictor_; }
   std::unique_ptr<TorquePredictor> releasePredictor() { return std::move(predictor_); }
   int lastFallbacks() const { return fallbacks_; }
@@ -89,7 +89,7 @@ class EnergyCritic final : public Critic {
   double stop_decel_ = 1.0;
   Eigen::ArrayXf energy_, term_;
   Eigen::ArrayXf none_;   // what lastTerm() gives while skipped
-  bool scored_ = false;   // the last cycle scored (energy_scale > 0)
+  bool scored_ = false;   // it has scored since it was made
   Eigen::ArrayXf pv_, pw_, pvd_, pwd_, tr_, tl_;  // evaluation points, batch × kPer
   int fallbacks_ = 0;
 };

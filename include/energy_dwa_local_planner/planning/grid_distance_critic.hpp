@@ -3,7 +3,7 @@
 //   path_distance_bias × to the plan    (path_distance)    goal_distance_bias × to the goal (goal_distance)
 // and, from a point forward_point_distance ahead of the end, the alignment pair (path_align,
 // goal_align: the heading term h of eq. 9, off within forward_point_distance of the goal as in
-// DWA; DwaPlanner weighs it at half of each bias, see there). Distances run through free space, so
+// DWA; its weights are set where the critics are made, critic_registry.cpp). Distances run through free space, so
 // a plan blocked by an unexpected obstacle is measured around it, as dwa_local_planner's grids are;
 // while the plan is blocked the plan terms stand aside (the goal leads round the obstacle).
 #pragma once
@@ -15,8 +15,8 @@ namespace edwa {
 class GridDistanceCritic final : public Critic {
  public:
   enum class Target { kPlan, kGoal };
-  GridDistanceCritic(Target target, double scale, double forward_point_m)
-      : target_(target), scale_(scale), forward_(forward_point_m) {}
+  GridDistanceCritic(Target target, double weight, double forward_point_m)
+      : Critic(weight), target_(target), forward_(forward_point_m) {}
   const char* name() const override;
   void prepare(const PlanningContext& context) override;
   void score(const Rollouts& r, Eigen::Ref<Eigen::ArrayXf> cost) override;
@@ -24,7 +24,7 @@ class GridDistanceCritic final : public Critic {
 
  private:
   Target target_;
-  double scale_, forward_;
+  double forward_;
   bool active_ = true;
   const GridDistance* grid_ = nullptr;
   Eigen::ArrayXf term_;

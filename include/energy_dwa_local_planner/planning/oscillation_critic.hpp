@@ -13,6 +13,7 @@ class OscillationCritic final : public Critic {
  public:
   explicit OscillationCritic(const PlannerParams& params) : params_(params) {}
   const char* name() const override { return "oscillation"; }
+  bool guard() const override { return true; }  // rejects only; its weight is unused
   void prepare(const PlanningContext& context) override;
   void score(const Rollouts& r, Eigen::Ref<Eigen::ArrayXf> cost) override;
   void debrief(int chosen, const Rollouts& r) override;

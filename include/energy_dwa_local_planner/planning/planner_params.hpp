@@ -49,9 +49,17 @@ struct PlannerParams {
   double occdist_scale = 0.01;
   double twirling_scale = 0.0;            // weight of |ω| of the sample (dwa's twirling cost)
   double forward_point_distance = 0.325;  // m, the point the alignment terms look at
+  // The share of path_distance_bias and goal_distance_bias the alignment pair (path_align,
+  // goal_align) weighs; dwa_local_planner's is 1 (see critic_registry.cpp for the default's figures)
+  double alignment_bias_share = 0.5;
   double forward_velocity_scale = 0.0;    // γ of eq. 8/9: cost γ (1 − v / max_vel_x)
   // δ of eq. 9; 0 is the paper's general DWA (E0). Chosen by scripts/sweep.py (report/sweep.md)
   double energy_scale = 2.0;
+  // The critics that score the rollouts, by name, in scoring order (critic_registry.hpp: each with
+  // its weight from above; the first to reject a candidate is the one PlanningResult::rejected_by
+  // counts). Each name at most once; obstacle must be among them. A critic left out is not made.
+  std::vector<std::string> critics = {"oscillation", "obstacle",   "path_distance", "goal_distance", "path_align",
+                                      "goal_align",  "velocity",   "twirling",      "energy"};
   // --- obstacles (the footprint comes from the SGV's size)
   double footprint_padding = 0.02;        // m added around the body
   double inflation_radius = 0.55;         // m beyond the footprint where obstacle cost falls to 0
@@ -105,7 +113,7 @@ struct PlannerParams {
 // Every numeric and boolean parameter, by the name it has as a PlannerParams field, a key of
 // config/planner.yaml, a ROS parameter and an EnergyDWAPlannerConfig field (dynamic_reconfigure):
 // one list for reading, reconfiguring and writing back. controller_frequency (the host's rate,
-// not live-tunable) and the three energy_* strings are handled beside it.
+// not live-tunable), the three energy_* strings and the critics list are handled beside it.
 #define EDWA_PLANNER_PARAMS(X) \
   X(max_vel_x) \
   X(min_vel_x) \
@@ -129,6 +137,7 @@ struct PlannerParams {
   X(occdist_scale) \
   X(twirling_scale) \
   X(forward_point_distance) \
+  X(alignment_bias_share) \
   X(forward_velocity_scale) \
   X(energy_scale) \
   X(footprint_padding) \
@@ -149,11 +158,16 @@ struct PlannerParams {
   X(standstill_patience_s)
 
 // Every name config/planner.yaml and the hosts accept for PlannerParams (the list above, then
-// controller_frequency, energy_predictor, energy_normalization, energy_model_path).
+// controller_frequency, energy_predictor, energy_normalization, energy_model_path, critics).
 const std::vector<std::string>& plannerParamNames();
 
 EnergyPredictor parseEnergyPredictor(const std::string& text, const std::string& field);
 EnergyNormalization parseEnergyNormalization(const std::string& text, const std::string& field);
+// A critics list written as one text (dynamic_reconfigure's string, a --param value): the names
+// separated by commas and/or spaces. Checked by validate(), not here.
+std::vector<std::string> parseCriticList(const std::string& text);
+// The list as that text, names separated by single spaces.
+std::string criticListText(const std::vector<std::string>& critics);
 const char* toString(EnergyPredictor p);
 const char* toString(EnergyNormalization n);
 

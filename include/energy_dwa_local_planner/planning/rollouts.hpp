@@ -1,7 +1,8 @@
 // Rollouts: all candidate trajectories of one planning cycle as arrays (batch × steps), the way
 // nav2's MPPI holds them, so every critic scores the whole batch in one call. Column k of the
 // pose arrays is the pose after k steps (column 0 the start); v, w are the velocities during
-// step k. Sized once; no allocation per cycle.
+// step k. What the critics read; their costs go to a buffer of the planner's (DwaPlanner::costs()).
+// Sized once; no allocation per cycle.
 #pragma once
 
 #include <algorithm>
@@ -38,12 +39,11 @@ struct Rollouts {
   // end of its braking (straight on). The path and goal critics measure there.
   Eigen::ArrayXf end_x, end_y;
   int arrived = 0;                    // trajectories that end at the goal
-  Eigen::ArrayXf cost;                // total cost (+inf: rejected)
 
   void resize(int batch_size, int step_count) {
     batch = batch_size;
     steps = step_count;
-    for (Eigen::ArrayXf* a : {&v_sample, &w_sample, &ramp_v_s, &ramp_w_s, &v_accel, &w_accel, &arc_length, &cost})
+    for (Eigen::ArrayXf* a : {&v_sample, &w_sample, &ramp_v_s, &ramp_w_s, &v_accel, &w_accel, &arc_length})
       a->resize(batch);
     for (Eigen::ArrayXXf* a : {&x, &y, &yaw, &cos_yaw, &sin_yaw}) a->resize(batch, steps + 1);
     end_step.setConstant(batch, steps);

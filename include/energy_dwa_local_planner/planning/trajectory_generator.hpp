@@ -1,7 +1,7 @@
 // TrajectoryGenerator: the velocity search space V_r = V_s ∩ V_a ∩ V_d of eq. 7 and the rollouts.
 //   V_s: the robot's limits (min/max_vel_x, max_vel_trans, max_vel_theta; a sample slower than
-//        min_vel_trans that also turns slower than min_vel_theta starts with cost +inf, as
-//        dwa_local_planner leaves it out);
+//        min_vel_trans that also turns slower than min_vel_theta starts with cost +inf,
+//        startingCost(), as dwa_local_planner leaves it out);
 //   V_d: the dynamic window, velocities reachable from the current one at the acceleration
 //        limits within one control period (use_dwa, dwa_local_planner's default) or within the
 //        horizon (use_dwa false, base_local_planner's trajectory rollout);
@@ -27,6 +27,9 @@ class TrajectoryGenerator {
   void reconfigure(const PlannerParams& params);  // resizes only if the batch or steps change
   // Fills `out` (sized by reconfigure) for the robot at `pose` moving at `velocity`.
   void generate(const Pose2D& pose, const BodyVelocity& velocity, Rollouts& out) const;
+  // The cost each rollout of `r` starts from, before the critics add theirs (`cost` has r.batch
+  // entries): 0, or +inf for a sample below dwa_local_planner's minimum velocities.
+  void startingCost(const Rollouts& r, Eigen::Ref<Eigen::ArrayXf> cost) const;
   const PlannerParams& params() const { return params_; }
 
  private:

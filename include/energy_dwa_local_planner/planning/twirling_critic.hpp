@@ -1,5 +1,5 @@
-// dwa_local_planner's twirling cost: twirling_scale × |ω| of the sample, preferring straight
-// motion (0, the default, switches it off).
+// dwa_local_planner's twirling cost: weight (twirling_scale) × |ω| of the sample, preferring
+// straight motion (0, the default, switches it off: the planner skips it).
 #pragma once
 
 #include "energy_dwa_local_planner/planning/critic.hpp"
@@ -8,14 +8,11 @@ namespace edwa {
 
 class TwirlingCritic final : public Critic {
  public:
-  explicit TwirlingCritic(double scale) : scale_(scale) {}
+  explicit TwirlingCritic(double weight) : Critic(weight) {}
   const char* name() const override { return "twirling"; }
   void score(const Rollouts& r, Eigen::Ref<Eigen::ArrayXf> cost) override {
-    if (scale_ > 0.0) cost += static_cast<float>(scale_) * r.w_sample.abs();
+    cost += static_cast<float>(weight()) * r.w_sample.abs();
   }
-
- private:
-  double scale_;
 };
 
 }  // namespace edwa

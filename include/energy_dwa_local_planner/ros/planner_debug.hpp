@@ -37,12 +37,16 @@ constexpr float kRejectedGrey = 0.55f;
 // is every 4th candidate as line segments (one per two rollout steps) coloured by its rank among
 // the cycle's admissible candidates (candidateColour(rank / (n - 1)): the cheapest green, the
 // median yellow, the dearest red), rejected ones grey underneath; id 1 is a text legend behind the
-// SGV with the values at green, yellow and red and the number rejected. All in `frame`.
+// SGV with the values at green, yellow and red, the number rejected and, in the cycles that scored
+// candidates, which critics rejected them (rejectionText of planner.lastResult()). All in `frame`.
 visualization_msgs::MarkerArray candidateMarkers(const DwaPlanner& planner, const std::string& frame,
                                                  const ros::Time& stamp);
+// Which critics rejected how many candidates in `result`, in scoring order, those that rejected
+// none left out: "by oscillation 3, obstacle 412"; "" when none did.
+std::string rejectionText(const PlanningResult& result);
 // dwa_local_planner's trajectory_cloud (publish_traj_pc): every pose of every admissible
-// candidate, fields x, y, z (0), theta, cost (the candidate's total cost).
-sensor_msgs::PointCloud2 trajectoryCloud(const Rollouts& rollouts, const std::string& frame, const ros::Time& stamp);
+// candidate, fields x, y, z (0), theta, cost (the candidate's total cost, planner.costs()).
+sensor_msgs::PointCloud2 trajectoryCloud(const DwaPlanner& planner, const std::string& frame, const ros::Time& stamp);
 // dwa_local_planner's cost_cloud (publish_cost_grid_pc): every cell of the planner's window that
 // a rollout could end on, fields x, y, z (0), path_cost and goal_cost (m through free space to
 // the local plan and to the local goal), occ_cost (the obstacle critic's 0-252 cost of a footprint
