@@ -14,12 +14,19 @@
 
 namespace edwa {
 
-// The alignment pair weighs alignment_bias_share of each bias; dwa_local_planner the whole (its
-// reconfigure sets alignment_costs_ and goal_front_costs_ to path_distance_bias and
-// goal_distance_bias). Headless with the whole (2026-12-19, commit 4a21df9 otherwise): warehouse E
-// 8792 / 8791 J against 8874 / 8798 (seeds 1, 2), E0 9616 / 9658 against 9634 / 9570, lab seed 1 E
-// 28478 against 28525, E0 30847 against 30898: within the seeds' spread, so the choice is not
-// settled by energy; the default stays at half until the real move_base has measured both.
+// The alignment pair weighs alignment_bias_share of each bias, by default half; dwa_local_planner
+// the whole (its reconfigure sets alignment_costs_ and goal_front_costs_ to path_distance_bias and
+// goal_distance_bias). Kept at half because energy in the real move_base says so
+// (scripts/movebase_bench.py, 2026-12-20, -j 1, seeds 1 / 2, report/alignment_share.md; half
+// against whole, alignment_bias_share 1):
+//   warehouse E0  8775 / 8759 J against 9039 / 9085 J (+3.0 / +3.7 %, and 7-12 s slower)
+//   warehouse E   8442 / 8439 J against 8419 / 8484 J (-0.3 / +0.5 %)
+//   lab E0       28057 / 28047 J against 28386 / 28172 J (+1.2 / +0.4 %)
+//   lab E        27377 / 27286 J against 27362 / 27321 J (-0.1 / +0.1 %)
+// The whole costs the general DWA (E0) 0.4-3.7 % more, beyond the ~1 % two sessions of the same
+// runs differ by, and leaves E within it. (Headless, 2026-12-19, the whole was within the seeds'
+// spread for both.) A dwa_local_planner configuration that wants its own weighting sets
+// alignment_bias_share 1.
 
 namespace {
 

@@ -50,7 +50,8 @@ struct PlannerParams {
   double twirling_scale = 0.0;            // weight of |ω| of the sample (dwa's twirling cost)
   double forward_point_distance = 0.325;  // m, the point the alignment terms look at
   // The share of path_distance_bias and goal_distance_bias the alignment pair (path_align,
-  // goal_align) weighs; dwa_local_planner's is 1 (see critic_registry.cpp for the default's figures)
+  // goal_align) weighs; dwa_local_planner's is 1. Half uses less energy in move_base (E0 0.4-3.7 %,
+  // E the same): critic_registry.cpp has the figures
   double alignment_bias_share = 0.5;
   double forward_velocity_scale = 0.0;    // γ of eq. 8/9: cost γ (1 − v / max_vel_x)
   // δ of eq. 9; 0 is the paper's general DWA (E0). Chosen by scripts/sweep.py (report/sweep.md)
