@@ -77,7 +77,7 @@ PlannerParams CandidateEnergy::scoringParams(PlannerParams p) {
 CandidateEnergy::CandidateEnergy(const PlannerParams& params, const SgvConfig& sgv, const VehicleSpec& vehicle,
                                  std::unique_ptr<TorquePredictor> predictor)
     : critic_(scoringParams(params), PowerModel(sgv.power_model, sgv.motor), vehicle.drive, std::move(predictor),
-              vehicle.own) {}
+              vehicle.own, scoringParams(params).energy_scale) {}
 
 const Eigen::ArrayXf& CandidateEnergy::energiesJ(const Rollouts& r) {
   cost_.setZero(r.batch);

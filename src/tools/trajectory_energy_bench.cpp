@@ -79,10 +79,11 @@ std::vector<Record> deserialise(const std::string& text) {
 
 // The cycle's candidates to replay: the chosen one, the extremes of speed and turn, then random
 // admissible others, up to `count` distinct ones. Each with what it is.
-std::vector<std::pair<int, std::string>> pickCandidates(const Rollouts& r, int chosen, int count, std::mt19937_64& rng) {
+std::vector<std::pair<int, std::string>> pickCandidates(const Rollouts& r, const Eigen::ArrayXf& cost, int chosen, int count,
+                                                        std::mt19937_64& rng) {
   std::vector<int> admissible;
   for (int b = 0; b < r.batch; ++b)
-    if (std::isfinite(r.cost[b])) admissible.push_back(b);
+    if (std::isfinite(cost[b])) admissible.push_back(b);
   std::vector<std::pair<int, std::string>> out;
   std::set<int> taken;
   const auto take = [&](int b, const char* kind) {
@@ -291,6 +292,7 @@ int run(int argc, char** argv) {
       for (Section& sec : s.sections) sec.loads = lc.loads;
     struct Cycle {
       Rollouts rollouts;
+      Eigen::ArrayXf cost;  // the planner's per candidate (+inf: rejected)
       int chosen;
       std::vector<BoxLoad> loads;
       InertialParams inertial;
@@ -303,7 +305,7 @@ int run(int argc, char** argv) {
     mo.cycle_observer = [&](const CycleView& view) {
       if (view.result.status != PlannerStatus::kFollowing || view.result.chosen < 0) return;
       if (following++ % every != every / 2) return;
-      cycles.push_back({view.planner.rollouts(), view.result.chosen, view.sim.loads(), view.sim.loadedVehicle().inertial,
+      cycles.push_back({view.planner.rollouts(), view.planner.costs(), view.result.chosen, view.sim.loads(), view.sim.loadedVehicle().inertial,
                         view.section.name, view.section_time_s});
     };
     const MissionRunner runner(sgv, sim, planner, s, mo);
@@ -331,7 +333,7 @@ int run(int argc, char** argv) {
         predictors[p].setLoad(cy.inertial);
         predicted[p] = predictors[p].energiesJ(cy.rollouts);
       }
-      for (const auto& [b, kind] : pickCandidates(cy.rollouts, cy.chosen, count, rng)) {
+      for (const auto& [b, kind] : pickCandidates(cy.rollouts, cy.cost, cy.chosen, count, rng)) {
         const VelocityProfile profile = VelocityProfile::fromRollout(cy.rollouts, b);
         ReplayOptions ro;
         ro.settle_hold_s = settle;
