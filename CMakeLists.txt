@@ -114,12 +114,14 @@ target_link_libraries(edwa_sim PUBLIC edwa_core edwa_map PRIVATE PkgConfig::ODE 
 target_compile_definitions(edwa_sim PRIVATE EDWA_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 set_target_properties(edwa_sim PROPERTIES POSITION_INDEPENDENT_CODE ON)
 
-# Estimation: the load identifier (least squares) and the paper's MLP estimator.
+# Estimation: the load identifier (least squares), the paper's MLP estimator and the windowed one.
 add_library(edwa_estimation
   src/estimation/estimation_session.cpp
   src/estimation/least_squares_estimator.cpp
   src/estimation/load_trust.cpp
   src/estimation/mlp_load_estimator.cpp
+  src/estimation/mlp_window_estimator.cpp
+  src/estimation/motion_window.cpp
   src/estimation/savitzky_golay.cpp
 )
 target_include_directories(edwa_estimation PUBLIC

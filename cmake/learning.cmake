@@ -38,6 +38,10 @@ set_target_properties(edwa_learning PROPERTIES POSITION_INDEPENDENT_CODE ON)
 add_executable(make_dataset src/tools/make_dataset.cpp)
 target_link_libraries(make_dataset edwa_learning)
 
+# The windowed model 1's training data (mlp_window): the start manoeuvre on the ODE simulator.
+add_executable(make_window_dataset src/tools/make_window_dataset.cpp)
+target_link_libraries(make_window_dataset edwa_learning edwa_estimation)
+
 add_executable(mlp_bench src/tools/mlp_bench.cpp)
 target_link_libraries(mlp_bench edwa_core)
 target_compile_definitions(mlp_bench PRIVATE EDWA_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
@@ -52,7 +56,14 @@ edwa_core_gtest(test_learning_smoke test/learning/test_learning_smoke.cpp)
 # Model 2 in the planner's energy critic, model 1 in the load estimator.
 edwa_core_gtest(test_mlp_torque_predictor test/planning/test_mlp_torque_predictor.cpp)
 edwa_core_gtest(test_mlp_load_estimator test/estimation/test_mlp_load_estimator.cpp)
+edwa_core_gtest(test_mlp_window_estimator test/estimation/test_mlp_window_estimator.cpp)
 if(CATKIN_ENABLE_TESTING)
+  # The shipped model's dataset probe is regenerated with the real tool (make_window_dataset).
+  target_link_libraries(test_mlp_window_estimator edwa_estimation edwa_sim edwa_learning)
+  add_dependencies(test_mlp_window_estimator make_window_dataset)
+  target_compile_definitions(test_mlp_window_estimator PRIVATE
+    EDWA_MAKE_WINDOW_DATASET="$<TARGET_FILE:make_window_dataset>"
+    EDWA_PROBE_DIR="${CMAKE_CURRENT_BINARY_DIR}/window_probe")
   target_link_libraries(test_mlp_torque_predictor edwa_planning)
   target_link_libraries(test_mlp_load_estimator edwa_estimation)
   target_link_libraries(test_dataset edwa_learning)

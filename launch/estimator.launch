@@ -1,7 +1,7 @@
 <?xml version="1.0"?>
 <!-- The load estimator: roslaunch energy_dwa_local_planner estimator.launch vehicle:=table2_sgv -->
 <launch>
-  <arg name="method" default="least_squares" doc="least_squares (physics, default) | mlp (the paper's model 1)"/>
+  <arg name="method" default="least_squares" doc="least_squares (physics, default) | mlp (the paper's model 1 per sample, averaged) | mlp_window (model 1 on the start manoeuvre's window)"/>
   <arg name="vehicle" default="" doc="unloaded SGV preset of config/sgv.yaml ('' = the world's, else the default)"/>
   <arg name="world" default="" doc="scenario whose vehicle to use when vehicle is ''"/>
   <arg name="config_dir" default="$(find energy_dwa_local_planner)/config"/>
@@ -19,8 +19,10 @@
     <param name="timeout_s" value="6.0"/>               <!-- estimate with what there is after this -->
     <param name="sample_period_s" value="0.02"/>        <!-- odom/joint_states period, s (50 Hz) -->
     <param name="window_s" value="0.8"/>                <!-- impulse window of the least squares, s -->
-    <!-- mlp only: model 1 file ('' = the package's models/model1_paper.json) and the known total
-         mass, kg (0 = unknown: the estimate carries the unloaded vehicle's mass) -->
+    <!-- mlp and mlp_window: the model file ('' = the package's models/model1_paper.json for mlp,
+         models/model1_window.json for mlp_window); mlp only: the known total mass, kg (0 = unknown:
+         the estimate carries the unloaded vehicle's mass). mlp_window needs sample_period_s equal to
+         its model's (0.02 s) and the standard start manoeuvre (it estimates the mass too) -->
     <param name="model_path" value=""/>
     <param name="known_mass_kg" value="0.0"/>
   </node>

@@ -6,6 +6,7 @@
 #include <fstream>
 #include <limits>
 #include <optional>
+#include <utility>
 #include <sstream>
 
 #include "energy_dwa_local_planner/common/invalid_input.hpp"
@@ -20,19 +21,41 @@ std::string joined(const std::vector<std::string>& names) {
   return "[" + out + "]";
 }
 
-// Feature list of the model file: known names with their catalogue units, no duplicates.
-std::vector<MlpFeature> readFeatures(const YamlReader& root, const std::string& key) {
+// "tau_r[3]" -> ("tau_r", 3); "tau_r" -> ("tau_r", -1); a malformed bin -> ("", -2).
+std::pair<std::string, int> splitBin(const std::string& name) {
+  const std::size_t open = name.find('[');
+  if (open == std::string::npos) return {name, -1};
+  if (open == 0 || name.back() != ']' || open + 2 >= name.size()) return {"", -2};
+  const std::string digits = name.substr(open + 1, name.size() - open - 2);
+  if (digits.size() > 6 || digits.find_first_not_of("0123456789") != std::string::npos) return {"", -2};
+  return {name.substr(0, open), std::stoi(digits)};
+}
+
+// Feature list of the model file: known names with their catalogue units, no duplicates. With
+// `bins` > 0 (a windowed model, inputs only) every name is `<feature>[<bin>]`, bin in [0, bins).
+std::vector<MlpFeature> readFeatures(const YamlReader& root, const std::string& key, int bins) {
   const std::vector<YamlReader> items = root.sequence(key);
   if (items.empty()) throw InvalidInput(root.where(key), "an empty list", "at least one feature");
   std::vector<MlpFeature> out;
   for (const YamlReader& item : items) {
     item.allowOnly({"name", "unit", "description"});
-    MlpFeature f{item.text("name"), item.text("unit")};
-    const FeatureInfo* known = findFeature(f.name);
+    MlpFeature f;
+    f.name = item.text("name");
+    f.unit = item.text("unit");
+    const std::pair<std::string, int> split = splitBin(f.name);
+    f.signal = split.first;
+    f.bin = split.second;
+    if (bins > 0 && (f.bin < 0 || f.bin >= bins))
+      throw InvalidInput(item.where("name"), "'" + f.name + "'",
+                         "<feature>[<bin>] with bin in [0, " + std::to_string(bins - 1) + "] (the window's bins)");
+    if (bins == 0 && f.bin != -1)
+      throw InvalidInput(item.where("name"), "'" + f.name + "'",
+                         "a feature without a bin (binned inputs need a version 2 file with a window)");
+    const FeatureInfo* known = findFeature(f.signal);
     if (!known) throw InvalidInput(item.where("name"), "'" + f.name + "'", "a known feature: " + knownFeatureNames());
     if (f.unit != known->unit)
       throw InvalidInput(item.where("unit"), "'" + f.unit + "'",
-                         "'" + std::string(known->unit) + "' (the unit of " + f.name + ")");
+                         "'" + std::string(known->unit) + "' (the unit of " + f.signal + ")");
     for (const MlpFeature& seen : out)
       if (seen.name == f.name) throw InvalidInput(item.where("name"), "'" + f.name + "'", "each feature once");
     out.push_back(f);
@@ -127,14 +150,19 @@ MlpModel MlpModel::parse(const std::string& text, const std::string& origin) {
                        "a complete edwa_mlp model file (JSON)");
   }
   const YamlReader& root = *parsed;
-  root.allowOnly({"format", "version", "name", "task", "description", "activation", "inputs", "outputs",
+  root.allowOnly({"format", "version", "name", "task", "description", "activation", "window", "inputs", "outputs",
                   "input_normalization", "output_normalization", "layers", "training", "metrics"});
   if (root.text("format") != kFormat)
     throw InvalidInput(root.where("format"), "'" + root.text("format") + "'", std::string("'") + kFormat + "'");
   const int version = readInteger(root, "version", 0, 1e6);
-  if (version != kVersion)
-    throw InvalidInput(root.where("version"), std::to_string(version), "version " + std::to_string(kVersion) +
-                                                                           " (the one this build reads)");
+  if (version < kOldestVersion || version > kVersion)
+    throw InvalidInput(root.where("version"), std::to_string(version),
+                       "version " + std::to_string(kOldestVersion) + " or " + std::to_string(kVersion) +
+                           " (the ones this build reads)");
+  if (version == 1 && root.has("window"))
+    throw InvalidInput(root.where("window"), "present in a version 1 file", "version 2 for a windowed model");
+  if (version == 2 && !root.has("window"))
+    throw InvalidInput(root.where("window"), "missing", "a window (version 2 files are windowed models)");
   MlpModel m;
   m.origin_ = origin;
   m.name_ = root.text("name");
@@ -143,8 +171,24 @@ MlpModel MlpModel::parse(const std::string& text, const std::string& origin) {
   if (root.text("activation") != "tanh")
     throw InvalidInput(root.where("activation"), "'" + root.text("activation") + "'",
                        "'tanh' (the hidden-layer activation of paper Table 1)");
-  m.inputs_ = readFeatures(root, "inputs");
-  m.outputs_ = readFeatures(root, "outputs");
+  if (version == 2) {
+    const YamlReader w = root.child("window");
+    w.allowOnly({"samples", "bins", "period_s", "derivative_half_window", "derivative_order", "residual_std"});
+    MlpWindowSpec& spec = m.window_;
+    spec.derivative_half_window = readInteger(w, "derivative_half_window", 1, 50);
+    spec.derivative_order = readInteger(w, "derivative_order", 1, 2 * spec.derivative_half_window);
+    spec.samples = readInteger(w, "samples", 2 * spec.firstUsable() + 1, 1e6);
+    spec.bins = readInteger(w, "bins", 1, spec.usable());
+    if (spec.usable() % spec.bins != 0)
+      throw InvalidInput(w.where("bins"), std::to_string(spec.bins),
+                         "a divisor of the " + std::to_string(spec.usable()) +
+                             " samples with a full filter window (samples - 2 (derivative_half_window + 1))");
+    spec.period_s = w.number("period_s");
+    requirePositive(spec.period_s, w.where("period_s"));
+  }
+  m.inputs_ = readFeatures(root, "inputs", m.window_.bins);
+  m.outputs_ = readFeatures(root, "outputs", 0);
+  if (m.windowed()) m.window_.residual_std = readVector(root.child("window"), "residual_std", m.outputs_.size(), true);
   readNormalization(root, "input_normalization", m.inputs_.size(), m.input_mean_, m.input_std_);
   readNormalization(root, "output_normalization", m.outputs_.size(), m.output_mean_, m.output_std_);
   m.layers_ = readLayers(root, m.inputCount(), m.outputCount());

@@ -9,6 +9,7 @@
 #include "energy_dwa_local_planner/dynamics/physical_ranges.hpp"
 #include "energy_dwa_local_planner/estimation/least_squares_estimator.hpp"
 #include "energy_dwa_local_planner/estimation/mlp_load_estimator.hpp"
+#include "energy_dwa_local_planner/estimation/mlp_window_estimator.hpp"
 #include "energy_dwa_local_planner/ros/stamps.hpp"
 #include "energy_dwa_local_planner/sgv_config.hpp"
 #include "energy_dwa_local_planner/sim/scenario.hpp"
@@ -62,8 +63,14 @@ EstimatorNode::EstimatorNode(ros::NodeHandle& nh, ros::NodeHandle& pnh) : nh_(nh
     mp.known_mass_kg = param<double>(pnh_, "known_mass_kg", mp.known_mass_kg);
     mp.validate("~");
     estimator = std::make_unique<MlpLoadEstimator>(mp, vehicle);
+  } else if (method == "mlp_window") {
+    MlpWindowParams wp;
+    wp.model_path = param<std::string>(pnh_, "model_path", wp.model_path);
+    wp.sample_period_s = param<double>(pnh_, "sample_period_s", wp.sample_period_s);
+    wp.validate("~");
+    estimator = std::make_unique<MlpWindowEstimator>(wp, vehicle);
   } else {
-    throw InvalidInput("~method", "'" + method + "'", "least_squares or mlp");
+    throw InvalidInput("~method", "'" + method + "'", "least_squares, mlp or mlp_window");
   }
   session_ = std::make_unique<EstimationSession>(session, std::move(estimator));
 

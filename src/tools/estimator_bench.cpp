@@ -19,6 +19,8 @@
 #include "energy_dwa_local_planner/estimation/estimation_session.hpp"
 #include "energy_dwa_local_planner/estimation/least_squares_estimator.hpp"
 #include "energy_dwa_local_planner/estimation/mlp_load_estimator.hpp"
+#include "energy_dwa_local_planner/estimation/mlp_window_estimator.hpp"
+#include "energy_dwa_local_planner/estimation/start_manoeuvre.hpp"
 #include "energy_dwa_local_planner/sim/sgv_simulator.hpp"
 
 namespace edwa {
@@ -104,15 +106,11 @@ struct Outcome {
   std::string quality;
 };
 
-// The standard start manoeuvre: 0.6 m/s (the reference ramps at 1 m/s²), a gentle S-turn from 1 s.
-BodyVelocity manoeuvre(double t) {
-  return {0.6, t < 1.0 ? 0.0 : 0.35 * std::sin(2.0 * M_PI * (t - 1.0) / 2.5)};
-}
-
 // One simulated run; every method in `methods` estimates from the same samples (a session each).
 std::vector<Outcome> runOne(const SgvConfig& sgv, const SimParams& base, const Config& c, NoiseType noise,
                             const SessionParams& session_params, const std::vector<std::string>& methods,
-                            const LeastSquaresParams& ls, const MlpModel& model1, std::uint64_t seed) {
+                            const LeastSquaresParams& ls, const MlpModel& model1, const MlpModel* window_model,
+                            std::uint64_t seed) {
   SimParams p = base;
   p.lidar.enabled = false;
   p.sensors.noise = noise;
@@ -124,6 +122,7 @@ std::vector<Outcome> runOne(const SgvConfig& sgv, const SimParams& base, const C
   for (const std::string& m : methods) {
     std::unique_ptr<LoadEstimator> est;
     if (m == "least_squares") est = std::make_unique<LeastSquaresEstimator>(ls, vehicle, sgv.resistance);
+    else if (m == "mlp_window") est = std::make_unique<MlpWindowEstimator>(MlpWindowParams{}, vehicle, *window_model);
     else est = std::make_unique<MlpLoadEstimator>(MlpEstimatorParams{}, vehicle, model1);
     sessions.push_back(std::make_unique<EstimationSession>(session_params, std::move(est)));
     sessions.back()->start();
@@ -137,7 +136,7 @@ std::vector<Outcome> runOne(const SgvConfig& sgv, const SimParams& base, const C
   double t0 = -1.0;
   while (!done() && sim.time() < 20.0) {
     const double t = t0 < 0 ? 0.0 : sim.time() - t0;
-    sim.commandVelocity(manoeuvre(t));
+    sim.commandVelocity(startManoeuvre(t));
     sim.run(period);
     const MotionSample s{sim.time(), sim.odometry().velocity, sim.wheels().effort_nm};
     for (const auto& session : sessions)
@@ -216,8 +215,9 @@ int run(int argc, char** argv) {
   std::string out_dir = std::string(EDWA_SOURCE_DIR) + "/report";
   int configs = 200;
   double timeout = 3.0;
-  std::vector<std::string> methods = {"least_squares", "mlp"};
+  std::vector<std::string> methods = {"least_squares", "mlp", "mlp_window"};
   std::string model1_path = defaultModelPath("model1_paper.json");
+  std::string window_path = defaultModelPath("model1_window.json");
   for (int i = 1; i < argc; ++i) {
     const std::string a = argv[i];
     if (a == "--out-dir" && i + 1 < argc) out_dir = argv[++i];
@@ -227,20 +227,25 @@ int run(int argc, char** argv) {
       methods.clear();
       std::stringstream list(argv[++i]);
       for (std::string m; std::getline(list, m, ',');) {
-        if (m != "least_squares" && m != "mlp") throw InvalidInput("--methods", "'" + m + "'", "least_squares and/or mlp");
+        if (m != "least_squares" && m != "mlp" && m != "mlp_window")
+          throw InvalidInput("--methods", "'" + m + "'", "least_squares, mlp and/or mlp_window");
         methods.push_back(m);
       }
-      if (methods.empty()) throw InvalidInput("--methods", "''", "least_squares and/or mlp");
+      if (methods.empty()) throw InvalidInput("--methods", "''", "least_squares, mlp and/or mlp_window");
     } else if (a == "--model1" && i + 1 < argc) model1_path = argv[++i];
+    else if (a == "--window-model" && i + 1 < argc) window_path = argv[++i];
     else if (a == "-h" || a == "--help") {
-      std::cout << "usage: estimator_bench [--configs N] [--timeout S] [--methods LIST] [--model1 FILE] [--out-dir DIR]\n"
+      std::cout << "usage: estimator_bench [--configs N] [--timeout S] [--methods LIST] [--model1 FILE] [--window-model FILE]\n"
+                   "                       [--out-dir DIR]\n"
                    "  --configs  random load configurations (default 200), plus Tables 2 and 3\n"
                    "  --timeout  seconds of motion each estimate may use (default 3)\n"
-                   "  --methods  comma-separated: least_squares, mlp (default both, on the same runs)\n"
+                   "  --methods  comma-separated: least_squares, mlp, mlp_window (default all, on the same runs)\n"
                    "  --model1   model 1 file for mlp (default: the package's models/model1_paper.json)\n"
+                   "  --window-model  windowed model 1 for mlp_window (default: models/model1_window.json)\n"
                    "  --out-dir  where estimator.json/.md go (default: the package's report/)\n";
       return 0;
-    } else throw InvalidInput("argument", "'" + a + "'", "--configs N, --timeout S, --methods LIST, --model1 FILE, --out-dir DIR or --help");
+    } else throw InvalidInput("argument", "'" + a + "'",
+                              "--configs N, --timeout S, --methods LIST, --model1 FILE, --window-model FILE, --out-dir DIR or --help");
   }
   if (configs < 1) throw InvalidInput("--configs", std::to_string(configs), ">= 1");
   requirePositive(timeout, "--timeout");
@@ -253,13 +258,15 @@ int run(int argc, char** argv) {
   session.timeout_s = timeout;
   const LeastSquaresParams ls;
   const MlpModel model1 = MlpModel::load(model1_path);
+  const bool with_window = std::find(methods.begin(), methods.end(), "mlp_window") != methods.end();
+  const std::unique_ptr<MlpModel> window_model = with_window ? std::make_unique<MlpModel>(MlpModel::load(window_path)) : nullptr;
 
   std::vector<Outcome> outcomes;
   const auto start = std::chrono::steady_clock::now();
   for (NoiseType noise : {NoiseType::kType1, NoiseType::kType2, NoiseType::kType3, NoiseType::kStress}) {
     std::fprintf(stderr, "noise %s: ", toString(noise).c_str());
     for (std::size_t i = 0; i < all.size(); ++i) {
-      for (Outcome& o : runOne(sgv, sim, all[i], noise, session, methods, ls, model1, 1000 + i)) outcomes.push_back(o);
+      for (Outcome& o : runOne(sgv, sim, all[i], noise, session, methods, ls, model1, window_model.get(), 1000 + i)) outcomes.push_back(o);
       if (i % 20 == 0) std::fprintf(stderr, ".");
     }
     std::fprintf(stderr, "\n");
@@ -294,8 +301,14 @@ int run(int argc, char** argv) {
         "mass within 2 %, from ≤ 3 s of motion, sign always right when |r| > 2 cm.\n\n"
      << "`mlp` is model 1 (`" << model1.name() << "`, " << model1.inputCount() << " inputs)"
      << " averaged over the moving samples of the window, as the paper does; model 1 does not estimate the mass, so "
-        "its mass column is the unloaded vehicle's mass against the truth (what the planner would get), not an estimate.\n\n"
-     << "Per paper configuration (noise type 1):\n\n| configuration | method | true m kg | r_x cm | r_y cm | est m kg | r_x cm | r_y cm |\n|---|---|---|---|---|---|---|---|\n";
+        "its mass column is the unloaded vehicle's mass against the truth (what the planner would get), not an estimate.\n\n";
+  if (window_model)
+    md << "`mlp_window` is the windowed model 1 (`" << window_model->name() << "`, " << window_model->inputCount()
+       << " inputs: v, ω, v̇, ω̇, τ_r, τ_l averaged in " << window_model->window().bins << " bins over the first "
+       << window_model->window().samples << " samples of motion) evaluated once on that window; it outputs the mass too. "
+          "It was trained on ODE-simulator runs of this manoeuvre with other loads (LoadSampler) and other seeds "
+          "(scripts/make_window_model.py, models/README.md).\n\n";
+  md << "Per paper configuration (noise type 1):\n\n| configuration | method | true m kg | r_x cm | r_y cm | est m kg | r_x cm | r_y cm |\n|---|---|---|---|---|---|---|---|\n";
   for (const Outcome& o : outcomes)
     if (o.noise == "1" && o.config.rfind("table", 0) == 0)
       md << "| " << o.config << " | " << o.method << " | " << o.true_m << " | " << 100 * o.true_rx << " | " << 100 * o.true_ry << " | " << o.est_m

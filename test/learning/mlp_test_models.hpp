@@ -22,6 +22,7 @@ struct TestModelSpec {
   std::vector<int> hidden = {20, 40, 40};
   std::vector<std::string> outputs = {"tau_r", "tau_l"};
   unsigned seed = 1;
+  std::string window;  // non-empty: a windowed model (version 2), this JSON object as its window
 };
 
 inline std::string num(double v) {
@@ -33,7 +34,7 @@ inline std::string num(double v) {
 inline std::string features(const std::vector<std::string>& names) {
   std::string out = "[";
   for (std::size_t i = 0; i < names.size(); ++i) {
-    const FeatureInfo* f = findFeature(names[i]);
+    const FeatureInfo* f = findFeature(names[i].substr(0, names[i].find('[')));  // "v[3]": v's unit
     out += std::string(i ? ", " : "") + "{\"name\": \"" + names[i] + "\", \"unit\": \"" + (f ? f->unit : "?") + "\"}";
   }
   return out + "]";
@@ -50,8 +51,9 @@ inline std::string modelJson(const TestModelSpec& spec) {
     return out + "]";
   };
   std::ostringstream o;
-  o << "{\n  \"format\": \"edwa_mlp\",\n  \"version\": 1,\n  \"name\": \"test_model\",\n  \"task\": \"" << spec.task
-    << "\",\n  \"activation\": \"tanh\",\n";
+  o << "{\n  \"format\": \"edwa_mlp\",\n  \"version\": " << (spec.window.empty() ? 1 : 2)
+    << ",\n  \"name\": \"test_model\",\n  \"task\": \"" << spec.task << "\",\n  \"activation\": \"tanh\",\n";
+  if (!spec.window.empty()) o << "  \"window\": " << spec.window << ",\n";
   o << "  \"inputs\": " << features(spec.inputs) << ",\n  \"outputs\": " << features(spec.outputs) << ",\n";
   o << "  \"input_normalization\": {\"mean\": " << list(spec.inputs.size(), 0.5, 0.0)
     << ", \"std\": " << list(spec.inputs.size(), 0.4, 1.0) << "},\n";

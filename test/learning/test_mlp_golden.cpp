@@ -1,4 +1,4 @@
-// Golden vectors: for each shipped model, ≥ 1000 inputs and the outputs PyTorch computed for them
+// Golden vectors: for each shipped model (model1_window too), ≥ 1000 inputs and the outputs PyTorch computed for them
 // right after training (scripts/train.py --golden, in test/data/). The C++ evaluator must give the
 // same outputs within 1e-5 relative.
 //
@@ -66,6 +66,8 @@ TEST(MlpGolden, Model1PaperEqualsPyTorch) { checkGolden("model1_paper"); }
 TEST(MlpGolden, Model1ExtendedEqualsPyTorch) { checkGolden("model1_extended"); }
 TEST(MlpGolden, Model2PaperEqualsPyTorch) { checkGolden("model2_paper"); }
 TEST(MlpGolden, Model2ExtendedEqualsPyTorch) { checkGolden("model2_extended"); }
+// The windowed model 1 (mlp_window, 150 binned inputs, format version 2).
+TEST(MlpGolden, Model1WindowEqualsPyTorch) { checkGolden("model1_window"); }
 
 }  // namespace
 }  // namespace edwa

@@ -113,10 +113,61 @@ TEST(MlpModel, CorruptBytesAreAnError) {
 
 TEST(MlpModel, WrongFormatVersionTaskOrActivationAreNamed) {
   EXPECT_ERROR_MENTIONS(replaced(validText(), "\"edwa_mlp\"", "\"keras\""), "format", "'keras'", "edwa_mlp");
-  EXPECT_ERROR_MENTIONS(replaced(validText(), "\"version\": 1", "\"version\": 2"), "version", "2");
+  EXPECT_ERROR_MENTIONS(replaced(validText(), "\"version\": 1", "\"version\": 3"), "version", "3", "1 or 2");
+  EXPECT_ERROR_MENTIONS(replaced(validText(), "\"version\": 1", "\"version\": 0"), "version", "0", "1 or 2");
   EXPECT_ERROR_MENTIONS(replaced(validText(), "\"task\": \"torque\"", "\"task\": \"energy\""), "task", "'energy'");
   EXPECT_ERROR_MENTIONS(replaced(validText(), "\"tanh\"", "\"relu\""), "activation", "'relu'", "tanh");
   EXPECT_ERROR_MENTIONS(replaced(validText(), "\"metrics\"", "\"metrix\""), "metrix", "unknown field");
+}
+
+// Version 2: a windowed model 1 (mlp_window), inputs named <feature>[<bin>].
+test::TestModelSpec windowSpec() {
+  test::TestModelSpec spec;
+  spec.task = "com";
+  spec.inputs.clear();
+  for (const char* f : {"v", "omega", "v_dot", "omega_dot", "tau_r", "tau_l"})
+    for (int b = 0; b < 3; ++b) spec.inputs.push_back(std::string(f) + "[" + std::to_string(b) + "]");
+  spec.outputs = {"r_x", "r_y", "m"};
+  spec.hidden = {8};
+  spec.window = R"({"samples": 18, "bins": 3, "period_s": 0.02, "derivative_half_window": 2,)"
+                R"( "derivative_order": 2, "residual_std": [0.01, 0.002, 1.5]})";
+  return spec;
+}
+
+TEST(MlpModel, Version2LoadsAWindowedModelWithItsWindowAndBinnedInputs) {
+  const MlpModel m = MlpModel::parse(test::modelJson(windowSpec()), "window.json");
+  ASSERT_TRUE(m.windowed());
+  EXPECT_EQ(m.window().samples, 18);
+  EXPECT_EQ(m.window().bins, 3);
+  EXPECT_DOUBLE_EQ(m.window().period_s, 0.02);
+  EXPECT_EQ(m.window().firstUsable(), 3);  // half window 2, plus the central difference
+  EXPECT_EQ(m.window().usable(), 12);       // 18 - 2 * 3
+  EXPECT_EQ(m.window().binSize(), 4);
+  ASSERT_EQ(m.window().residual_std.size(), 3);
+  EXPECT_FLOAT_EQ(m.window().residual_std[2], 1.5f);
+  EXPECT_EQ(m.inputCount(), 18);
+  EXPECT_EQ(m.inputs()[4].name, "omega[1]");
+  EXPECT_EQ(m.inputs()[4].signal, "omega");
+  EXPECT_EQ(m.inputs()[4].bin, 1);
+  EXPECT_EQ(m.inputs()[4].unit, "rad/s");
+  EXPECT_EQ(m.inputIndex("omega"), -1) << "a windowed model has no per-sample input";
+  EXPECT_FALSE(MlpModel::parse(validText(), "v1.json").windowed());
+}
+
+TEST(MlpModel, WindowAndVersionMustAgreeAndBinsMustFit) {
+  const std::string text = test::modelJson(windowSpec());
+  EXPECT_ERROR_MENTIONS(replaced(text, "\"version\": 2", "\"version\": 1"), "window", "version 1", "version 2");
+  EXPECT_ERROR_MENTIONS(replaced(validText(), "\"version\": 1", "\"version\": 2"), "window", "missing");
+  EXPECT_ERROR_MENTIONS(replaced(text, "\"omega[1]\"", "\"omega[3]\""), "'omega[3]'", "[0, 2]");
+  EXPECT_ERROR_MENTIONS(replaced(text, "\"omega[1]\"", "\"omega\""), "'omega'", "<feature>[<bin>]");
+  EXPECT_ERROR_MENTIONS(replaced(text, "\"omega[1]\"", "\"omega[x]\""), "'omega[x]'");
+  EXPECT_ERROR_MENTIONS(replaced(text, "\"omega[1]\"", "\"spin[1]\""), "'spin[1]'", "known feature");
+  EXPECT_ERROR_MENTIONS(replaced(text, "\"bins\": 3", "\"bins\": 5"), "window.bins", "5", "divisor of the 12");
+  EXPECT_ERROR_MENTIONS(replaced(text, "\"period_s\": 0.02", "\"period_s\": -0.02"), "period_s", "-0.02");
+  EXPECT_ERROR_MENTIONS(replaced(text, "[0.01, 0.002, 1.5]", "[0.01, 0.002]"), "residual_std");
+  EXPECT_ERROR_MENTIONS(replaced(text, "\"samples\": 18", "\"samples\": 6"), "samples", "6");
+  // A per-sample model may not use binned names.
+  EXPECT_ERROR_MENTIONS(replaced(validText(), "\"v\"", "\"v[0]\""), "'v[0]'", "version 2");
 }
 
 TEST(MlpModel, LayerSizesMustChainFromInputsToOutputs) {

@@ -1,6 +1,8 @@
 // MlpModel: a trained multi-layer perceptron read from its model file (format `edwa_mlp`,
-// version 1, described in models/README.md): tanh hidden layers, a linear output layer and the
-// input/output standardisation it was trained with (DESIGN.md §6).
+// version 1 or 2, described in models/README.md): tanh hidden layers, a linear output layer and the
+// input/output standardisation it was trained with (DESIGN.md §6). Version 2 adds a `window`:
+// the inputs are then per-bin means over a fixed window of samples, named `<feature>[<bin>]`
+// (e.g. `tau_r[3]`), and the window says how the samples are taken (MlpWindowSpec).
 //
 //   y = out_mean + out_std ⊙ (W_L tanh(… tanh(W_1 (x − in_mean) ⊘ in_std + b_1) …) + b_L)
 //
@@ -22,8 +24,28 @@
 namespace edwa {
 
 struct MlpFeature {
-  std::string name;  // e.g. "v_dot"
+  std::string name;  // e.g. "v_dot", or "v_dot[3]" in a windowed (version 2) model
   std::string unit;  // e.g. "m/s^2"
+  std::string signal;  // the catalogue feature: name without its bin, e.g. "v_dot"
+  int bin = -1;        // the bin of a windowed input, else -1
+};
+
+// How a windowed model's inputs are made (version 2 files, field `window`): the first `samples`
+// samples, `period_s` apart, from the first moving sample; the derivatives (v_dot, omega_dot) from
+// the estimator's Savitzky–Golay filter (half window, order); the samples where the filter has its
+// full window (all but derivative_half_window + 1 at each end) split into `bins` equal bins, each
+// input the mean of its signal over its bin. `residual_std` (one per output, same units) is the
+// model's error spread on held-out episodes, the estimator's reported uncertainty.
+struct MlpWindowSpec {
+  int samples = 0;  // 0: not a windowed model (version 1)
+  int bins = 0;
+  double period_s = 0.0;
+  int derivative_half_window = 0;
+  int derivative_order = 0;
+  Eigen::VectorXf residual_std;
+  int firstUsable() const { return derivative_half_window + 1; }
+  int usable() const { return samples - 2 * firstUsable(); }
+  int binSize() const { return bins > 0 ? usable() / bins : 0; }
 };
 
 struct MlpLayer {
@@ -71,9 +93,12 @@ class MlpModel {
   const Eigen::VectorXf& outputMean() const { return output_mean_; }
   const Eigen::VectorXf& outputStd() const { return output_std_; }
   const MlpTrainingInfo& training() const { return training_; }
+  bool windowed() const { return window_.samples > 0; }
+  const MlpWindowSpec& window() const { return window_; }
 
   static constexpr const char* kFormat = "edwa_mlp";
-  static constexpr int kVersion = 1;
+  static constexpr int kVersion = 2;          // the newest this build reads
+  static constexpr int kOldestVersion = 1;    // version 1: per-sample models, no window
 
  private:
   MlpModel() = default;
@@ -85,6 +110,7 @@ class MlpModel {
   std::vector<MlpLayer> layers_;
   Eigen::VectorXf input_mean_, input_std_, output_mean_, output_std_;
   MlpTrainingInfo training_;
+  MlpWindowSpec window_;
 };
 
 // Path of a shipped model file: $EDWA_MODEL_DIR/<file_name> when that variable is set, else the
