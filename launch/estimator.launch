@@ -22,7 +22,8 @@
     <!-- mlp and mlp_window: the model file ('' = the package's models/model1_paper.json for mlp,
          models/model1_window.json for mlp_window); mlp only: the known total mass, kg (0 = unknown:
          the estimate carries the unloaded vehicle's mass). mlp_window needs sample_period_s equal to
-         its model's (0.02 s) and the standard start manoeuvre (it estimates the mass too) -->
+         its model's (0.02 s) and the standard start manoeuvre timed from the first moving sample (it
+         estimates the mass too; see the README on its sensitivity to the manoeuvre's timing) -->
     <param name="model_path" value=""/>
     <param name="known_mass_kg" value="0.0"/>
   </node>

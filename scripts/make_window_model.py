@@ -3,7 +3,8 @@
 
   1. make_window_dataset in --shards parts of --shard-episodes episodes (-j at once): random loads
      (LoadSampler, seed --load-seed) through the standard start manoeuvre on the ODE simulator with
-     the ASMC, noise types 1, 2, 3, stress cycled  ->  OUT/data/partNN.{bin,json}
+     the ASMC, noise types 1, 2, 3, stress cycled; the last --jitter-shards parts with the
+     manoeuvre's timing jittered (--phase-jitter)  ->  OUT/data/partNN.{bin,json}
      (skipped when a part exists, unless --force)
   2. the probe: the first --probe-episodes episodes again  ->  OUT/probe.json; its rows must be
      the first rows of part 00 byte for byte (the generator is deterministic), and its SHA-256 is
@@ -12,8 +13,10 @@
   4. --install: the seed with the lowest validation loss into models/model1_window{,.metrics}.json
      and test/data/golden_model1_window.json
 
-Default: 6 parts of 2000 episodes (12000 windows), about 45 s of one free core per part; training
-a few minutes per seed on a free core.
+Default: 6 parts of 2000 episodes timed as estimator_bench does (the manoeuvre's clock starts at
+the first moving sample) and 3 more with that clock at a random 0-0.3 s (as when a client starts
+the manoeuvre before the estimator sees motion): 18000 windows, about 45 s of one free core per
+part; training a few minutes per seed on a free core.
 """
 from __future__ import annotations
 
@@ -51,7 +54,10 @@ def main() -> int:
     p.add_argument("--out-dir", type=pathlib.Path, default=ROOT / ".build" / "window_model")
     p.add_argument("--tool", type=pathlib.Path,
                    default=ROOT / ".build/ws/devel/lib/energy_dwa_local_planner/make_window_dataset")
-    p.add_argument("--shards", type=int, default=6)
+    p.add_argument("--shards", type=int, default=6, help="parts with the manoeuvre timed from the first moving sample")
+    p.add_argument("--jitter-shards", type=int, default=3,
+                   help="more parts with the manoeuvre's time at the first moving sample uniform in [0, --phase-jitter]")
+    p.add_argument("--phase-jitter", type=float, default=0.3)
     p.add_argument("--shard-episodes", type=int, default=2000)
     p.add_argument("--load-seed", type=int, default=17)
     p.add_argument("--probe-episodes", type=int, default=20)
@@ -75,12 +81,13 @@ def main() -> int:
     # 1. the dataset parts
     def part(k: int) -> pathlib.Path:
         prefix = data / f"part{k:02d}"
+        jitter = ["--phase-jitter", str(args.phase_jitter)] if k >= args.shards else []
         if args.force or not prefix.with_suffix(".json").exists():
             run([str(args.tool), "--episodes", str(args.shard_episodes), "--first", str(k * args.shard_episodes),
-                 "--seed", str(args.load_seed), "--out", str(prefix)], data / f"part{k:02d}.log")
+                 "--seed", str(args.load_seed), *jitter, "--out", str(prefix)], data / f"part{k:02d}.log")
         return prefix.with_suffix(".json")
     with concurrent.futures.ThreadPoolExecutor(max_workers=max(1, args.jobs)) as pool:
-        parts = list(pool.map(part, range(args.shards)))
+        parts = list(pool.map(part, range(args.shards + args.jitter_shards)))
     log(f"{len(parts)} parts ready ({(time.time() - t0) / 60:.1f} min)")
 
     # 2. the probe

@@ -119,6 +119,7 @@ def main() -> int:
     x_all = data[:, [col[c] for c in inputs]].astype(np.float32)
     y_all = data[:, [col[c] for c in outputs]].astype(np.float32)
     noise = data[:, col["noise"]].astype(int)
+    jittered = np.concatenate([np.full(int(m["rows"]), m.get("phase_jitter_s", 0.0) > 0) for m in metas])
     n = len(data)
     order = np.random.default_rng(args.split_seed).permutation(n)
     n_train, n_val = int(round(0.70 * n)), int(round(0.15 * n))
@@ -195,6 +196,11 @@ def main() -> int:
             per_noise[nm] = {o: {"median": float(scale[o] * np.median(err[sel, j])),
                                  "p95": float(scale[o] * np.percentile(err[sel, j], 95)), "unit": unit[o]}
                              for j, o in enumerate(outputs)}
+    for name, sel in (("timed_from_first_motion", ~jittered[idx["test"]]), ("phase_jittered", jittered[idx["test"]])):
+        if sel.any():
+            per_noise[name] = {o: {"median": float(scale[o] * np.median(err[sel, j])),
+                                   "p95": float(scale[o] * np.percentile(err[sel, j], 95)), "unit": unit[o],
+                                   "windows": int(sel.sum())} for j, o in enumerate(outputs)}
     residual_std = np.sqrt(np.mean((y_hat - y_true) ** 2, axis=0)).astype(np.float32)
     summary = ", ".join(f"{o} median {v[f'abs_error_{unit[o]}']['median']:.3g} {unit[o]}" for o, v in per_output.items())
     log(f"test ({len(idx['test'])} windows): {summary}")
@@ -207,7 +213,8 @@ def main() -> int:
                 "optimizer": f"Adam lr {args.lr} (weight decay {args.weight_decay}), halved on plateaus",
                 "loss": "MSE on standardised outputs", "batch_size": args.batch_size, "hidden": hidden,
                 "split": f"by episode (row) 70/15/15 (seed {args.split_seed})", "best_val_loss": best_val,
-                "framework": f"torch {torch.__version__}", "load_seed": [m["load_seed"] for m in metas]}
+                "framework": f"torch {torch.__version__}", "load_seed": [m["load_seed"] for m in metas],
+                "phase_jitter_s": [m.get("phase_jitter_s", 0.0) for m in metas]}
     metrics = {"name": args.name, "inputs": len(inputs), "outputs": outputs, "window": window,
                "data_hash": training["data_hash"], "rows": {k: int(len(v)) for k, v in idx.items()},
                "test": per_output, "test_by_noise": per_noise, "residual_std": residual_std.tolist(),

@@ -70,7 +70,7 @@ int run(int argc, char** argv) {
   spec.bins = 25;
   spec.derivative_half_window = 4;
   spec.derivative_order = 2;
-  double timeout = 3.0;
+  double timeout = 3.0, jitter = 0.0;
   for (int i = 1; i < argc; ++i) {
     const std::string a = argv[i];
     const auto value = [&]() -> std::string {
@@ -84,6 +84,7 @@ int run(int argc, char** argv) {
     else if (a == "--samples") spec.samples = static_cast<int>(number(value(), a));
     else if (a == "--bins") spec.bins = static_cast<int>(number(value(), a));
     else if (a == "--timeout") timeout = number(value(), a);
+    else if (a == "--phase-jitter") jitter = number(value(), a);
     else if (a == "--out") out = value();
     else if (a == "-h" || a == "--help") {
       std::cout << "usage: make_window_dataset --out PREFIX [--episodes N] [--first K] [--seed S] [--noise LIST]\n"
@@ -93,7 +94,10 @@ int run(int argc, char** argv) {
                    "  --noise     noise types, cycled over the episodes (default 1,2,3,stress)\n"
                    "  --samples   window length in samples at the control rate (default 135 = 2.7 s at 50 Hz)\n"
                    "  --bins      bins the filtered samples are averaged in (default 25)\n"
-                   "  --timeout   the estimation session's timeout, s of motion (default 3, estimator_bench's)\n";
+                   "  --timeout   the estimation session's timeout, s of motion (default 3, estimator_bench's)\n"
+                   "  --phase-jitter  the manoeuvre's time at the first moving sample, uniform in [0, this] s per\n"
+                   "              episode (default 0: estimator_bench's timing; > 0: the manoeuvre started before\n"
+                   "              the estimator saw motion, as a client commanding it does)\n";
       return 0;
     } else throw InvalidInput("argument", "'" + a + "'", "an option of make_window_dataset --help");
   }
@@ -101,6 +105,7 @@ int run(int argc, char** argv) {
   requireInRange(episodes, 1, 1e7, "--episodes");
   requireInRange(first, 0, 1e8, "--first");
   requirePositive(timeout, "--timeout");
+  requireInRange(jitter, 0.0, 1.0, "--phase-jitter");
   std::vector<NoiseType> noises;
   {
     std::stringstream list(noise_list);
@@ -143,9 +148,15 @@ int run(int argc, char** argv) {
     EstimationSession session(session_params, std::move(recorder));
     session.start();
     const double period = 1.0 / p.control.rate_hz;
+    // The manoeuvre's clock at the first moving sample: 0, or a draw of its own stream per episode.
+    double phase = 0.0;
+    if (jitter > 0) {
+      std::mt19937_64 jitter_rng(seed * 1000003ULL + static_cast<std::uint64_t>(e));
+      phase = std::uniform_real_distribution<double>(0.0, jitter)(jitter_rng);
+    }
     double ts = -1.0;
     while (session.state() != EstimationSession::State::kDone && sim.time() < 20.0) {
-      const double t = ts < 0 ? 0.0 : sim.time() - ts;
+      const double t = ts < 0 ? 0.0 : sim.time() - ts + phase;
       sim.commandVelocity(startManoeuvre(t));
       sim.run(period);
       session.add({sim.time(), sim.odometry().velocity, sim.wheels().effort_nm});
@@ -193,6 +204,7 @@ int run(int argc, char** argv) {
       .field("loads", sampler.description())
       .field("manoeuvre", "startManoeuvre: 0.6 m/s (reference ramp 1 m/s^2), S-turn +-0.35 rad/s, period 2.5 s, from 1 s")
       .field("session_timeout_s", timeout)
+      .field("phase_jitter_s", jitter)
       .field("seconds", wall)
       .key("noise")
       .beginArray();

@@ -161,7 +161,9 @@ TEST(MlpWindowEstimator, RefusesModelsItCannotFeedWithTheFieldNamed) {
 
 // The shipped model on the ODE simulator with the ASMC, noise type 1, the standard start manoeuvre
 // through an EstimationSession (timeout 3 s) as estimator_bench runs it: three of the paper's
-// Table 3 container groups (not LoadSampler draws) and seeds the training did not use. Bounds:
+// Table 3 container groups (not LoadSampler draws) and seeds the training did not use; with the
+// manoeuvre's clock starting at the first moving sample (as in estimator_bench) and 0.1 s before
+// it (as when a client starts the manoeuvre: the S-turn comes earlier in the window). Bounds:
 // 1.5 cm, 0.5 cm, 2 kg, against estimator_bench's p95 for mlp_window at noise 1 of 0.64 cm,
 // 0.15 cm, 0.60 kg (least squares: 1.67 cm, 0.30 cm, 1.56 kg; the per-sample mlp: 19 cm r_x).
 TEST(MlpWindowEstimator, TheShippedModelFindsTable3LoadsOnTheSimulator) {
@@ -172,6 +174,7 @@ TEST(MlpWindowEstimator, TheShippedModelFindsTable3LoadsOnTheSimulator) {
   struct Group { int n; double x_cm, y_cm; };
   const std::vector<Group> groups = {{4, 30.5, -11.5}, {4, -27, 11.5}, {5, -15, -10}};
   const MlpModel model = MlpModel::load(test::sourcePath("models/model1_window.json"));
+  for (const double phase : {0.0, 0.1})
   for (std::size_t g = 0; g < groups.size(); ++g) {
     std::vector<BoxLoad> loads;
     for (int k = 0; k < groups[g].n; ++k)
@@ -185,15 +188,15 @@ TEST(MlpWindowEstimator, TheShippedModelFindsTable3LoadsOnTheSimulator) {
     session.start();
     double t0 = -1;
     while (session.state() != EstimationSession::State::kDone && sim.time() < 20.0) {
-      sim.commandVelocity(startManoeuvre(t0 < 0 ? 0.0 : sim.time() - t0));
+      sim.commandVelocity(startManoeuvre(t0 < 0 ? 0.0 : sim.time() - t0 + phase));
       sim.run(0.02);
       session.add({sim.time(), sim.odometry().velocity, sim.wheels().effort_nm});
       if (t0 < 0 && session.state() == EstimationSession::State::kCollecting) t0 = sim.time();
     }
     const InertialParams& truth = sim.loadedVehicle().inertial;
     const LoadEstimate& e = session.result();
-    std::printf("%d containers at (%.1f, %.1f) cm: true m %.1f kg, r %.2f, %.2f cm; mlp_window m %.1f kg, r %.2f, %.2f cm "
-                "after %.2f s\n", groups[g].n, groups[g].x_cm, groups[g].y_cm, truth.mass_kg, 100 * truth.com_x_m,
+    std::printf("phase %.2f s, %d containers at (%.1f, %.1f) cm: true m %.1f kg, r %.2f, %.2f cm; mlp_window m %.1f kg, r %.2f, %.2f cm "
+                "after %.2f s\n", phase, groups[g].n, groups[g].x_cm, groups[g].y_cm, truth.mass_kg, 100 * truth.com_x_m,
                 100 * truth.com_y_m, e.inertial.mass_kg, 100 * e.inertial.com_x_m, 100 * e.inertial.com_y_m,
                 session.motionTime());
     ASSERT_EQ(e.outcome, EstimateOutcome::kEstimated) << e.status;

@@ -1,4 +1,5 @@
 #include <cmath>
+#include <string>
 
 #include <gtest/gtest.h>
 #include <geometry_msgs/Twist.h>
@@ -73,7 +74,9 @@ TEST(EstimatorNode, EstimateAfterSetLoadsAgreesWithGroundTruth) {
   EXPECT_NEAR(estimate.com_y_m, gt.response.com_y_m, 0.02);
   EXPECT_TRUE(estimate.com_x_identified) << estimate.status;
   EXPECT_NEAR(estimate.com_x_m, gt.response.com_x_m, 0.03);
-  EXPECT_EQ(estimate.method, "least_squares");
+  std::string method;  // the method estimator_node was started with (the .test file's ~method)
+  ros::NodeHandle("~").param<std::string>("method", method, "least_squares");
+  EXPECT_EQ(estimate.method, method);
   EXPECT_NE(estimate.quality, energy_dwa_local_planner::LoadEstimate::QUALITY_BAD) << estimate.status;
   std::printf("estimate m %.1f (truth %.1f) r_x %.3f (%.3f) r_y %.3f (%.3f) after %.2f s: %s\n", estimate.mass_kg,
               gt.response.mass_kg, estimate.com_x_m, gt.response.com_x_m, estimate.com_y_m, gt.response.com_y_m,
