@@ -164,8 +164,8 @@ TEST(MlpWindowEstimator, RefusesModelsItCannotFeedWithTheFieldNamed) {
 // Table 3 container groups (not LoadSampler draws) and seeds the training did not use; with the
 // manoeuvre's clock starting at the first moving sample (as in estimator_bench) and 0.1 s before
 // it (as when a client starts the manoeuvre: the S-turn comes earlier in the window). Bounds:
-// 1.5 cm, 0.5 cm, 2 kg, against estimator_bench's p95 for mlp_window at noise 1 of 0.64 cm,
-// 0.15 cm, 0.60 kg (least squares: 1.67 cm, 0.30 cm, 1.56 kg; the per-sample mlp: 19 cm r_x).
+// 1.5 cm, 0.5 cm, 2 kg, against estimator_bench's p95 for mlp_window at noise 1 of 0.83 cm,
+// 0.17 cm, 0.58 kg (least squares: 1.67 cm, 0.30 cm, 1.56 kg; the per-sample mlp: 19 cm r_x).
 TEST(MlpWindowEstimator, TheShippedModelFindsTable3LoadsOnTheSimulator) {
   const SgvConfig& sgv_cfg = cfg();
   SimParams p = loadSimParams(defaultSimConfigPath());
