@@ -69,10 +69,10 @@ EstimatorNode::EstimatorNode(ros::NodeHandle& nh, ros::NodeHandle& pnh) : nh_(nh
     wp.sample_period_s = param<double>(pnh_, "sample_period_s", wp.sample_period_s);
     wp.validate("~");
     estimator = std::make_unique<MlpWindowEstimator>(wp, vehicle);
-    // Right on the simulator's samples (estimator_bench), wrong through this node so far
-    // (test/ros/estimator_mlp_window.test; README, "mlp_window"): say so where a user sees it.
-    ROS_WARN("estimator_node: method mlp_window is experimental: through estimator_node its estimates are not yet "
-             "right (README, 'mlp_window'); use least_squares on a robot");
+    // Trained for one vehicle and one manoeuvre, and its end-to-end rostest is not yet in make test
+    // (README, "mlp_window"): say so where a user sees it.
+    ROS_WARN("estimator_node: method mlp_window is experimental: trained for table4_sgv and the standard start "
+             "manoeuvre only, its end-to-end test not yet in make test (README, 'mlp_window'); least_squares is the default");
   } else {
     throw InvalidInput("~method", "'" + method + "'", "least_squares, mlp or mlp_window");
   }
