@@ -155,18 +155,22 @@ def f32(values: np.ndarray) -> list:
 
 def export_mlp(net: nn.Sequential, name: str, task: str, inputs: list[str], outputs: list[str],
                x_norm: tuple[np.ndarray, np.ndarray], y_norm: tuple[np.ndarray, np.ndarray],
-               training: dict[str, Any], metrics: dict[str, Any]) -> dict[str, Any]:
+               training: dict[str, Any], metrics: dict[str, Any], description: str | None = None,
+               window: dict[str, Any] | None = None) -> dict[str, Any]:
+    """The model file (models/README.md): version 1, or version 2 with a `window` object (the
+    windowed model 1 of scripts/train_window.py, whose inputs are named like tau_r[3])."""
     linears = [m for m in net if isinstance(m, nn.Linear)]
     doc = {
         "format": "edwa_mlp",
-        "version": 1,
+        "version": 1 if window is None else 2,
         "name": name,
         "task": task,
-        "description": f"{'model 1 (CoM)' if task == 'com' else 'model 2 (wheel torques)'}: "
-                       f"MLP {[l.out_features for l in linears[:-1]]}, tanh hidden layers, linear output; "
-                       "y = out_mean + out_std * net((x - in_mean) / in_std)",
+        "description": description or (f"{'model 1 (CoM)' if task == 'com' else 'model 2 (wheel torques)'}: "
+                                        f"MLP {[l.out_features for l in linears[:-1]]}, tanh hidden layers, linear "
+                                        "output; y = out_mean + out_std * net((x - in_mean) / in_std)"),
         "activation": "tanh",
-        "inputs": [{"name": n, "unit": UNITS[n]} for n in inputs],
+        **({} if window is None else {"window": window}),
+        "inputs": [{"name": n, "unit": UNITS[n.split("[")[0]]} for n in inputs],
         "outputs": [{"name": n, "unit": UNITS[n]} for n in outputs],
         "input_normalization": {"mean": f32(x_norm[0]), "std": f32(x_norm[1])},
         "output_normalization": {"mean": f32(y_norm[0]), "std": f32(y_norm[1])},

@@ -27,7 +27,7 @@ import torch
 from torch import nn
 
 sys.path.insert(0, str(pathlib.Path(__file__).resolve().parent))
-from train import UNITS, f32, make_mlp, output_metrics  # noqa: E402
+from train import export_mlp, f32, make_mlp, output_metrics  # noqa: E402
 
 ROOT = pathlib.Path(__file__).resolve().parent.parent
 SIGNALS = ["v", "omega", "v_dot", "omega_dot", "tau_r", "tau_l"]
@@ -60,32 +60,16 @@ def load_window_dataset(sidecars: list[pathlib.Path]) -> tuple[np.ndarray, list[
 
 def export(net: nn.Sequential, name: str, inputs: list[str], outputs: list[str], window: dict, residual_std: np.ndarray,
            x_norm, y_norm, training: dict, metrics: dict) -> dict:
-    linears = [m for m in net if isinstance(m, nn.Linear)]
-    doc = {
-        "format": "edwa_mlp",
-        "version": 2,
-        "name": name,
-        "task": "com",
-        "description": "windowed model 1: r_x, r_y, m from per-bin means of v, omega, v_dot, omega_dot, tau_r, tau_l "
-                       f"over the first {window['samples']} samples of the start manoeuvre; MLP "
-                       f"{[l.out_features for l in linears[:-1]]}, tanh hidden layers, linear output",
-        "activation": "tanh",
-        "window": {"samples": window["samples"], "bins": window["bins"], "period_s": window["period_s"],
-                   "derivative_half_window": window["derivative_half_window"],
-                   "derivative_order": window["derivative_order"], "residual_std": f32(residual_std)},
-        "inputs": [{"name": n, "unit": UNITS[n.split("[")[0]]} for n in inputs],
-        "outputs": [{"name": n, "unit": UNITS[n]} for n in outputs],
-        "input_normalization": {"mean": f32(x_norm[0]), "std": f32(x_norm[1])},
-        "output_normalization": {"mean": f32(y_norm[0]), "std": f32(y_norm[1])},
-        "layers": [{"weights": f32(l.weight.detach().numpy()), "biases": f32(l.bias.detach().numpy())} for l in linears],
-        "training": training,
-        "metrics": metrics,
-    }
-    back = json.loads(json.dumps(doc))
-    for l, saved in zip(linears, back["layers"]):
-        if not np.array_equal(np.asarray(saved["weights"], dtype=np.float32), l.weight.detach().numpy()):
-            raise RuntimeError("model file weights do not round-trip to float32")
-    return doc
+    """train.py's model file, version 2: with the window the C++ MotionWindow rebuilds."""
+    hidden = [m.out_features for m in net if isinstance(m, nn.Linear)][:-1]
+    return export_mlp(
+        net, name, "com", inputs, outputs, x_norm, y_norm, training, metrics,
+        description="windowed model 1: r_x, r_y, m from per-bin means of v, omega, v_dot, omega_dot, tau_r, tau_l "
+                    f"over the first {window['samples']} samples of the start manoeuvre; MLP "
+                    f"{hidden}, tanh hidden layers, linear output",
+        window={"samples": window["samples"], "bins": window["bins"], "period_s": window["period_s"],
+                "derivative_half_window": window["derivative_half_window"],
+                "derivative_order": window["derivative_order"], "residual_std": f32(residual_std)})
 
 
 def main() -> int:
