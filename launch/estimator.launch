@@ -25,6 +25,7 @@
          its model's (0.02 s) and the standard start manoeuvre timed from the first moving sample (it
          estimates the mass too; see the README on its sensitivity to the manoeuvre's timing) -->
     <param name="model_path" value=""/>
+    <param name="max_start_speed_mps" value="0.1"/>  <!-- mlp_window: no estimate if the window starts faster, m/s -->
     <param name="known_mass_kg" value="0.0"/>
   </node>
 </launch>

@@ -41,6 +41,7 @@ void MlpWindowParams::validate(const std::string& p) const {
   requirePositive(sample_period_s, p + ".sample_period_s");
   requireNonNegative(turning_threshold_rps, p + ".turning_threshold_rps");
   requireInRange(min_turning_samples, 0, 1e6, p + ".min_turning_samples");
+  requirePositive(max_start_speed_mps, p + ".max_start_speed_mps");
 }
 
 MlpWindowEstimator::MlpWindowEstimator(const MlpWindowParams& params, const VehicleSpec& vehicle)
@@ -67,15 +68,20 @@ MlpWindowEstimator::MlpWindowEstimator(const MlpWindowParams& params, const Vehi
 
 void MlpWindowEstimator::reset() {
   window_.reset();
-  evaluated_ = valid_ = false;
+  evaluated_ = valid_ = missed_start_ = false;
+  start_speed_ = 0.0;
   rx_ = ry_ = m_ = 0.0;
   seen_ = 0;
   first_t_ = last_t_ = 0.0;
 }
 
 void MlpWindowEstimator::add(const MotionSample& s) {
-  if (evaluated_) return;
-  if (seen_++ == 0) first_t_ = s.t_s;
+  if (evaluated_ || missed_start_) return;
+  if (seen_++ == 0) {
+    first_t_ = s.t_s;
+    start_speed_ = std::abs(s.velocity.v_mps);
+    missed_start_ = !(start_speed_ <= params_.max_start_speed_mps);
+  }
   last_t_ = s.t_s;
   if (window_.add(s)) evaluate();
 }
@@ -102,8 +108,12 @@ LoadEstimate MlpWindowEstimator::estimate() const {
   if (!evaluated_ || !valid_) {
     out.quality = EstimateQuality::kBad;
     out.outcome = EstimateOutcome::kTooLittleData;
-    char buf[160];
-    if (!evaluated_)
+    char buf[200];
+    if (missed_start_)
+      std::snprintf(buf, sizeof(buf),
+                    "the motion's start was missed (first sample at |v| %.3f m/s, above max_start_speed_mps %.3f): "
+                    "the window model needs the manoeuvre from standstill", start_speed_, params_.max_start_speed_mps);
+    else if (!evaluated_)
       std::snprintf(buf, sizeof(buf), "window not full yet: %d of %d samples", window_.count(), window_.spec().samples);
     else
       std::snprintf(buf, sizeof(buf), "the window's inputs or the model's outputs were not finite");

@@ -67,12 +67,12 @@ EstimatorNode::EstimatorNode(ros::NodeHandle& nh, ros::NodeHandle& pnh) : nh_(nh
     MlpWindowParams wp;
     wp.model_path = param<std::string>(pnh_, "model_path", wp.model_path);
     wp.sample_period_s = param<double>(pnh_, "sample_period_s", wp.sample_period_s);
+    wp.max_start_speed_mps = param<double>(pnh_, "max_start_speed_mps", wp.max_start_speed_mps);
     wp.validate("~");
     estimator = std::make_unique<MlpWindowEstimator>(wp, vehicle);
-    // Trained for one vehicle and one manoeuvre, and its end-to-end rostest is not yet in make test
-    // (README, "mlp_window"): say so where a user sees it.
-    ROS_WARN("estimator_node: method mlp_window is experimental: trained for table4_sgv and the standard start "
-             "manoeuvre only, its end-to-end test not yet in make test (README, 'mlp_window'); least_squares is the default");
+    // Trained for one vehicle and one manoeuvre: say so where a user sees it.
+    ROS_WARN("estimator_node: method mlp_window is trained for table4_sgv and the standard start manoeuvre from "
+             "standstill only (README, 'mlp_window'); least_squares, the default, takes any vehicle and motion");
   } else {
     throw InvalidInput("~method", "'" + method + "'", "least_squares, mlp or mlp_window");
   }
@@ -85,17 +85,28 @@ EstimatorNode::EstimatorNode(ros::NodeHandle& nh, ros::NodeHandle& pnh) : nh_(nh
   loads_sub_ = nh_.subscribe("sgv/load_changed", 5, &EstimatorNode::onLoadChanged, this);
   estimate_srv_ = pnh_.advertiseService("estimate", &EstimatorNode::onEstimate, this);
   diag_timer_ = nh_.createTimer(ros::Duration(1.0), &EstimatorNode::publishDiagnostics, this);
-  restart("start-up");
+  restart("start-up", ros::Time());
   ROS_INFO("estimator_node: method %s, vehicle %s, joints %s / %s", method.c_str(), vehicle.name.c_str(),
            right_joint_.c_str(), left_joint_.c_str());
 }
 
-void EstimatorNode::restart(const std::string& why) {
+void EstimatorNode::restart(const std::string& why, const ros::Time& from) {
   session_->start();
-  efforts_.clear();
-  twists_.clear();
+  session_from_s_ = from.toSec();
   last_status_ = "waiting for motion (" + why + ")";
   ROS_INFO("estimator_node: new estimate requested (%s); waiting for motion", why.c_str());
+  if (from.isZero()) return;
+  // Samples of the new load already handled (its message came after them): feed them again.
+  if (!recent_.empty() && recent_.front().t_s > session_from_s_ && recent_.back().t_s - recent_.front().t_s >= 0.9 * kReplayS)
+    ROS_WARN("estimator_node: the load change of t %.3f s was handled only after t %.3f s; the samples between "
+             "are lost to the estimate", session_from_s_, recent_.front().t_s);
+  int replayed = 0;
+  for (const MotionSample& s : recent_) {
+    if (s.t_s < session_from_s_) continue;
+    ++replayed;
+    feed(s);
+  }
+  if (replayed > 0) ROS_INFO("estimator_node: %d samples from t %.3f s fed again", replayed, session_from_s_);
 }
 
 void EstimatorNode::reject(const std::string& reason) {
@@ -149,29 +160,38 @@ void EstimatorNode::pair() {
     }
     ++accepted_;
     const MotionSample sample{t.stamp.toSec(), {t.v, t.w}, {match->right, match->left}};
-    const ros::Time stamp = t.stamp;
     twists_.pop_front();
-    const auto before = session_->state();
-    if (session_->add(sample)) {
-      const LoadEstimate& e = session_->result();
-      if (e.outcome == EstimateOutcome::kTooLittleData) {
-        last_status_ = "no estimate: " + e.status;
-        ROS_WARN("estimator_node: %s", last_status_.c_str());
-      } else {
-        publish(e, stamp);
-      }
-    } else if (before != session_->state()) {
-      last_status_ = toString(session_->state());
+    recent_.push_back(sample);
+    while (recent_.front().t_s < sample.t_s - kReplayS) recent_.pop_front();
+    feed(sample);
+  }
+}
+
+void EstimatorNode::feed(const MotionSample& sample) {
+  if (sample.t_s < session_from_s_) return;  // before the load change: the old load's
+  const auto before = session_->state();
+  if (session_->add(sample)) {
+    const LoadEstimate& e = session_->result();
+    if (e.outcome == EstimateOutcome::kTooLittleData) {
+      last_status_ = "no estimate: " + e.status;
+      ROS_WARN("estimator_node: %s", last_status_.c_str());
+    } else {
+      publish(e, ros::Time(sample.t_s));
     }
+  } else if (before != session_->state()) {
+    last_status_ = toString(session_->state());
+    if (session_->state() == EstimationSession::State::kCollecting)
+      ROS_INFO("estimator_node: collecting from t %.3f s, v %.3f m/s, omega %.3f rad/s", sample.t_s,
+               sample.velocity.v_mps, sample.velocity.omega_rps);
   }
 }
 
 void EstimatorNode::onLoadChanged(const energy_dwa_local_planner::LoadChanged::ConstPtr& msg) {
-  restart("load changed" + (msg->section.empty() ? std::string() : " for section " + msg->section));
+  restart("load changed" + (msg->section.empty() ? std::string() : " for section " + msg->section), msg->header.stamp);
 }
 
 bool EstimatorNode::onEstimate(std_srvs::Trigger::Request&, std_srvs::Trigger::Response& res) {
-  restart("service request");
+  restart("service request", ros::Time::now());
   res.success = true;
   res.message = "estimating from the next motion";
   return true;

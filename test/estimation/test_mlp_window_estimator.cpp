@@ -124,6 +124,29 @@ std::string errorOf(const std::function<void()>& f) {
   return "";
 }
 
+// An estimate started after the motion had begun (a load change handled late) sees another
+// manoeuvre than the model was trained on: no estimate, and the status says why.
+TEST(MlpWindowEstimator, GivesNoEstimateWhenTheMotionsStartWasMissed) {
+  const MlpModel model = MlpModel::parse(test::modelJson(windowSpec()), "window.json");
+  MlpWindowEstimator est(MlpWindowParams{}, sgv(), model);
+  MotionSample moving = ramp(0);
+  moving.velocity.v_mps = 0.386;
+  est.add(moving);
+  EXPECT_TRUE(est.converged());  // the session ends now, not after a useless window
+  const LoadEstimate e = est.estimate();
+  EXPECT_EQ(e.outcome, EstimateOutcome::kTooLittleData);
+  EXPECT_EQ(e.quality, EstimateQuality::kBad);
+  EXPECT_NE(e.status.find("start was missed (first sample at |v| 0.386 m/s, above max_start_speed_mps 0.100)"),
+            std::string::npos) << e.status;
+  est.reset();  // a new session from standstill estimates again
+  for (int k = 0; k < 18; ++k) est.add(ramp(k));
+  EXPECT_EQ(est.estimate().outcome, EstimateOutcome::kEstimated);
+  MlpWindowParams bad;
+  bad.max_start_speed_mps = 0.0;
+  EXPECT_NE(errorOf([&] { MlpWindowEstimator(bad, sgv(), model); }).find("max_start_speed_mps"), std::string::npos);
+}
+
+
 TEST(MlpWindowEstimator, RefusesModelsItCannotFeedWithTheFieldNamed) {
   const MlpModel other_period = MlpModel::parse(test::modelJson(windowSpec("0.01")), "window100hz.json");
   std::string m = errorOf([&] { MlpWindowEstimator(MlpWindowParams{}, sgv(), other_period); });

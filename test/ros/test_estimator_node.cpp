@@ -25,6 +25,9 @@ TEST(EstimatorNode, EstimateAfterSetLoadsAgreesWithGroundTruth) {
   ros::ServiceClient set = nh.serviceClient<energy_dwa_local_planner::SetLoads>("sgv/set_loads");
   ros::ServiceClient truth = nh.serviceClient<energy_dwa_local_planner::GetGroundTruth>("sgv/get_ground_truth");
   ASSERT_TRUE(set.waitForExistence(ros::Duration(20.0)));
+  // estimator_node up (its ~estimate service is advertised after its subscriptions): a node still
+  // starting when the SGV moves never sees the motion's start (on a busy machine it did not).
+  ASSERT_TRUE(ros::service::waitForService("estimator_node/estimate", ros::Duration(20.0)));
   const ros::WallTime clock_wait = ros::WallTime::now() + ros::WallDuration(20.0);
   while (ros::ok() && ros::Time::now().toSec() < 0.2 && ros::WallTime::now() < clock_wait) {  // sim time is running
     ros::spinOnce();
@@ -78,6 +81,8 @@ TEST(EstimatorNode, EstimateAfterSetLoadsAgreesWithGroundTruth) {
   ros::NodeHandle("~").param<std::string>("method", method, "least_squares");
   EXPECT_EQ(estimate.method, method);
   EXPECT_NE(estimate.quality, energy_dwa_local_planner::LoadEstimate::QUALITY_BAD) << estimate.status;
+  std::printf("loads set at t %.3f s, first command at t %.3f s, estimate stamped t %.3f s\n", loads_set.toSec(),
+              t0.toSec(), estimate.header.stamp.toSec());
   std::printf("estimate m %.1f (truth %.1f) r_x %.3f (%.3f) r_y %.3f (%.3f) after %.2f s: %s\n", estimate.mass_kg,
               gt.response.mass_kg, estimate.com_x_m, gt.response.com_x_m, estimate.com_y_m, gt.response.com_y_m,
               estimate.window_s, estimate.status.c_str());

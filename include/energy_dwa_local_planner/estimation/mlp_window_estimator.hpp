@@ -31,6 +31,9 @@ struct MlpWindowParams {
   double sample_period_s = 0.02;   // must equal the model's window.period_s
   double turning_threshold_rps = 0.1;
   int min_turning_samples = 25;    // for com_x_identified (r_x needs turning)
+  // The model knows the manoeuvre from standstill only: a window whose first sample is faster than
+  // this (an estimate started after the motion had begun) gives no estimate rather than a wrong one.
+  double max_start_speed_mps = 0.1;
   void validate(const std::string& prefix = "mlp_window") const;
 };
 
@@ -43,7 +46,7 @@ class MlpWindowEstimator final : public LoadEstimator {
   MlpWindowEstimator(const MlpWindowParams& params, const VehicleSpec& vehicle, const MlpModel& model);
   void reset() override;
   void add(const MotionSample& sample) override;
-  bool converged() const override { return evaluated_; }
+  bool converged() const override { return evaluated_ || missed_start_; }
   LoadEstimate estimate() const override;
   int samples() const override { return window_.count(); }
   const char* method() const override { return "mlp_window"; }
@@ -62,6 +65,8 @@ class MlpWindowEstimator final : public LoadEstimator {
   int out_x_ = -1, out_y_ = -1, out_m_ = -1;
   Eigen::VectorXf residual_std_;
   bool evaluated_ = false, valid_ = false;
+  bool missed_start_ = false;  // the first sample was faster than max_start_speed_mps
+  double start_speed_ = 0.0;   // |v| of the first sample
   double rx_ = 0, ry_ = 0, m_ = 0;
   int seen_ = 0;
   double first_t_ = 0, last_t_ = 0;
