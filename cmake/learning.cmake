@@ -58,6 +58,11 @@ edwa_core_gtest(test_mlp_torque_predictor test/planning/test_mlp_torque_predicto
 edwa_core_gtest(test_mlp_load_estimator test/estimation/test_mlp_load_estimator.cpp)
 edwa_core_gtest(test_mlp_window_estimator test/estimation/test_mlp_window_estimator.cpp)
 if(CATKIN_ENABLE_TESTING)
+  # The default models' dataset probe is regenerated with the real tool (make_dataset).
+  add_dependencies(test_mlp_model make_dataset)
+  target_compile_definitions(test_mlp_model PRIVATE
+    EDWA_MAKE_DATASET="$<TARGET_FILE:make_dataset>"
+    EDWA_PROBE_DIR="${CMAKE_CURRENT_BINARY_DIR}/default_models_probe")
   # The shipped model's dataset probe is regenerated with the real tool (make_window_dataset).
   target_link_libraries(test_mlp_window_estimator edwa_estimation edwa_sim edwa_learning)
   add_dependencies(test_mlp_window_estimator make_window_dataset)

@@ -20,6 +20,11 @@ Steps (each skipped when its output exists, unless --force):
      one with the lowest validation loss into models/ (model{1,2}_{paper,extended}.json with its
      metrics) and its golden vectors into test/data/. The defaults are trained on `sim`: the planner
      and its estimator run against the simulator. Table 1 itself reports seed 1 throughout.
+     Each installed metrics file gets the dataset's probe: make_dataset's same call (source, noise,
+     seed) for only the first --probe-episodes episodes' samples  ->  OUT/probe/; its episodes,
+     ground truth and clean signals must equal the dataset's first rows, else the install stops
+     (the make_dataset of this tree no longer gives the training data: rerun with --force).
+     test_mlp_model regenerates the probe and compares its SHA-256 (models/README.md).
   4. scripts/table1_report.py  ->  report/table1.{json,md,png}
 
 Runs the training jobs of steps 2 and 3 in -j N processes at once (default: the core count), each
@@ -56,6 +61,54 @@ def run(cmd: list[str], log_file: pathlib.Path | None = None) -> None:
             sys.exit(f"failed ({proc.returncode}); see {log_file}")
     else:
         subprocess.run(["nice", "-n", "10"] + cmd, check=True)
+
+
+# The columns of a probe that equal the full dataset's first rows: the noisy ones do not (the noise's
+# sigma is a fraction of the standard deviation over the whole dataset), the simulator's output does.
+PROBE_COLUMNS = ("t", "episode", "r_x", "r_y", "m", "i_z", "v_true", "omega_true", "v_dot_true", "omega_dot_true",
+                 "tau_r_true", "tau_l_true")
+
+
+def dataset_columns(sidecar: pathlib.Path, names) -> tuple[dict, dict]:
+    import numpy as np
+    meta = json.loads(sidecar.read_text())
+    n = int(meta["samples"])
+    out = {}
+    for c in meta["columns"]:
+        if c["name"] in names:
+            dtype = {"float32": "<f4", "int32": "<i4"}[c["dtype"]]
+            out[c["name"]] = np.fromfile(sidecar.parent / meta["data_file"], dtype=dtype, count=n,
+                                         offset=int(c["offset_bytes"]))
+    return out, meta
+
+
+def make_probe(tool: pathlib.Path, sidecar: pathlib.Path, episodes: int, out: pathlib.Path) -> dict:
+    """Regenerates the first `episodes` episodes of the dataset `sidecar` with `tool` (make_dataset,
+    its same source, noise and seed), checks them against the dataset's first rows and returns the
+    record installed in the metrics files (the probe the C++ test regenerates)."""
+    import numpy as np
+    full, meta = dataset_columns(sidecar, PROBE_COLUMNS)
+    ids = full["episode"]
+    starts = np.flatnonzero(np.r_[True, ids[1:] != ids[:-1]])
+    if episodes < 1 or episodes >= len(starts):
+        sys.exit(f"--probe-episodes {episodes}: expected 1 to {len(starts) - 1} (the dataset has {len(starts)} episodes)")
+    samples = int(starts[episodes])
+    source, noise, seed = meta["source"]["name"], meta["noise"]["type"], int(meta["seed"])
+    out.mkdir(parents=True, exist_ok=True)
+    args = ["--source", source, "--samples", str(samples), "--noise", noise, "--seed", str(seed)]
+    run([str(tool), *args, "-j", "1", "--quiet", "--out", str(out / "probe")], out / "probe.log")
+    probe, probe_meta = dataset_columns(out / f"probe_noise{noise}.json", PROBE_COLUMNS)
+    differ = [c for c in PROBE_COLUMNS if probe[c].tobytes() != full[c][:samples].tobytes()]
+    if probe_meta["samples"] != samples or differ:
+        sys.exit(f"{tool} no longer generates the first {episodes} episodes of {sidecar} ({meta['sha256']}): "
+                 f"columns {differ} differ; regenerate the dataset (--force) before installing")
+    log(f"probe: the first {episodes} episodes ({samples} samples) of {sidecar.name} regenerate: {probe_meta['sha256']}")
+    return {"source": source, "noise": noise, "seed": seed, "samples": samples, "episodes": episodes,
+            "sha256": probe_meta["sha256"], "dataset_sha256": meta["sha256"],
+            "command": "make_dataset " + " ".join(args),
+            "checked": "at install: its episode ids, times, ground truth and clean signals (" + ", ".join(PROBE_COLUMNS) +
+                       ") equal the dataset's first rows; its noisy columns differ (the noise's sigma is a fraction "
+                       "of the whole dataset's standard deviation) but are as deterministic"}
 
 
 def run_parallel(jobs: list[tuple[str, list[str], pathlib.Path]], workers: int, t0: float) -> None:
@@ -98,6 +151,8 @@ def main() -> int:
     p.add_argument("--install", action="store_true", help="install the MLP noise-1 models as the defaults")
     p.add_argument("--install-seeds", type=int, default=3,
                    help="initialisations tried per default model; the lowest validation loss is installed")
+    p.add_argument("--probe-episodes", type=int, default=3,
+                   help="episodes of the dataset probe recorded with the installed models (default %(default)s)")
     p.add_argument("--no-report", action="store_true")
     p.add_argument("-j", "--jobs", type=int, default=os.cpu_count() or 1,
                    help="training jobs at once (default: the core count, here %(default)s)")
@@ -191,6 +246,7 @@ def main() -> int:
                     candidates.append(files)
                 candidates_of[stem] = candidates
         run_parallel(todo, args.jobs, t0)
+        probe = make_probe(args.make_dataset, data / "sim_noise1.json", args.probe_episodes, args.out / "probe")
         for model in ("1", "2"):
             for features in ("paper", "extended"):
                 stem = f"mlp_model{model}_{features}_noise1"
@@ -206,12 +262,17 @@ def main() -> int:
                 (ROOT / "models" / f"{name}.json").write_text(json.dumps(doc, separators=(", ", ": ")) + "\n")
                 metrics = json.loads(metrics_path.read_text())
                 metrics["data"] = f".build/table1/data/{pathlib.Path(metrics['data']).name}"
+                if f"sha256:{probe['dataset_sha256']}" != metrics["data_hash"]:
+                    sys.exit(f"{metrics_path}: trained on {metrics['data_hash']}, not on the dataset of the probe "
+                             f"(sha256:{probe['dataset_sha256']}): retrain (--force)")
+                metrics["probe"] = probe
                 metrics["selection"] = {"validation_losses_by_seed": {str(i + 1): l for i, l in enumerate(losses)},
                                         "installed_seed": best + 1,
                                         "rule": "lowest validation loss among the seeds, all on the split of seed 1"}
                 (ROOT / "models" / f"{name}.metrics.json").write_text(json.dumps(metrics, indent=1) + "\n")
                 golden = json.loads(golden_path.read_text())
                 golden["model"] = f"models/{name}.json"
+                golden["data_hash"] = doc["training"]["data_hash"]
                 (ROOT / "test" / "data" / f"golden_{name}.json").write_text(json.dumps(golden, separators=(",", ":")) + "\n")
                 log(f"installed models/{name}.json, its metrics and test/data/golden_{name}.json")
 

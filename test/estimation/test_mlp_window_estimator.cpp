@@ -16,6 +16,7 @@
 #include <yaml-cpp/yaml.h>
 
 #include "../learning/mlp_test_models.hpp"
+#include "../support/dataset_probe.hpp"
 #include "../support/test_config.hpp"
 #include "energy_dwa_local_planner/common/invalid_input.hpp"
 #include "energy_dwa_local_planner/common/sha256.hpp"
@@ -229,13 +230,8 @@ TEST(MlpWindowModel, TheShippedModelsDatasetHashesAgreeAndItsProbeRegenerates) {
   EXPECT_EQ(metrics["parts"].size() == 1 ? names : "sha256:" + sha256Hex(names.data(), names.size()), hash);
 
   const YAML::Node probe = metrics["probe"];
-  const std::string dir = EDWA_PROBE_DIR;
-  ASSERT_EQ(std::system(("mkdir -p '" + dir + "'").c_str()), 0);
-  const std::string cmd = std::string(EDWA_MAKE_WINDOW_DATASET) + " --episodes " + probe["episodes"].as<std::string>() +
-                          " --first " + probe["first"].as<std::string>() + " --seed " + probe["load_seed"].as<std::string>() +
-                          " --out '" + dir + "/probe' 2> '" + dir + "/probe.log'";
-  ASSERT_EQ(std::system(cmd.c_str()), 0) << cmd;
-  const YAML::Node side = YAML::LoadFile(dir + "/probe.json");
+  const YAML::Node side = test::regenerateProbe(EDWA_MAKE_WINDOW_DATASET, probe["command"].as<std::string>(), "",
+                                                EDWA_PROBE_DIR, "probe.json");
   EXPECT_EQ(side["sha256"].as<std::string>(), probe["sha256"].as<std::string>())
       << "make_window_dataset no longer generates the data model1_window was trained on: regenerate it "
          "(scripts/make_window_model.py --install)";

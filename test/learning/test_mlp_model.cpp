@@ -2,10 +2,12 @@
 #include <chrono>
 #include <fstream>
 #include <iostream>
+#include <map>
 #include <string>
 
 #include <gtest/gtest.h>
 
+#include "../support/dataset_probe.hpp"
 #include "../support/test_config.hpp"
 #include "energy_dwa_local_planner/common/invalid_input.hpp"
 #include "energy_dwa_local_planner/learning/mlp_model.hpp"
@@ -79,6 +81,47 @@ TEST(MlpModel, ShippedDefaultModelsLoadWithThePapersAndTheExtendedFeatures) {
     EXPECT_EQ(m.layers()[2].weights.rows(), 40);
     EXPECT_EQ(m.training().source, "sim");
     EXPECT_EQ(m.training().data_hash.rfind("sha256:", 0), 0u);
+  }
+}
+
+// The four default models' dataset (scripts/run_table1.py --install): the model, its metrics and its
+// golden vectors name the same data; the probe recorded at install is of that dataset (its first
+// episodes, checked against the dataset's first rows then); and make_dataset in this tree
+// regenerates the probe with the SHA-256 recorded. Fails when the simulator's or the generator's
+// output changes: the defaults then no longer match the data this tree makes.
+TEST(MlpModel, ShippedDefaultModelsDatasetHashesAgreeAndTheirProbeRegenerates) {
+  std::map<std::string, YAML::Node> regenerated;  // by probe command: the four share one dataset
+  for (const char* name : {"model1_paper", "model1_extended", "model2_paper", "model2_extended"}) {
+    SCOPED_TRACE(name);
+    const MlpModel model = MlpModel::load(test::sourcePath(std::string("models/") + name + ".json"));
+    const YAML::Node metrics = YAML::LoadFile(test::sourcePath(std::string("models/") + name + ".metrics.json"));
+    const YAML::Node golden = YAML::LoadFile(test::sourcePath(std::string("test/data/golden_") + name + ".json"));
+    const std::string hash = model.training().data_hash;
+    ASSERT_EQ(hash.rfind("sha256:", 0), 0u) << hash;
+    EXPECT_EQ(hash.size(), 7u + 64u) << hash;
+    EXPECT_EQ(metrics["data_hash"].as<std::string>(), hash);
+    ASSERT_TRUE(golden["data_hash"]) << "golden vectors without the data_hash of their model";
+    EXPECT_EQ(golden["data_hash"].as<std::string>(), hash);
+
+    const YAML::Node probe = metrics["probe"];
+    ASSERT_TRUE(probe.IsMap()) << "no dataset probe in the metrics file: install the model with "
+                                  "scripts/run_table1.py --install, which records it";
+    EXPECT_EQ("sha256:" + probe["dataset_sha256"].as<std::string>(), hash) << "the probe is of another dataset";
+    EXPECT_EQ(probe["source"].as<std::string>(), "sim");
+    const std::string command = probe["command"].as<std::string>();
+    if (!regenerated.count(command)) {
+      const auto t0 = std::chrono::steady_clock::now();
+      regenerated[command] = test::regenerateProbe(EDWA_MAKE_DATASET, command, " -j 1 --quiet", EDWA_PROBE_DIR,
+                                                   "probe_noise" + probe["noise"].as<std::string>() + ".json");
+      std::cout << command << ": regenerated in "
+                << std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count() << " s\n";
+    }
+    const YAML::Node& side = regenerated[command];
+    EXPECT_EQ(side["sha256"].as<std::string>(), probe["sha256"].as<std::string>())
+        << "make_dataset no longer generates the data " << name << " was trained on (" << hash
+        << "): regenerate the dataset and the defaults (scripts/run_table1.py --force --install, models/README.md)";
+    EXPECT_EQ(side["samples"].as<int>(), probe["samples"].as<int>());
+    EXPECT_EQ(side["episodes"].as<int>(), probe["episodes"].as<int>());
   }
 }
 
