@@ -60,6 +60,7 @@ edwa_core_gtest(test_mlp_window_estimator test/estimation/test_mlp_window_estima
 if(CATKIN_ENABLE_TESTING)
   # The default models' dataset probe is regenerated with the real tool (make_dataset).
   add_dependencies(test_mlp_model make_dataset)
+  target_link_libraries(test_mlp_model edwa_learning)  # readDataset, for the probe's columns
   target_compile_definitions(test_mlp_model PRIVATE
     EDWA_MAKE_DATASET="$<TARGET_FILE:make_dataset>"
     EDWA_PROBE_DIR="${CMAKE_CURRENT_BINARY_DIR}/default_models_probe")

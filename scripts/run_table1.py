@@ -103,8 +103,15 @@ def make_probe(tool: pathlib.Path, sidecar: pathlib.Path, episodes: int, out: pa
         sys.exit(f"{tool} no longer generates the first {episodes} episodes of {sidecar} ({meta['sha256']}): "
                  f"columns {differ} differ; regenerate the dataset (--force) before installing")
     log(f"probe: the first {episodes} episodes ({samples} samples) of {sidecar.name} regenerate: {probe_meta['sha256']}")
+    # Every float column's mean and RMS: what the test compares when the SHA-256 differs, so that a
+    # build that rounds differently in the last bit (EDWA_NATIVE_ARCH=ON: fused multiply-adds) passes
+    # and a changed simulator does not.
+    every, _ = dataset_columns(out / f"probe_noise{noise}.json", [c["name"] for c in probe_meta["columns"]])
+    fingerprint = {name: [float(np.mean(col.astype(np.float64))), float(np.sqrt(np.mean(col.astype(np.float64) ** 2)))]
+                   for name, col in every.items() if col.dtype == np.float32}
     return {"source": source, "noise": noise, "seed": seed, "samples": samples, "episodes": episodes,
             "sha256": probe_meta["sha256"], "dataset_sha256": meta["sha256"],
+            "columns_mean_rms": fingerprint,
             "command": "make_dataset " + " ".join(args),
             "checked": "at install: its episode ids, times, ground truth and clean signals (" + ", ".join(PROBE_COLUMNS) +
                        ") equal the dataset's first rows; its noisy columns differ (the noise's sigma is a fraction "

@@ -1,9 +1,11 @@
 // MlpModel: loading and validating model files (models/README.md), with clear errors for bad ones.
 #include <chrono>
+#include <cmath>
 #include <fstream>
 #include <iostream>
 #include <map>
 #include <string>
+#include <vector>
 
 #include <gtest/gtest.h>
 
@@ -11,6 +13,7 @@
 #include "../support/test_config.hpp"
 #include "energy_dwa_local_planner/common/invalid_input.hpp"
 #include "energy_dwa_local_planner/learning/mlp_model.hpp"
+#include "energy_dwa_local_planner/learning/dataset_file.hpp"
 #include "mlp_test_models.hpp"
 
 namespace edwa {
@@ -117,10 +120,30 @@ TEST(MlpModel, ShippedDefaultModelsDatasetHashesAgreeAndTheirProbeRegenerates) {
                 << std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count() << " s\n";
     }
     const YAML::Node& side = regenerated[command];
-    EXPECT_EQ(side["sha256"].as<std::string>(), probe["sha256"].as<std::string>())
-        << "make_dataset no longer generates the data " << name << " was trained on (" << hash
-        << "): regenerate the dataset and the defaults (scripts/run_table1.py --force --install, models/README.md)";
     EXPECT_EQ(side["samples"].as<int>(), probe["samples"].as<int>());
+    if (side["sha256"].as<std::string>() != probe["sha256"].as<std::string>()) {
+      // Not bit for bit: a build that rounds differently in the last bit (EDWA_NATIVE_ARCH=ON's fused
+      // multiply-adds: at most 2e-9 m/s² in the accelerations), or a changed simulator. Each
+      // column's mean and RMS, within 1e-6 of its RMS, tell them apart (the 2026-12-13 simulator's
+      // torques differ from today's by up to 4.9 N·m on these episodes).
+      const YAML::Node columns = probe["columns_mean_rms"];
+      ASSERT_TRUE(columns.IsMap()) << "the probe differs bit for bit and has no column fingerprints to compare";
+      const Dataset data = readDataset(std::string(EDWA_PROBE_DIR) + "/probe_noise" + probe["noise"].as<std::string>() + ".json");
+      for (const auto& kv : columns) {
+        const std::string column = kv.first.as<std::string>();
+        const double mean = kv.second[0].as<double>(), rms = kv.second[1].as<double>();
+        const std::vector<float>& values = data.column(column).values;
+        double sum = 0.0, sum_sq = 0.0;
+        for (const float x : values) sum += x, sum_sq += static_cast<double>(x) * x;
+        const double n = static_cast<double>(values.size()), tolerance = 1e-6 * rms + 1e-12;
+        EXPECT_NEAR(sum / n, mean, tolerance)
+            << column << ": make_dataset no longer generates the data " << name << " was trained on (" << hash
+            << "): regenerate the dataset and the defaults (scripts/run_table1.py --force --install, models/README.md)";
+        EXPECT_NEAR(std::sqrt(sum_sq / n), rms, tolerance) << column;
+      }
+      std::cout << "  " << name << ": the probe differs from the recorded one bit for bit but not in its "
+                << columns.size() << " columns' mean and RMS (within 1e-6 of the RMS): a build with other rounding\n";
+    }
     EXPECT_EQ(side["episodes"].as<int>(), probe["episodes"].as<int>());
   }
 }
