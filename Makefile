@@ -11,7 +11,7 @@ export EDWA_ROOT := $(CURDIR)
 JOBS ?= $(shell nproc)
 export JOBS
 
-.PHONY: all deps build test demo bench movebase_bench load_worth sweep soak rviz-screenshot clean help
+.PHONY: all deps build test demo bench movebase_bench movebase_cycle load_worth sweep soak rviz-screenshot clean help
 
 all: build
 
@@ -20,6 +20,7 @@ help:
 	@echo "make test   install what is missing, build, run every test (gtest and rostest)"
 	@echo "make bench  install what is missing, build, run every benchmark and refresh report/ (BENCH_JOBS, default nproc)"
 	@echo "make movebase_bench  the planners inside the real move_base (report/movebase.*; MOVEBASE_REPEAT, default 2)"
+	@echo "make movebase_cycle  move_base's full cycle with the mlp critic beside dwa_local_planner, warehouse (report/movebase_cycle/; ~6 min)"
 	@echo "make load_worth  what knowing the load is worth (report/load_worth.*; LOAD_WORTH_REPEAT, default 2; LOAD_WORTH_JOBS, default nproc)"
 	@echo "make sweep  the energy-time sweep that picks energy_scale, then its check in move_base (report/sweep.*; SWEEP_JOBS, default 1)"
 	@echo "make soak   the lab's six attempts back to back through move_base, memory and CPU sampled (report/soak.*; SOAK_MIN sim minutes, default 30; SOAK_PORT, default 11900); not in make test"
@@ -44,6 +45,12 @@ bench: build
 
 movebase_bench: build
 	@$(PYTHON) scripts/movebase_bench.py
+
+# move_base's full control cycle with the mlp energy critic (issue 15, item 1), dwa_local_planner at
+# its default sampling beside it in the same run; best on an otherwise idle machine.
+movebase_cycle: build
+	@mkdir -p report/movebase_cycle
+	@$(PYTHON) scripts/movebase_bench.py --worlds warehouse --variants dwa-default,E-mlp -j 1 --out-dir report/movebase_cycle
 
 # What knowing the load is worth (issue 12, item 3): the symmetric and graded load cases headless,
 # then the report. About 25 min on a free core with 2 seeds (50 on a busy one).

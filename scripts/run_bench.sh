@@ -20,6 +20,8 @@
 #   movebase_bench   the warehouse and the lab through real move_base report/movebase.{json,md},
 #                    (dwa_local_planner, E0, E, E-mlp), MOVEBASE_REPEAT  movebase_<world>.json + figures
 #                    seeds (default 2; about an hour)
+#   movebase_cycle   the same, warehouse, dwa-default beside E-mlp  report/movebase_cycle/movebase.{json,md}
+#                    only: move_base's full cycle with the mlp critic
 # Table 1 (training) is not a benchmark run here: scripts/run_table1.py retrains (README, "Learning").
 # BENCH_JOBS (default: the core count): mission_bench's runs at once, each a child process, the
 # same reports whatever the count. movebase_bench stays at MOVEBASE_JOBS=1: its runs are real-time
@@ -52,3 +54,8 @@ run "$PYTHON" "$EDWA_ROOT/scripts/jobs_speed.py" --jobs "$jobs" --out "$out/jobs
 # the warehouse and the lab, dwa_local_planner (two configurations), E0, E and E-mlp,
 # MOVEBASE_REPEAT seeds (default 2; about an hour on two cores).
 run "$PYTHON" "$EDWA_ROOT/scripts/movebase_bench.py" -j "${MOVEBASE_JOBS:-1}" --out-dir "$out"
+# The plugin's whole cycle in move_base with the mlp energy critic (issue 15, item 1), beside
+# dwa_local_planner at its default sampling in the same run: the warehouse, two seeds, one run at a
+# time (about 6 min), report/movebase_cycle/movebase.{json,md}.
+mkdir -p "$out/movebase_cycle"
+run "$PYTHON" "$EDWA_ROOT/scripts/movebase_bench.py" --worlds warehouse --variants dwa-default,E-mlp -j 1 --out-dir "$out/movebase_cycle"
