@@ -254,7 +254,8 @@ int run(int argc, char** argv) {
     share[static_cast<std::size_t>(k)] = profile.seconds[static_cast<std::size_t>(k)] / timed.wall_s;
   share[StepProfile::kStages] = 1.0 - profile.totalS() / timed.wall_s;  // outside step(): the follower, the loop
   const auto stageName = [](int k) { return k < StepProfile::kStages ? StepProfile::name(k) : "outside"; };
-  std::printf("  stages (lidar on, %.2f us CPU per 1 ms step with the clocks, %.1f x):\n", per_step_us, timed.cpuFactor());
+  std::printf("  stages (lidar on, %.2f us CPU per %g ms step with the clocks, %.1f x):\n", per_step_us,
+              1e3 * params.physics.step_s, timed.cpuFactor());
   for (int k = 0; k <= StepProfile::kStages; ++k)
     std::printf("    %-10s %5.1f %%  %6.2f us CPU per step\n", stageName(k), 100.0 * share[static_cast<std::size_t>(k)],
                 share[static_cast<std::size_t>(k)] * per_step_us);
@@ -282,8 +283,9 @@ int run(int argc, char** argv) {
      << "the lidar on, issue 15: " << (on.cpuFactor() >= 200.0 ? "met" : "NOT met") << "). Per wall second, on a machine "
      << "shared with other work: " << on.wallFactor() << "× and " << off.wallFactor() << "×. Median of " << repeat
      << " runs of " << seconds << " s each (best: " << on_best.cpuFactor() << "× and " << off_best.cpuFactor()
-     << "×), the pure-pursuit follower on section a at 0.6 m/s, 1 ms physics steps "
-     << "(`dWorldStep`), the 50 Hz controller and the 10 Hz lidar.\n\n"
+     << "×), the pure-pursuit follower on section a at 0.6 m/s, " << formatNumber(1e3 * params.physics.step_s)
+     << " ms physics steps (`dWorldStep`), the " << formatNumber(params.control.rate_hz) << " Hz controller and the "
+     << formatNumber(params.lidar.rate_hz) << " Hz lidar.\n\n"
      << "| run | simulated s | CPU s | wall s | × real time (CPU) | × real time (wall) |\n|---|---|---|---|---|---|\n";
   for (int k = 0; k < repeat; ++k)
     for (const auto* r : {&runs_on[static_cast<std::size_t>(k)], &runs_off[static_cast<std::size_t>(k)]}) {
@@ -297,17 +299,23 @@ int run(int argc, char** argv) {
     }
   md.precision(2);
   md << "\nWhere the time goes (one more lidar-on run with stage clocks around each part of `SgvSimulator::step`, "
-     << "steady clock, their own cost included: " << per_step_us << " µs of CPU per 1 ms step, ";
+     << "steady clock, their own cost included: " << per_step_us << " µs of CPU per " << formatNumber(1e3 * params.physics.step_s) << " ms step, ";
   md.precision(1);
   md << timed.cpuFactor() << "×; a stage's µs are its share of that):\n\n| stage | what | share | µs of CPU per step |\n"
      << "|---|---|---|---|\n";
-  const char* const what[StepProfile::kStages + 1] = {
+  const long control_every = std::lround(1.0 / (params.control.rate_hz * params.physics.step_s));
+  const long lidar_every = std::lround(1.0 / (params.lidar.rate_hz * params.physics.step_s));
+  const std::string control_what = "the " + formatNumber(params.control.rate_hz) +
+                                   " Hz velocity controller and sensor readouts (every " + std::to_string(control_every) + "th step)";
+  const std::string lidar_what = "the lidar scan (every " + std::to_string(lidar_every) + "th step, " +
+                                 std::to_string(params.lidar.rays) + " rays)";
+  const std::string what[StepProfile::kStages + 1] = {
       "motor torques, drivetrain friction, caster drag, power and energy accounting",
       "contact generation: the vehicle's geoms against the ground, walls and obstacles (`nearCallback`)",
       "ODE `dWorldStep`: the constraint rows of two hinges and the contacts, LCP (Dantzig) and integration",
       "contact forces read back, wheel loads, energy breakdown, kinetic energy, collision bookkeeping, finiteness",
-      "the 50 Hz velocity controller and sensor readouts (every 20th step)",
-      "the lidar scan (every 100th step, 181 rays)",
+      control_what,
+      lidar_what,
       "outside `step()`: the follower, the bench loop, `run()`"};
   for (int k = 0; k <= StepProfile::kStages; ++k) {
     md.precision(1);
@@ -322,9 +330,10 @@ int run(int argc, char** argv) {
      << "order: `Simulator.IndexedBroadPhaseGivesOdesContactsBitForBit`).\n";
   md << "\nODE's `dWorldStep` alone, " << solver_us << " µs a step, caps the speed at ";
   md.precision(0);
-  md << 1000.0 / solver_us << "× real time whatever the rest costs: the exact LCP of two hinges (5 rows each) and six "
+  md << 1e6 * params.physics.step_s / solver_us << "× real time whatever the rest costs: the exact LCP of two hinges (5 rows each) and six "
      << "ground contacts (two wheels with normal, two friction and three rolling rows, two of those with zero bounds; four "
-     << "frictionless casters with one), 26 rows, factorised and pivoted every 1 ms step.\n";  md.precision(2);
+     << "frictionless casters with one), 26 rows, factorised and pivoted every " << formatNumber(1e3 * params.physics.step_s)
+     << " ms step.\n";  md.precision(2);
   md << "\nThe lidar alone, " << lidar_timing.scans << " scans from poses every 0.25 m along the route: "
      << lidar_timing.slice_us << " µs of CPU per scan of " << params.lidar.rays << " rays with the walk over the octree's "
      << "flat slice that `Lidar::scan` does, " << lidar_timing.octree_us << " µs with OctoMap's `OcTree::castRay` (what it "

@@ -25,6 +25,14 @@ SimParams params(bool lidar = false) {
   return p;
 }
 
+// Physics steps in `seconds` of simulated time at config/sim.yaml's step (the loops below count
+// steps, so that they mean the same times whatever the step).
+double stepS() {
+  static const double h = params().physics.step_s;
+  return h;
+}
+int steps(double seconds) { return static_cast<int>(std::lround(seconds / stepS())); }
+
 std::vector<BoxLoad> containers(double x, double y, int n = 3) {
   std::vector<BoxLoad> out;
   for (int k = 0; k < n; ++k) out.push_back(cfg().load("table5_container", x, y, 0.09 + 0.18 * k));
@@ -43,8 +51,8 @@ TEST(Simulator, SameSeedAndInputsGiveBitIdenticalRuns) {
     sim->reset(sc.start);
     sim->setSection("a");
     sim->setLoads(sc.sections[0].loads);
-    for (int k = 0; k < 3000; ++k) {
-      if (k % 50 == 0) sim->commandVelocity({0.5, 0.2 * std::sin(k * 0.002)});
+    for (int k = 0; k < steps(3.0); ++k) {
+      if (k % steps(0.05) == 0) sim->commandVelocity({0.5, 0.2 * std::sin(2.0 * k * stepS())});
       sim->step();
     }
     return sim;
@@ -110,9 +118,9 @@ TEST(Simulator, AgreesWithTheKineticModelWithinAFewPercent) {
     VehicleState s;
     sim.commandTorques(c.tau);
     double max_dv = 0.0, max_dw = 0.0;
-    for (int k = 0; k < 2000; ++k) {
+    for (int k = 0; k < steps(2.0); ++k) {
       sim.step();
-      s = rk4Step(model, s, c.tau, 1e-3);
+      s = rk4Step(model, s, c.tau, stepS());
       const GroundTruth g = sim.groundTruth();
       max_dv = std::max(max_dv, std::abs(g.velocity.v_mps - s.v_mps));
       max_dw = std::max(max_dw, std::abs(g.velocity.omega_rps - s.omega_rps));
@@ -224,8 +232,8 @@ TEST(Simulator, StaleCommandBringsAControlledStop) {
   sim.commandVelocity({0.8, 0.0});
   sim.run(1.5);
   EXPECT_NEAR(sim.groundTruth().velocity.v_mps, 0.0, 0.05);  // stopped after the 0.5 s timeout
-  for (int k = 0; k < 1500; ++k) {
-    if (k % 100 == 0) sim.commandVelocity({0.8, 0.0});
+  for (int k = 0; k < steps(1.5); ++k) {
+    if (k % steps(0.1) == 0) sim.commandVelocity({0.8, 0.0});
     sim.step();
   }
   EXPECT_NEAR(sim.groundTruth().velocity.v_mps, 0.8, 0.03);
@@ -276,8 +284,8 @@ TEST(Simulator, DrivingIntoAWallCountsOneCollision) {
   SgvSimulator sim(cfg(), params(), cfg().vehicle(), map, obstacles);
   sim.reset(sc.start);
   sim.setSection("a");
-  for (int k = 0; k < 15000 && sim.collisions().events == 0; ++k) {
-    if (k % 50 == 0) sim.commandVelocity({0.5, 0.0});  // straight into the unexpected box
+  for (int k = 0; k < steps(15.0) && sim.collisions().events == 0; ++k) {
+    if (k % steps(0.05) == 0) sim.commandVelocity({0.5, 0.0});  // straight into the unexpected box
     sim.step();
   }
   EXPECT_EQ(sim.collisions().events, 1);
@@ -286,8 +294,8 @@ TEST(Simulator, DrivingIntoAWallCountsOneCollision) {
   // Off that section the box is gone; a fresh run drives past it.
   sim.reset(sc.start);
   sim.setSection("b");
-  for (int k = 0; k < 20000; ++k) {
-    if (k % 50 == 0) sim.commandVelocity({0.5, 0.0});
+  for (int k = 0; k < steps(20.0); ++k) {
+    if (k % steps(0.05) == 0) sim.commandVelocity({0.5, 0.0});
     sim.step();
   }
   EXPECT_EQ(sim.collisions().events, 0);
@@ -312,10 +320,10 @@ TEST(Simulator, IndexedBroadPhaseGivesOdesContactsBitForBit) {
       sim->setSection(sc.sections[0].name);
       sim->setLoads(sc.sections[0].loads);
       std::vector<double> trace;
-      for (int k = 0; k < static_cast<int>(w.seconds * 1000); ++k) {
-        if (k % 50 == 0) sim->commandVelocity(w.command);
+      for (int k = 0; k < steps(w.seconds); ++k) {
+        if (k % steps(0.05) == 0) sim->commandVelocity(w.command);
         sim->step();
-        if (k % 100 == 0) {
+        if (k % steps(0.1) == 0) {
           const GroundTruth g = sim->groundTruth();
           for (const double x : {g.pose.x_m, g.pose.y_m, g.pose.yaw_rad, g.velocity.v_mps, g.velocity.omega_rps,
                                  sim->wheelNormalForce().right, sim->wheelNormalForce().left, sim->power().total_energy_j})
@@ -349,8 +357,8 @@ TEST(Simulator, TheBodyNotTheWheelsMeetsObstacles) {
   const double y = box.y_m - 0.5 * box.width_m - 0.5 * v.body_width_m - 0.05;
   sim.reset({box.x_m - 2.0, y, 0.0});
   sim.setSection("a");
-  for (int k = 0; k < 12000; ++k) {
-    if (k % 50 == 0) sim.commandVelocity({0.5, 0.0});
+  for (int k = 0; k < steps(12.0); ++k) {
+    if (k % steps(0.05) == 0) sim.commandVelocity({0.5, 0.0});
     sim.step();
   }
   EXPECT_EQ(sim.collisions().events, 0);
@@ -410,8 +418,8 @@ TEST(Simulator, SectionAAtSteadySpeedCostsAboutAHundredJoulesPerMetre) {
   PurePursuit follower(sc.start, sc.sections[0].waypoints, 0.6);
   double distance = 0.0;
   Pose2D last = sim.groundTruth().pose;
-  for (int k = 0; k < 60000 && !follower.done(sim.groundTruth().pose, 0.05); ++k) {
-    if (k % 50 == 0) sim.commandVelocity(follower.command(sim.groundTruth().pose));
+  for (int k = 0; k < steps(60.0) && !follower.done(sim.groundTruth().pose, 0.05); ++k) {
+    if (k % steps(0.05) == 0) sim.commandVelocity(follower.command(sim.groundTruth().pose));
     sim.step();
     const Pose2D now = sim.groundTruth().pose;
     distance += std::hypot(now.x_m - last.x_m, now.y_m - last.y_m);
