@@ -254,10 +254,11 @@ if(CATKIN_ENABLE_TESTING)
   catkin_run_tests_target(pyunit test_parallel_tools pyunit-test_parallel_tools.xml
     COMMAND "/usr/bin/python3 ${PROJECT_SOURCE_DIR}/test/scripts/test_parallel_tools.py --gtest_output=xml:${CATKIN_TEST_RESULTS_DIR}/${PROJECT_NAME}/pyunit-test_parallel_tools.xml"
     DEPENDENCIES mission_bench load_worth)
-  # Table 1's excitation (issue 17): which samples can show the CoM through eq. 6, model 1's RMSE on
-  # them (scripts/excitation.py, used by scripts/train.py); numpy only.
+  # Table 1's excitation (issue 17): which samples can show the CoM through eq. 6 (the C++ tool
+  # dataset_excitation), model 1's RMSE on them (scripts/excitation.py, used by scripts/train.py).
   catkin_run_tests_target(pyunit test_excitation pyunit-test_excitation.xml
-    COMMAND "/usr/bin/python3 ${PROJECT_SOURCE_DIR}/test/scripts/test_excitation.py --gtest_output=xml:${CATKIN_TEST_RESULTS_DIR}/${PROJECT_NAME}/pyunit-test_excitation.xml")
+    COMMAND "/usr/bin/python3 ${PROJECT_SOURCE_DIR}/test/scripts/test_excitation.py --gtest_output=xml:${CATKIN_TEST_RESULTS_DIR}/${PROJECT_NAME}/pyunit-test_excitation.xml"
+    DEPENDENCIES make_dataset dataset_excitation)
 endif()
 
 # -----------------------------------------------------------------------------------------------

@@ -37,6 +37,9 @@ set_target_properties(edwa_learning PROPERTIES POSITION_INDEPENDENT_CODE ON)
 
 add_executable(make_dataset src/tools/make_dataset.cpp)
 target_link_libraries(make_dataset edwa_learning)
+# Each sample's CoM sensitivity by eq. 6 (Table 1's exciting samples, scripts/excitation.py).
+add_executable(dataset_excitation src/tools/dataset_excitation.cpp)
+target_link_libraries(dataset_excitation edwa_learning)
 
 # The windowed model 1's training data (mlp_window): the start manoeuvre on the ODE simulator.
 add_executable(make_window_dataset src/tools/make_window_dataset.cpp)

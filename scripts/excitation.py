@@ -1,25 +1,23 @@
 """Which samples can show the CoM at all: the excitation of eq. 6 (DESIGN.md §4.2).
 
-Eq. 6 (include/energy_dwa_local_planner/dynamics/kinetic_model.hpp):
-    m v̇ − m r_y ω̇ − m r_x ω²                      = (τ_r + τ_l)/r
-   −m r_y v̇ + (I_G + m(r_x² + r_y²)) ω̇ + m r_x ω v = b(τ_r − τ_l)/r
-so with τ_r,l = (r/2)(F ± T/b), F and T the left-hand sides, one sample's wheel torques change with
-the CoM by
-    ∂τ_r,l/∂r_x = (r m / 2)(−ω² ± (ω v + 2 r_x ω̇)/b)     (the turning terms)
-    ∂τ_r,l/∂r_y = (r m / 2)(−ω̇ ± (2 r_y ω̇ − v̇)/b)       (the acceleration terms)
-and the larger of the two wheels' sensitivities is |a| + |c| for a ± c. A sample driving straight at
-constant speed (ω = ω̇ = v̇ = 0) has zero sensitivity to both: its torques are the same whatever the
-CoM (up to the rolling-resistance split, which eq. 6 leaves out), so no per-sample model can read the
-CoM from it. A sample is *exciting* for r_x (r_y) when a CoM change of `shift_m` changes the larger
-wheel torque by at least `torque_nm` — by default 5 cm and 0.2 N·m, about the torque noise σ of
-noise type 1 (0.05 × the torques' std of ~4 N·m).
+One sample's wheel torques change with the CoM only through eq. 6's turning terms (r_x) and its
+acceleration terms (r_y); a sample driving straight at constant speed has the same torques whatever
+the CoM, so no per-sample model can read the CoM from it. The physics is C++'s
+(`comTorqueSensitivity`, include/energy_dwa_local_planner/dynamics/regressor.hpp, from eq. 6's
+regressor): the tool `dataset_excitation` writes, beside a dataset, each sample's sensitivities s_rx
+and s_ry (the larger wheel's |∂τ/∂r_x|, |∂τ/∂r_y|, N·m per m, on the clean signals and the true load).
+This module reads them and applies the thresholds: a sample is *exciting* for r_x (r_y) when a CoM
+change of `shift_m` changes the larger wheel torque by at least `torque_nm`, by default 5 cm and
+0.2 N·m, about the torque noise σ of noise type 1 (0.05 × the torques' std of ~4 N·m).
 
-Pure numpy, no torch: scripts/train.py uses it for model 1's masked metrics, test/scripts/
+numpy only, no torch: scripts/train.py uses it for model 1's masked metrics, test/scripts/
 test_excitation.py tests it.
 """
 from __future__ import annotations
 
+import json
 import pathlib
+import subprocess
 from typing import Any
 
 import numpy as np
@@ -28,42 +26,44 @@ DEFAULT_SHIFT_M = 0.05
 DEFAULT_TORQUE_NM = 0.2
 # Stricter thresholds, as multiples of the torque threshold, for the graded masked metrics.
 GRADES = (1.0, 2.0, 3.0, 5.0)
+ROOT = pathlib.Path(__file__).resolve().parent.parent
+DEFAULT_TOOL = ROOT / ".build" / "ws" / "devel" / "lib" / "energy_dwa_local_planner" / "dataset_excitation"
 
 
-def com_sensitivity(v: np.ndarray, omega: np.ndarray, v_dot: np.ndarray, omega_dot: np.ndarray,
-                    r_x: np.ndarray, r_y: np.ndarray, m: np.ndarray, wheel_radius_m: float,
-                    half_track_m: float) -> tuple[np.ndarray, np.ndarray]:
-    """max over the two wheels of |∂τ/∂r_x| and |∂τ/∂r_y| from eq. 6, N·m per m of CoM offset."""
-    v, omega, v_dot, omega_dot, r_x, r_y, m = (np.asarray(a, dtype=np.float64)
-                                                for a in (v, omega, v_dot, omega_dot, r_x, r_y, m))
-    half = 0.5 * wheel_radius_m * m
-    s_x = half * (omega ** 2 + np.abs(omega * v + 2.0 * r_x * omega_dot) / half_track_m)
-    s_y = half * (np.abs(omega_dot) + np.abs(v_dot - 2.0 * r_y * omega_dot) / half_track_m)
-    return s_x, s_y
+def sensitivities(dataset: pathlib.Path, tool: pathlib.Path = DEFAULT_TOOL) -> tuple[np.ndarray, np.ndarray, dict]:
+    """(s_rx, s_ry, its sidecar) of the dataset whose sidecar is `dataset`: read from
+    <stem>_excitation.{bin,json} beside it, made (or remade, when it belongs to other data) by
+    `tool` first."""
+    dataset = pathlib.Path(dataset)
+    side = dataset.with_name(dataset.stem + "_excitation.json")
+    of = json.loads(dataset.read_text())["sha256"]
+    if not side.exists() or json.loads(side.read_text()).get("of") != of:
+        if not pathlib.Path(tool).exists():
+            raise SystemExit(f"{tool}: not built (make build); it computes {side.name} for {dataset}")
+        subprocess.run([str(tool), "--data", str(dataset), "--out", str(side.with_suffix(""))], check=True)
+    meta = json.loads(side.read_text())
+    cols = {}
+    for c in meta["columns"]:
+        if c["name"] in ("s_rx", "s_ry"):
+            cols[c["name"]] = np.fromfile(side.parent / meta["data_file"], dtype="<f4", count=int(meta["samples"]),
+                                          offset=int(c["offset_bytes"])).astype(np.float64)
+    return cols["s_rx"], cols["s_ry"], meta
 
 
-def exciting_masks(cols: dict[str, np.ndarray], wheel_radius_m: float, half_track_m: float,
-                   shift_m: float = DEFAULT_SHIFT_M, torque_nm: float = DEFAULT_TORQUE_NM
-                   ) -> dict[str, np.ndarray]:
-    """Boolean masks {'r_x': ..., 'r_y': ...}: the samples whose torques a `shift_m` CoM change moves by
-    at least `torque_nm`. Uses the clean signals (*_true columns) where the dataset has them: the
-    excitation is a property of the motion, not of the noise on its measurement."""
+def exciting_masks(s_rx: np.ndarray, s_ry: np.ndarray, shift_m: float = DEFAULT_SHIFT_M,
+                   torque_nm: float = DEFAULT_TORQUE_NM) -> dict[str, np.ndarray]:
+    """Boolean masks {'r_x': ..., 'r_y': ...}: the samples whose torques a `shift_m` CoM change moves
+    by at least `torque_nm`, from their sensitivities (N·m per m)."""
     if shift_m <= 0 or torque_nm <= 0:
         raise ValueError(f"shift_m = {shift_m}, torque_nm = {torque_nm}: expected both > 0")
-
-    def col(name: str) -> np.ndarray:
-        return cols[f"{name}_true"] if f"{name}_true" in cols else cols[name]
-
-    s_x, s_y = com_sensitivity(col("v"), col("omega"), col("v_dot"), col("omega_dot"), cols["r_x"], cols["r_y"],
-                               cols["m"], wheel_radius_m, half_track_m)
-    return {"r_x": s_x * shift_m >= torque_nm, "r_y": s_y * shift_m >= torque_nm}
+    return {"r_x": np.asarray(s_rx) * shift_m >= torque_nm, "r_y": np.asarray(s_ry) * shift_m >= torque_nm}
 
 
 def definition(shift_m: float, torque_nm: float) -> str:
     return (f"exciting for r_x (r_y): a {100 * shift_m:g} cm change of r_x (r_y) changes the larger wheel torque "
-            f"by at least {torque_nm:g} N*m by eq. 6, on the clean signals: (r m/2)(w^2 + |w v + 2 r_x w_dot|/b) "
-            f"* {shift_m:g} >= {torque_nm:g} for r_x (turning terms), (r m/2)(|w_dot| + |v_dot - 2 r_y w_dot|/b) "
-            f"* {shift_m:g} >= {torque_nm:g} for r_y (acceleration terms)")
+            f"by at least {torque_nm:g} N*m by eq. 6 (comTorqueSensitivity, regressor.hpp), on the clean signals: "
+            f"(r m/2)(w^2 + |w v + 2 r_x w_dot|/b) * {shift_m:g} >= {torque_nm:g} for r_x (turning terms), "
+            f"(r m/2)(|w_dot| + |v_dot - 2 r_y w_dot|/b) * {shift_m:g} >= {torque_nm:g} for r_y (acceleration terms)")
 
 
 def masked_rmse(y: np.ndarray, y_hat: np.ndarray, baseline: float, mask: np.ndarray) -> dict[str, Any]:
@@ -81,27 +81,3 @@ def masked_rmse(y: np.ndarray, y_hat: np.ndarray, baseline: float, mask: np.ndar
 
     return {"share_exciting": float(mask.mean()) if mask.size else 0.0, "exciting": part(mask),
             "not_exciting": part(~mask)}
-
-
-def drive_geometry(sidecar_meta: dict[str, Any], fallback_config: pathlib.Path) -> tuple[float, float, str]:
-    """(wheel radius m, half track m, config path) of the dataset's vehicle, from the SGV config the
-    sidecar names (config.sgv, config.vehicle), following `base:` presets; `fallback_config` when the
-    sidecar's path does not exist here."""
-    import yaml  # only needed here; the unit tests of the arithmetic do not need it
-
-    cfg = sidecar_meta.get("config", {})
-    path = pathlib.Path(cfg.get("sgv", ""))
-    if not path.is_file():
-        path = fallback_config
-    doc = yaml.safe_load(path.read_text())
-    name = cfg.get("vehicle") or doc["default_vehicle"]
-    vehicles = doc["vehicles"]
-    merged: dict[str, Any] = {}
-    chain = []
-    while name:
-        if name not in vehicles or name in chain:
-            raise SystemExit(f"{path}: vehicle {name!r}: not found (or a cycle of base: presets)")
-        chain.append(name)
-        merged = {**vehicles[name], **merged}
-        name = vehicles[name].get("base")
-    return float(merged["wheel_radius_m"]), float(merged["half_track_m"]), str(path)

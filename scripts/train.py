@@ -214,6 +214,8 @@ def main() -> int:
     p.add_argument("--excite-shift-m", type=float, default=excitation.DEFAULT_SHIFT_M,
                    help="model 1's masked metrics: CoM change, m, whose torque effect decides if a sample is "
                         "exciting (default %(default)s; scripts/excitation.py)")
+    p.add_argument("--excitation-tool", type=pathlib.Path, default=excitation.DEFAULT_TOOL,
+                   help="dataset_excitation, the C++ tool that gives each sample's CoM sensitivity (default: the build's)")
     p.add_argument("--excite-torque-nm", type=float, default=excitation.DEFAULT_TORQUE_NM,
                    help="... and the wheel-torque change, N*m, it must reach (default %(default)s)")
     args = p.parse_args()
@@ -354,12 +356,12 @@ def main() -> int:
     if task == "com":
         # The CoM shows in one sample's torques only through eq. 6's turning (r_x) and acceleration
         # (r_y) terms: score the model on the samples where those terms are large enough to see.
-        wheel_r, half_b, sgv_path = excitation.drive_geometry(meta, ROOT / "config" / "sgv.yaml")
-        masks_ex = excitation.exciting_masks({k: v[test_idx] for k, v in cols.items()}, wheel_r, half_b,
-                                             args.excite_shift_m, args.excite_torque_nm)
-        test_cols = {k: v[test_idx] for k, v in cols.items()}
-        graded = {t: excitation.exciting_masks(test_cols, wheel_r, half_b, args.excite_shift_m, t)
+        s_rx, s_ry, ex_meta = excitation.sensitivities(args.data, args.excitation_tool)
+        s_rx, s_ry = s_rx[test_idx], s_ry[test_idx]
+        masks_ex = excitation.exciting_masks(s_rx, s_ry, args.excite_shift_m, args.excite_torque_nm)
+        graded = {t: excitation.exciting_masks(s_rx, s_ry, args.excite_shift_m, t)
                   for t in (args.excite_torque_nm * f for f in excitation.GRADES)}
+        wheel_r, half_b, sgv_path = ex_meta["wheel_radius_m"], ex_meta["half_track_m"], ex_meta["sgv_config"]
         for j, o in enumerate(outputs):
             per_output[o]["excitation"] = excitation.masked_rmse(y_true[:, j], y_hat[:, j], float(y_mean[j]),
                                                                  masks_ex[o])

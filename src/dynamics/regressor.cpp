@@ -15,6 +15,19 @@ InertialRegressor inertialRegressor(const BodyVelocity& u, const BodyAcceleratio
   return y;
 }
 
+ComSensitivity comTorqueSensitivity(const InertialParams& load, const DriveGeometry& drive, const BodyVelocity& u,
+                                    const BodyAcceleration& a) {
+  const InertialRegressor y = inertialRegressor(u, a);
+  const double m = load.mass_kg;
+  const Eigen::Vector4d dx(0.0, m, 0.0, 2.0 * m * load.com_x_m), dy(0.0, 0.0, m, 2.0 * m * load.com_y_m);
+  // ∂[F, T] = Y ∂θ; ∂τ_r,l = (r/2)(∂F ± ∂T/b): the larger wheel's is (r/2)(|∂F| + |∂T|/b).
+  const auto larger = [&](const Eigen::Vector4d& d) {
+    const Eigen::Vector2d g = y * d;
+    return 0.5 * drive.wheel_radius_m * (std::abs(g(0)) + std::abs(g(1)) / drive.half_track_m);
+  };
+  return {larger(dx), larger(dy)};
+}
+
 FrictionRegressor frictionRegressor(const BodyVelocity& u, const DriveGeometry& drive,
                                     double wheel_speed_smoothing_rps) {
   // Friction torques τ_f,k = c_v,k φ̇_k + c_c,k sgn(φ̇_k) absorb part of the motor torque, so

@@ -1,3 +1,5 @@
+#include <algorithm>
+#include <cmath>
 #include <random>
 
 #include <gtest/gtest.h>
@@ -74,6 +76,42 @@ TEST(Regressor, WithRollingColumnsReproducesTheLossyModelExactly) {
     EXPECT_NEAR(lhs.x(), rhs.x(), 1e-9);
     EXPECT_NEAR(lhs.y(), rhs.y(), 1e-9);
   }
+}
+
+// Table 1's excitation (scripts/excitation.py reads it through dataset_excitation): against
+// central differences of eq. 6's inverse dynamics in the CoM, m and I_G held.
+TEST(Regressor, ComTorqueSensitivityIsTheLargerWheelsDerivativeOfEq6) {
+  std::mt19937 rng(5);
+  std::uniform_real_distribution<double> unit(-1.0, 1.0);
+  const DriveGeometry drive{0.1, 0.38};
+  for (int trial = 0; trial < 300; ++trial) {
+    const InertialParams p{130.0 + 50.0 * unit(rng), 0.25 * unit(rng), 0.15 * unit(rng), 5.0 + 3.0 * unit(rng)};
+    const BodyVelocity u{0.75 + 0.75 * unit(rng), unit(rng)};
+    const BodyAcceleration a{unit(rng), 2.0 * unit(rng)};
+    const ComSensitivity s = comTorqueSensitivity(p, drive, u, a);
+    const double h = 1e-6;
+    for (const bool along_x : {true, false}) {
+      InertialParams hi = p, lo = p;
+      (along_x ? hi.com_x_m : hi.com_y_m) += h;
+      (along_x ? lo.com_x_m : lo.com_y_m) -= h;
+      const WheelPair th = KineticModel(hi, drive).inverse(u, a), tl = KineticModel(lo, drive).inverse(u, a);
+      const double numeric = std::max(std::abs(th.right - tl.right), std::abs(th.left - tl.left)) / (2 * h);
+      EXPECT_NEAR(along_x ? s.to_com_x_nm_per_m : s.to_com_y_nm_per_m, numeric, 1e-5 * (1.0 + numeric))
+          << (along_x ? "r_x" : "r_y") << " trial " << trial;
+    }
+  }
+  // Straight at constant speed: no sample of it shows the CoM. Accelerating straight shows r_y
+  // only, (r m / 2) v̇ / b; turning at constant speed r_x only, (r m / 2)(ω² + |ω v| / b).
+  const InertialParams p{100.0, 0.2, -0.1, 5.0};
+  const ComSensitivity straight = comTorqueSensitivity(p, drive, {0.8, 0.0}, {0.0, 0.0});
+  EXPECT_EQ(straight.to_com_x_nm_per_m, 0.0);
+  EXPECT_EQ(straight.to_com_y_nm_per_m, 0.0);
+  const ComSensitivity accelerating = comTorqueSensitivity(p, drive, {0.5, 0.0}, {1.0, 0.0});
+  EXPECT_EQ(accelerating.to_com_x_nm_per_m, 0.0);
+  EXPECT_NEAR(accelerating.to_com_y_nm_per_m, 0.05 * 100.0 * 1.0 / 0.38, 1e-12);
+  const ComSensitivity turning = comTorqueSensitivity(p, drive, {0.5, 0.6}, {0.0, 0.0});
+  EXPECT_NEAR(turning.to_com_x_nm_per_m, 0.05 * 100.0 * (0.36 + 0.3 / 0.38), 1e-12);
+  EXPECT_EQ(turning.to_com_y_nm_per_m, 0.0);
 }
 
 TEST(Regressor, ParameterVectorRoundTrips) {

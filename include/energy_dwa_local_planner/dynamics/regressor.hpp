@@ -37,6 +37,20 @@ using RollingRegressor = Eigen::Matrix<double, 2, 3>;
 RollingRegressor rollingRegressor(const BodyVelocity& u, const VehicleSpec& vehicle, const Eigen::MatrixXd& support_map,
                                   const ResistanceParams& params);
 
+// How much one sample's wheel torques show the CoM (issue 17, Table 1's excitation): the larger of
+// the two wheels' |∂τ/∂r_x| and |∂τ/∂r_y| by eq. 6 (N·m per m of CoM offset), m and I_G held, from
+// Y ∂θ/∂r (∂θ/∂r_x = [0, m, 0, 2 m r_x], ∂θ/∂r_y = [0, 0, m, 2 m r_y]) and τ_r,l = (r/2)(F ± T/b):
+//   x: (r m / 2)(ω² + |ω v + 2 r_x ω̇| / b)    (the turning terms)
+//   y: (r m / 2)(|ω̇| + |v̇ − 2 r_y ω̇| / b)     (the acceleration terms)
+// Zero for a sample driving straight at constant speed: its torques are the same whatever the CoM
+// (up to the rolling-resistance split, which eq. 6 leaves out).
+struct ComSensitivity {
+  double to_com_x_nm_per_m = 0.0;
+  double to_com_y_nm_per_m = 0.0;
+};
+ComSensitivity comTorqueSensitivity(const InertialParams& load, const DriveGeometry& drive, const BodyVelocity& u,
+                                    const BodyAcceleration& a);
+
 // θ from physical parameters and back (m = θ1, r_x = θ2/θ1, r_y = θ3/θ1, I_G = θ4 − m|r|²).
 Eigen::Vector4d parameterVector(const InertialParams& p);
 InertialParams inertialParams(const Eigen::Vector4d& theta);
