@@ -22,6 +22,8 @@ from typing import Any
 
 import numpy as np
 
+import dataset_io
+
 DEFAULT_SHIFT_M = 0.05
 DEFAULT_TORQUE_NM = 0.2
 # Stricter thresholds, as multiples of the torque threshold, for the graded masked metrics.
@@ -41,12 +43,8 @@ def sensitivities(dataset: pathlib.Path, tool: pathlib.Path = DEFAULT_TOOL) -> t
         if not pathlib.Path(tool).exists():
             raise SystemExit(f"{tool}: not built (make build); it computes {side.name} for {dataset}")
         subprocess.run([str(tool), "--data", str(dataset), "--out", str(side.with_suffix(""))], check=True)
-    meta = json.loads(side.read_text())
-    cols = {}
-    for c in meta["columns"]:
-        if c["name"] in ("s_rx", "s_ry"):
-            cols[c["name"]] = np.fromfile(side.parent / meta["data_file"], dtype="<f4", count=int(meta["samples"]),
-                                          offset=int(c["offset_bytes"])).astype(np.float64)
+    cols, meta = dataset_io.read_dataset(side, ("s_rx", "s_ry"))
+    cols = {k: v.astype(np.float64) for k, v in cols.items()}
     return cols["s_rx"], cols["s_ry"], meta
 
 

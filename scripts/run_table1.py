@@ -69,25 +69,14 @@ PROBE_COLUMNS = ("t", "episode", "r_x", "r_y", "m", "i_z", "v_true", "omega_true
                  "tau_r_true", "tau_l_true")
 
 
-def dataset_columns(sidecar: pathlib.Path, names) -> tuple[dict, dict]:
-    import numpy as np
-    meta = json.loads(sidecar.read_text())
-    n = int(meta["samples"])
-    out = {}
-    for c in meta["columns"]:
-        if c["name"] in names:
-            dtype = {"float32": "<f4", "int32": "<i4"}[c["dtype"]]
-            out[c["name"]] = np.fromfile(sidecar.parent / meta["data_file"], dtype=dtype, count=n,
-                                         offset=int(c["offset_bytes"]))
-    return out, meta
-
-
 def make_probe(tool: pathlib.Path, sidecar: pathlib.Path, episodes: int, out: pathlib.Path) -> dict:
     """Regenerates the first `episodes` episodes of the dataset `sidecar` with `tool` (make_dataset,
     its same source, noise and seed), checks them against the dataset's first rows and returns the
     record installed in the metrics files (the probe the C++ test regenerates)."""
     import numpy as np
-    full, meta = dataset_columns(sidecar, PROBE_COLUMNS)
+
+    import dataset_io  # (numpy: imported only when a probe is made)
+    full, meta = dataset_io.read_dataset(sidecar, PROBE_COLUMNS)
     ids = full["episode"]
     starts = np.flatnonzero(np.r_[True, ids[1:] != ids[:-1]])
     if episodes < 1 or episodes >= len(starts):
@@ -97,7 +86,7 @@ def make_probe(tool: pathlib.Path, sidecar: pathlib.Path, episodes: int, out: pa
     out.mkdir(parents=True, exist_ok=True)
     args = ["--source", source, "--samples", str(samples), "--noise", noise, "--seed", str(seed)]
     run([str(tool), *args, "-j", "1", "--quiet", "--out", str(out / "probe")], out / "probe.log")
-    probe, probe_meta = dataset_columns(out / f"probe_noise{noise}.json", PROBE_COLUMNS)
+    probe, probe_meta = dataset_io.read_dataset(out / f"probe_noise{noise}.json", PROBE_COLUMNS)
     differ = [c for c in PROBE_COLUMNS if probe[c].tobytes() != full[c][:samples].tobytes()]
     if probe_meta["samples"] != samples or differ:
         sys.exit(f"{tool} no longer generates the first {episodes} episodes of {sidecar} ({meta['sha256']}): "
@@ -106,7 +95,7 @@ def make_probe(tool: pathlib.Path, sidecar: pathlib.Path, episodes: int, out: pa
     # Every float column's mean and RMS: what the test compares when the SHA-256 differs, so that a
     # build that rounds differently in the last bit (EDWA_NATIVE_ARCH=ON: fused multiply-adds) passes
     # and a changed simulator does not.
-    every, _ = dataset_columns(out / f"probe_noise{noise}.json", [c["name"] for c in probe_meta["columns"]])
+    every, _ = dataset_io.read_dataset(out / f"probe_noise{noise}.json", [c["name"] for c in probe_meta["columns"]])
     fingerprint = {name: [float(np.mean(col.astype(np.float64))), float(np.sqrt(np.mean(col.astype(np.float64) ** 2)))]
                    for name, col in every.items() if col.dtype == np.float32}
     return {"source": source, "noise": noise, "seed": seed, "samples": samples, "episodes": episodes,

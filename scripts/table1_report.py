@@ -25,6 +25,8 @@ matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
 import matplotlib.ticker  # noqa: E402
 
+import dataset_io  # noqa: E402
+
 ROOT = pathlib.Path(__file__).resolve().parent.parent
 NOISES = ["1", "2", "3", "stress"]
 NOISE_LABEL = {"1": "type 1", "2": "type 2\n(+10 %)", "3": "type 3\n(+20 %)", "stress": "stress\n(x4)"}
@@ -154,12 +156,8 @@ def goals(table: list[dict]) -> dict[str, Any]:
 
 
 def read_columns(sidecar: pathlib.Path, names: list[str]) -> dict[str, np.ndarray]:
-    """Columns of a make_dataset file (no hash check: train.py checked it when it trained on it)."""
-    meta = json.loads(sidecar.read_text())
-    n = int(meta["samples"])
-    cols = {c["name"]: c for c in meta["columns"]}
-    return {k: np.fromfile(sidecar.parent / meta["data_file"], dtype={"float32": "<f4", "int32": "<i4"}[cols[k]["dtype"]],
-                           count=n, offset=int(cols[k]["offset_bytes"])).astype(np.float64) for k in names}
+    """Columns of a make_dataset file, as float64 (no hash check: train.py checked it when it trained on it)."""
+    return {k: v.astype(np.float64) for k, v in dataset_io.read_dataset(sidecar, names)[0].items()}
 
 
 def acceleration_noise(sidecar: pathlib.Path, wheel_radius_m: float, half_track_m: float) -> dict[str, Any] | None:

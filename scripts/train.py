@@ -19,7 +19,6 @@ edwa_mlp v1, models/README.md) and optionally golden vectors for the C++ test (-
 from __future__ import annotations
 
 import argparse
-import hashlib
 import json
 import math
 import os
@@ -33,6 +32,7 @@ import torch
 from torch import nn
 
 sys.path.insert(0, str(pathlib.Path(__file__).resolve().parent))
+import dataset_io  # noqa: E402
 import excitation  # noqa: E402
 
 FEATURE_SETS: dict[tuple[str, str], list[str]] = {
@@ -56,22 +56,7 @@ def log(message: str) -> None:
 # ------------------------------------------------------------------------------------------------
 def load_dataset(sidecar: pathlib.Path) -> tuple[dict[str, np.ndarray], dict[str, Any]]:
     """Columns of a make_dataset file, after checking the .bin against the sidecar's SHA-256."""
-    meta = json.loads(sidecar.read_text())
-    if meta.get("format") != "edwa_dataset":
-        raise SystemExit(f"{sidecar}: format = {meta.get('format')!r}: expected 'edwa_dataset'")
-    binary = sidecar.parent / meta["data_file"]
-    digest = hashlib.sha256()
-    with open(binary, "rb") as f:
-        for chunk in iter(lambda: f.read(1 << 22), b""):
-            digest.update(chunk)
-    if digest.hexdigest() != meta["sha256"]:
-        raise SystemExit(f"{binary}: SHA-256 {digest.hexdigest()} differs from the sidecar's {meta['sha256']}")
-    n = int(meta["samples"])
-    columns = {}
-    for c in meta["columns"]:
-        dtype = {"float32": "<f4", "int32": "<i4"}[c["dtype"]]
-        columns[c["name"]] = np.fromfile(binary, dtype=dtype, count=n, offset=int(c["offset_bytes"]))
-    return columns, meta
+    return dataset_io.read_dataset(sidecar, check_hash=True)
 
 
 def split_by_episode(episode: np.ndarray, seed: int, fractions=(0.70, 0.15, 0.15)) -> dict[str, np.ndarray]:

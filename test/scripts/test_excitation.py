@@ -17,6 +17,7 @@ import numpy as np
 
 ROOT = pathlib.Path(__file__).resolve().parents[2]
 sys.path.insert(0, str(ROOT / "scripts"))
+import dataset_io  # noqa: E402
 import excitation  # noqa: E402
 
 BIN = ROOT / ".build" / "ws" / "devel" / "lib" / "energy_dwa_local_planner"
@@ -38,10 +39,7 @@ class Sensitivities(unittest.TestCase):
             s_rx, s_ry, meta = excitation.sensitivities(data, BIN / "dataset_excitation")
             self.assertEqual(meta["of"], json.loads(data.read_text())["sha256"])
             self.assertTrue((pathlib.Path(d) / "small_noise1_excitation.json").exists())
-            side = json.loads(data.read_text())
-            cols = {c["name"]: np.fromfile(data.parent / side["data_file"], dtype="<f4", count=side["samples"],
-                                           offset=c["offset_bytes"]).astype(np.float64)
-                    for c in side["columns"] if c["dtype"] == "float32"}
+            cols = {k: v.astype(np.float64) for k, v in dataset_io.read_dataset(data)[0].items()}
             args = [cols[k] for k in ("v_true", "omega_true", "v_dot_true", "omega_dot_true")]
             r, b, h = meta["wheel_radius_m"], meta["half_track_m"], 1e-6
             for s, (dx, dy) in ((s_rx, (h, 0.0)), (s_ry, (0.0, h))):
